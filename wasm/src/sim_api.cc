@@ -1,0 +1,162 @@
+// The simulation part of the C ABI (mocon.h): model loading, stepping, state.
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "mocon.h"
+#include "mocon_error.h"
+
+struct mc_sim {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  ~mc_sim() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+namespace {
+
+int state_size(const mjModel* m) { return 1 + m->nq + 2 * m->nv + m->na; }
+
+// Counts of the warnings that mean the simulation blew up; MuJoCo resets the
+// data when they fire, so the caller must know.
+int instability_count(const mjData* d) {
+  return d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQVEL].number +
+         d->warning[mjWARN_BADQPOS].number;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* mc_version(void) {
+  static const std::string v = std::string("mocon 0.1.0 / MuJoCo ") + mj_versionString();
+  return v.c_str();
+}
+
+const char* mc_mujoco_version(void) { return mj_versionString(); }
+
+mc_sim* mc_sim_from_xml(const char* xml) {
+  return mocon::guarded<mc_sim*>(nullptr, [&]() -> mc_sim* {
+    if (!xml) return mocon::fail<mc_sim*>(nullptr, "mc_sim_from_xml: xml is NULL");
+    const int len = (int)std::strlen(xml);
+    if (len == 0) return mocon::fail<mc_sim*>(nullptr, "mc_sim_from_xml: xml is empty");
+
+    // MuJoCo 2.2.2 loads MJCF from a file name only; a virtual file system
+    // holding one file turns the string into one. mjVFS is ~1 MB: heap.
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    const char* name = "model.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), name, len) != 0) {
+      return mocon::fail<mc_sim*>(nullptr, "mc_sim_from_xml: cannot allocate the in-memory file");
+    }
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml, len);
+
+    char err[1024] = "";
+    mjModel* m = mj_loadXML(name, vfs.get(), err, sizeof(err));
+    mj_deleteVFS(vfs.get());
+    if (!m) {
+      return mocon::fail<mc_sim*>(nullptr, std::string("MJCF: ") + (err[0] ? err : "unknown error"));
+    }
+    auto sim = std::make_unique<mc_sim>();
+    sim->m = m;
+    sim->d = mj_makeData(m);
+    if (!sim->d) return mocon::fail<mc_sim*>(nullptr, "mc_sim_from_xml: mj_makeData failed");
+    mj_forward(sim->m, sim->d);
+    mocon::clear_error();
+    return sim.release();
+  });
+}
+
+void mc_sim_free(mc_sim* sim) { delete sim; }
+
+void mc_sim_dims(const mc_sim* sim, int* out) {
+  const mjModel* m = sim->m;
+  out[MC_DIM_NQ] = m->nq;
+  out[MC_DIM_NV] = m->nv;
+  out[MC_DIM_NA] = m->na;
+  out[MC_DIM_NU] = m->nu;
+  out[MC_DIM_NBODY] = m->nbody;
+  out[MC_DIM_STATE] = state_size(m);
+}
+
+int mc_sim_step(mc_sim* sim, int n) {
+  return mocon::guarded<int>(-1, [&]() {
+    const int before = instability_count(sim->d);
+    for (int i = 0; i < n; i++) {
+      mj_step(sim->m, sim->d);
+      if (instability_count(sim->d) != before) {
+        return mocon::fail<int>(-1, "simulation unstable at t=" + std::to_string(sim->d->time) +
+                                        " (MuJoCo reset the state)");
+      }
+    }
+    mocon::clear_error();
+    return 0;
+  });
+}
+
+void mc_sim_get_state(const mc_sim* sim, double* out) {
+  const mjModel* m = sim->m;
+  const mjData* d = sim->d;
+  out[0] = d->time;
+  out += 1;
+  mju_copy(out, d->qpos, m->nq);
+  out += m->nq;
+  mju_copy(out, d->qvel, m->nv);
+  out += m->nv;
+  mju_copy(out, d->act, m->na);
+  out += m->na;
+  mju_copy(out, d->qacc_warmstart, m->nv);
+}
+
+int mc_sim_set_state(mc_sim* sim, const double* state) {
+  const mjModel* m = sim->m;
+  mjData* d = sim->d;
+  const int n = state_size(m);
+  for (int i = 0; i < n; i++) {
+    if (!std::isfinite(state[i])) {
+      return mocon::fail<int>(-1, "mc_sim_set_state: value " + std::to_string(i) + " of " +
+                                      std::to_string(n) + " is not finite");
+    }
+  }
+  d->time = state[0];
+  state += 1;
+  mju_copy(d->qpos, state, m->nq);
+  state += m->nq;
+  mju_copy(d->qvel, state, m->nv);
+  state += m->nv;
+  mju_copy(d->act, state, m->na);
+  state += m->na;
+  mju_copy(d->qacc_warmstart, state, m->nv);
+  mocon::clear_error();
+  return 0;
+}
+
+void mc_sim_reset(mc_sim* sim) {
+  mj_resetData(sim->m, sim->d);
+  mj_forward(sim->m, sim->d);
+}
+
+void mc_sim_body_poses(mc_sim* sim, double* out) {
+  // mj_step leaves xpos/xquat at the start-of-step configuration; recompute
+  // so the poses belong to the qpos the caller sees.
+  mj_kinematics(sim->m, sim->d);
+  for (int b = 0; b < sim->m->nbody; b++) {
+    mju_copy3(out + 7 * b, sim->d->xpos + 3 * b);
+    mju_copy4(out + 7 * b + 3, sim->d->xquat + 4 * b);
+  }
+}
+
+int mc_sim_ncon(const mc_sim* sim) { return sim->d->ncon; }
+
+const char* mc_sim_body_name(const mc_sim* sim, int i) {
+  if (i < 0 || i >= sim->m->nbody) return "";
+  const char* name = mj_id2name(sim->m, mjOBJ_BODY, i);
+  return name ? name : "";
+}
+
+}  // extern "C"
