@@ -1,0 +1,345 @@
+// BVH → SMPL-24 retargeting. Each SMPL joint gets a target point on the BVH
+// skeleton (a preset or the name heuristic, bvh-presets.ts). Per frame, every
+// SMPL joint's world rotation is fitted so that its rest bones point where the
+// BVH's bones point: one child bone → the BVH joint's own rotation (which
+// carries the twist) corrected by the smallest swing; several child bones →
+// the best-fit rotation of all of them. Rest-pose differences are removed
+// first, so a BVH at its rest pose gives the SMPL pose with the same bone
+// directions (a BVH T-pose gives the SMPL T-pose). Root translation follows
+// the BVH pelvis target, scaled to SMPL size.
+import { bvhWorld, parseBvh, type BvhFile } from './bvh';
+import { BVH_PRESETS, HEURISTIC_KEYWORDS, normalizeJointName, type TargetSpec } from './bvh-presets';
+import { MotionFormatError } from './errors';
+import {
+  fitRotation, norm, quatBetween, quatConj, quatFromMat3, quatMul, quatNormalize, quatRotate, sub,
+  writeAxisAngleAt, type Mat3, type Quat, type Vec3,
+} from './rotation';
+import { SMPL_CHILDREN, SMPL_NAMES, SMPL_PARENTS, SMPL_REST } from './skeleton';
+import { UNIT_METRES, type Axis, type LengthUnit, type ReferenceMotion, type RetargetReport } from './types';
+
+export interface BvhReadOptions {
+  units?: LengthUnit;         // override the detected units
+  upAxis?: Axis;              // override the detected up axis of the BVH
+  scale?: 'smpl' | 'source';  // 'smpl' (default): scale translation to SMPL size; 'source': keep metres
+  preset?: string;            // force a preset by name (default: best match)
+}
+
+/** +90° about x: SMPL's y-up body frame to the z-up world (the AMASS standing root orientation). */
+export const Y_UP_TO_Z_UP: Quat = [Math.SQRT1_2, Math.SQRT1_2, 0, 0];
+
+interface Target { from: number; to: number; t: number }  // to = -1: the joint itself
+
+export interface RetargetPlan {
+  targets: (Target | null)[];   // per SMPL joint
+  axes: Quat;                   // BVH axes → SMPL body axes
+  unitMetres: number;
+  bodyScale: number;
+  fitChildren: number[][];      // nearest mapped SMPL descendants per joint
+  restAlign: Quat[];            // per SMPL joint: rotation taking SMPL rest bones to BVH rest bones
+  report: RetargetReport;
+}
+
+const AXES: Record<Axis, Vec3> = {
+  x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1], '-x': [-1, 0, 0], '-y': [0, -1, 0], '-z': [0, 0, -1],
+};
+
+function snapAxis(v: Vec3, exclude?: Axis): Axis {
+  let best: Axis = 'y';
+  let bestDot = -Infinity;
+  for (const [name, a] of Object.entries(AXES) as [Axis, Vec3][]) {
+    if (exclude && name.replace('-', '') === exclude.replace('-', '')) continue;
+    const d = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+    if (d > bestDot) { bestDot = d; best = name; }
+  }
+  return best;
+}
+
+function resolveName(spec: string | string[], index: Map<string, number>): number {
+  for (const n of Array.isArray(spec) ? spec : [spec]) {
+    const i = index.get(normalizeJointName(n));
+    if (i !== undefined) return i;
+  }
+  return -1;
+}
+
+function resolveSpec(spec: TargetSpec, index: Map<string, number>): Target | null {
+  if (typeof spec === 'string' || Array.isArray(spec)) {
+    const i = resolveName(spec, index);
+    return i < 0 ? null : { from: i, to: -1, t: 0 };
+  }
+  const a = resolveName(spec.from, index), b = resolveName(spec.to, index);
+  return a < 0 || b < 0 ? null : { from: a, to: b, t: spec.t };
+}
+
+function isAncestor(bvh: BvhFile, a: number, b: number): boolean {
+  for (let p = bvh.joints[b].parent; p >= 0; p = bvh.joints[p].parent) if (p === a) return true;
+  return false;
+}
+
+/** Side and core of a BVH joint name: 'LeftUpLeg' → left/upleg, 'thigh.L' → left/thigh, 'LThumb' → left/thumb. */
+function splitSide(name: string): { side: 'left' | 'right' | null; core: string } {
+  const bare = name.replace(/^.*[:|]/, '');
+  const n = normalizeJointName(bare);
+  for (const side of ['left', 'right'] as const) {
+    if (n.startsWith(side)) return { side, core: n.slice(side.length) };
+    if (n.endsWith(side)) return { side, core: n.slice(0, -side.length) };
+  }
+  const m1 = /^([LR])[A-Z_.\-]/.exec(bare);
+  if (m1) return { side: m1[1] === 'L' ? 'left' : 'right', core: normalizeJointName(bare.slice(1)) };
+  const m2 = /[._\-\s]([LlRr])$/.exec(bare);
+  if (m2) return { side: m2[1].toLowerCase() === 'l' ? 'left' : 'right', core: normalizeJointName(bare.slice(0, -2)) };
+  return { side: null, core: n };
+}
+
+/** Name heuristic for SMPL joints still without a target; each chain is kept in tree order. */
+function heuristicTargets(bvh: BvhFile, targets: (Target | null)[], used: Set<number>): void {
+  const parts = bvh.joints.map((j) => splitSide(j.name));
+  const chains: [string | null, string[]][] = [
+    [null, ['pelvis', 'spine1', 'spine2', 'spine3', 'neck', 'head']],
+    ['left', ['hip', 'knee', 'ankle', 'foot']], ['right', ['hip', 'knee', 'ankle', 'foot']],
+    ['left', ['collar', 'shoulder', 'elbow', 'wrist', 'hand']], ['right', ['collar', 'shoulder', 'elbow', 'wrist', 'hand']],
+  ];
+  for (const [side, chain] of chains) {
+    let prev = -1;
+    for (const part of chain) {
+      const smpl = SMPL_NAMES.indexOf(side ? `${side}_${part}` : part);
+      const cur = targets[smpl];
+      if (cur) { prev = cur.from; continue; }
+      const ok = (i: number) => parts[i].side === side && !used.has(i) && (prev < 0 || isAncestor(bvh, prev, i));
+      let pick = -1;
+      for (const kw of HEURISTIC_KEYWORDS[part]) {
+        pick = parts.findIndex((p, i) => p.core === kw && ok(i));
+        if (pick >= 0) break;
+      }
+      if (pick < 0) {
+        for (const kw of HEURISTIC_KEYWORDS[part]) {
+          pick = parts.findIndex((p, i) => kw.length > 2 && p.core.includes(kw) && ok(i));
+          if (pick >= 0) break;
+        }
+      }
+      if (pick >= 0) {
+        targets[smpl] = { from: pick, to: -1, t: 0 };
+        used.add(pick);
+        prev = pick;
+      }
+    }
+  }
+  // A root is always there: without a named pelvis, the BVH root stands in.
+  if (!targets[0] && !used.has(0)) { targets[0] = { from: 0, to: -1, t: 0 }; used.add(0); }
+}
+
+function targetPoint(tg: Target, positions: readonly Vec3[]): Vec3 {
+  const a = positions[tg.from];
+  if (tg.to < 0) return a;
+  const b = positions[tg.to];
+  return [a[0] + (b[0] - a[0]) * tg.t, a[1] + (b[1] - a[1]) * tg.t, a[2] + (b[2] - a[2]) * tg.t];
+}
+
+function describe(bvh: BvhFile, tg: Target): string {
+  const a = bvh.joints[tg.from].name;
+  return tg.to < 0 ? a : `${a}→${bvh.joints[tg.to].name}@${tg.t}`;
+}
+
+/** Decides mapping, axes, units and scale for a BVH skeleton (from its rest pose). */
+export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): RetargetPlan {
+  const index = new Map<string, number>();
+  bvh.joints.forEach((j, i) => { if (!index.has(normalizeJointName(j.name))) index.set(normalizeJointName(j.name), i); });
+
+  // 1. Mapping: the preset resolving the most SMPL joints, then the heuristic for the rest.
+  let bestName = 'heuristic';
+  let best: (Target | null)[] = SMPL_NAMES.map(() => null);
+  let bestCount = 0;
+  const presets = options.preset ? BVH_PRESETS.filter((p) => p.name === options.preset) : BVH_PRESETS;
+  if (options.preset && !presets.length) {
+    throw new MotionFormatError(bvh.file, 'preset', `one of ${BVH_PRESETS.map((p) => p.name).join(', ')}`, `got '${options.preset}'`);
+  }
+  for (const p of presets) {
+    const t = SMPL_NAMES.map((n) => (p.joints[n] ? resolveSpec(p.joints[n]!, index) : null));
+    const count = t.filter(Boolean).length;
+    if (count > bestCount) { bestCount = count; best = t; bestName = p.name; }
+  }
+  if (bestCount < 12 && !options.preset) { best = SMPL_NAMES.map(() => null); bestName = 'heuristic'; }
+  const targets = best;
+  const used = new Set(targets.flatMap((t) => (t ? [t.from] : [])));
+  heuristicTargets(bvh, targets, used);
+  if (bestName !== 'heuristic' && targets.filter(Boolean).length > bestCount) bestName += '+heuristic';
+
+  // 2. Axes from the rest pose: up = pelvis → head, left = right → left hip (or shoulder).
+  const rest = bvhWorld(bvh, 0, true).positions;
+  const restTarget = (name: string): Vec3 | null => {
+    const t = targets[SMPL_NAMES.indexOf(name)];
+    return t ? targetPoint(t, rest) : null;
+  };
+  const pel = restTarget('pelvis')!;
+  const top = restTarget('head') ?? restTarget('neck') ?? restTarget('spine3') ?? restTarget('spine2');
+  const upAxis: Axis = options.upAxis ?? (top && norm(sub(top, pel)) > 0 ? snapAxis(sub(top, pel)) : 'y');
+  const pairs: [string, string][] = [['left_hip', 'right_hip'], ['left_shoulder', 'right_shoulder'], ['left_knee', 'right_knee']];
+  let leftAxis: Axis | null = null;
+  for (const [l, r] of pairs) {
+    const a = restTarget(l), b = restTarget(r);
+    if (a && b && norm(sub(a, b)) > 0) { leftAxis = snapAxis(sub(a, b), upAxis); break; }
+  }
+  if (!leftAxis) leftAxis = upAxis.endsWith('x') ? 'y' : 'x';
+  const up = AXES[upAxis], left = AXES[leftAxis];
+  const fwd: Vec3 = [left[1] * up[2] - left[2] * up[1], left[2] * up[0] - left[0] * up[2], left[0] * up[1] - left[1] * up[0]];
+  const axes = quatFromMat3([...left, ...up, ...fwd] as Mat3);
+
+  // 3. Units from the rest height (joints and end sites along the up axis), nearest to a 1.5 m person.
+  let lo = Infinity, hi = -Infinity;
+  bvh.joints.forEach((j, i) => {
+    const pts = [rest[i]];
+    if (j.endSite) {
+      pts.push([rest[i][0] + j.endSite[0], rest[i][1] + j.endSite[1], rest[i][2] + j.endSite[2]]);
+    }
+    for (const p of pts) {
+      const h = p[0] * up[0] + p[1] * up[1] + p[2] * up[2];
+      lo = Math.min(lo, h); hi = Math.max(hi, h);
+    }
+  });
+  const height = hi - lo;
+  let units: LengthUnit = options.units ?? 'cm';
+  if (!options.units) {
+    let bestErr = Infinity;
+    for (const [u, m] of Object.entries(UNIT_METRES) as [LengthUnit, number][]) {
+      const err = Math.abs(Math.log((height * m) / 1.5));
+      if (err < bestErr) { bestErr = err; units = u; }
+    }
+  }
+  const unitMetres = UNIT_METRES[units];
+
+  // 4. Body scale: SMPL bone lengths over the matching target distances, summed.
+  const mappedAncestor = (k: number): number => {
+    for (let p = SMPL_PARENTS[k]; p >= 0; p = SMPL_PARENTS[p]) if (targets[p]) return p;
+    return -1;
+  };
+  let smplLen = 0, srcLen = 0;
+  for (let k = 1; k < 24; k++) {
+    const m = mappedAncestor(k);
+    if (!targets[k] || m < 0) continue;
+    const d = norm(sub(targetPoint(targets[k]!, rest), targetPoint(targets[m]!, rest))) * unitMetres;
+    if (d < 1e-9) continue;
+    smplLen += norm(sub(SMPL_REST[k], SMPL_REST[m]));
+    srcLen += d;
+  }
+  const bodyScale = options.scale === 'source' || srcLen === 0 ? 1 : smplLen / srcLen;
+
+  // 5. Fit sets and rest alignment.
+  const fitChildren: number[][] = SMPL_NAMES.map(() => []);
+  const collect = (k: number, c: number) => {
+    if (targets[c]) fitChildren[k].push(c);
+    else for (const g of SMPL_CHILDREN[c]) collect(k, g);
+  };
+  for (let k = 0; k < 24; k++) for (const c of SMPL_CHILDREN[k]) collect(k, c);
+  const restSmpl = (p: Vec3): Vec3 => quatRotate(axes, p);
+  const restAlign: Quat[] = SMPL_NAMES.map((_, k) => {
+    if (!targets[k]) return [1, 0, 0, 0];
+    const tk = restSmpl(targetPoint(targets[k]!, rest));
+    const kids = fitChildren[k].filter((c) => norm(sub(restSmpl(targetPoint(targets[c]!, rest)), tk)) > 1e-9);
+    fitChildren[k] = kids;
+    const d = kids.map((c) => unit(sub(SMPL_REST[c], SMPL_REST[k])));
+    const e = kids.map((c) => unit(sub(restSmpl(targetPoint(targets[c]!, rest)), tk)));
+    if (kids.length === 0) return [1, 0, 0, 0];
+    if (kids.length === 1) return quatBetween(d[0], e[0]);
+    return fitRotation(d, e);
+  });
+
+  const usedSrc = new Set(targets.flatMap((t) => (t ? (t.to >= 0 ? [t.from, t.to] : [t.from]) : [])));
+  const report: RetargetReport = {
+    preset: bestName,
+    mapped: Object.fromEntries(targets.flatMap((t, k) => (t ? [[SMPL_NAMES[k], describe(bvh, t)]] : []))),
+    unmapped: SMPL_NAMES.filter((_, k) => !targets[k]),
+    unusedSource: bvh.joints.filter((_, i) => !usedSrc.has(i)).map((j) => j.name),
+    bodyScale,
+    units,
+    unitsDetected: !options.units,
+    upAxis,
+  };
+  return { targets, axes, unitMetres, bodyScale, fitChildren, restAlign, report };
+}
+
+function unit(v: Vec3): Vec3 {
+  const n = norm(v);
+  return n > 0 ? [v[0] / n, v[1] / n, v[2] / n] : [0, 0, 0];
+}
+
+/** Target points of the SMPL joints at frame f: world z-up metres at SMPL scale (NaN where unmapped). */
+export function bvhTargetPositions(bvh: BvhFile, plan: RetargetPlan, f: number, positions = bvhWorld(bvh, f).positions): Float64Array {
+  const out = new Float64Array(72).fill(NaN);
+  const k0 = plan.unitMetres * plan.bodyScale;
+  const toWorld = quatMul(Y_UP_TO_Z_UP, plan.axes);
+  plan.targets.forEach((t, k) => {
+    if (!t) return;
+    const p = quatRotate(toWorld, targetPoint(t, positions));
+    out[3 * k] = p[0] * k0; out[3 * k + 1] = p[1] * k0; out[3 * k + 2] = p[2] * k0;
+  });
+  return out;
+}
+
+/** Retargets every frame of a parsed BVH to a ReferenceMotion (source fps, no other processing). */
+export function retargetBvh(bvh: BvhFile, options: BvhReadOptions = {}): ReferenceMotion {
+  const plan = planRetarget(bvh, options);
+  const n = bvh.frames;
+  const poses = new Float64Array(n * 72);
+  const trans = new Float64Array(n * 3);
+  const axesInv = quatConj(plan.axes);
+  const G: Quat[] = new Array(24);
+  for (let f = 0; f < n; f++) {
+    const world = bvhWorld(bvh, f);
+    const tp = bvhTargetPositions(bvh, plan, f, world.positions);
+    // Work in the SMPL body frame (y-up): undo the final y-up → z-up turn on the targets.
+    const T: Vec3[] = plan.targets.map((t, k) =>
+      t ? quatRotate(quatConj(Y_UP_TO_Z_UP), [tp[3 * k], tp[3 * k + 1], tp[3 * k + 2]]) : [0, 0, 0]);
+    for (let k = 0; k < 24; k++) {
+      const t = plan.targets[k];
+      const p = SMPL_PARENTS[k];
+      if (!t) { G[k] = p < 0 ? [1, 0, 0, 0] : G[p]; continue; }
+      const kids = plan.fitChildren[k];
+      if (kids.length >= 2) {
+        G[k] = fitRotation(
+          kids.map((c) => unit(sub(SMPL_REST[c], SMPL_REST[k]))),
+          kids.map((c) => unit(sub(T[c], T[k]))),
+        );
+        continue;
+      }
+      const src = quatMul(quatMul(plan.axes, world.rotations[t.from]), axesInv);
+      const g0 = quatNormalize(quatMul(src, plan.restAlign[k]));
+      if (kids.length === 0) { G[k] = g0; continue; }
+      const c = kids[0];
+      const now = quatRotate(g0, sub(SMPL_REST[c], SMPL_REST[k]));
+      G[k] = quatNormalize(quatMul(quatBetween(now, sub(T[c], T[k])), g0));
+    }
+    for (let k = 0; k < 24; k++) {
+      const p = SMPL_PARENTS[k];
+      const local = p < 0 ? quatMul(Y_UP_TO_Z_UP, G[0]) : quatMul(quatConj(G[p]), G[k]);
+      writeAxisAngleAt(local, poses, f * 72 + 3 * k);
+    }
+    trans[3 * f] = tp[0] - SMPL_REST[0][0];
+    trans[3 * f + 1] = tp[1] - SMPL_REST[0][1];
+    trans[3 * f + 2] = tp[2] - SMPL_REST[0][2];
+  }
+  // Frame times are written rounded (.0083333 for 120 Hz): snap to a near integer rate.
+  const raw = 1 / bvh.frameTime;
+  const fps = Math.abs(raw - Math.round(raw)) < 0.01 ? Math.round(raw) : raw;
+  return {
+    fps,
+    frames: n,
+    trans,
+    poses,
+    meta: {
+      source: bvh.file,
+      format: 'bvh',
+      sourceFps: fps,
+      sourceFrames: n,
+      units: plan.report.units,
+      upAxis: plan.report.upAxis,
+      steps: [],
+      retarget: plan.report,
+      ...(bvh.warnings.length ? { warnings: bvh.warnings } : {}),
+    },
+  };
+}
+
+/** Reads a BVH file's text into a ReferenceMotion retargeted to SMPL-24. */
+export function readBvh(text: string, file: string, options: BvhReadOptions = {}): ReferenceMotion {
+  return retargetBvh(parseBvh(text, file), options);
+}
