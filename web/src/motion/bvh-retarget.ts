@@ -231,17 +231,24 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
   };
   for (let k = 0; k < 24; k++) for (const c of SMPL_CHILDREN[k]) collect(k, c);
   const restSmpl = (p: Vec3): Vec3 => quatRotate(axes, p);
-  const restAlign: Quat[] = SMPL_NAMES.map((_, k) => {
-    if (!targets[k]) return [1, 0, 0, 0];
+  // Rest alignment, parent first: a joint starts from its parent's alignment and
+  // adds the smallest swing that takes its SMPL bone onto the BVH bone, so a
+  // rest difference of a whole limb (A-pose vs T-pose) does not leave twists
+  // further down the chain. Several child bones: the best-fit rotation.
+  const restAlign: Quat[] = [];
+  for (let k = 0; k < 24; k++) {
+    const p = SMPL_PARENTS[k];
+    const inherited: Quat = p < 0 ? [1, 0, 0, 0] : restAlign[p];
+    if (!targets[k]) { restAlign.push(inherited); continue; }
     const tk = restSmpl(targetPoint(targets[k]!, rest));
     const kids = fitChildren[k].filter((c) => norm(sub(restSmpl(targetPoint(targets[c]!, rest)), tk)) > 1e-9);
     fitChildren[k] = kids;
     const d = kids.map((c) => unit(sub(SMPL_REST[c], SMPL_REST[k])));
     const e = kids.map((c) => unit(sub(restSmpl(targetPoint(targets[c]!, rest)), tk)));
-    if (kids.length === 0) return [1, 0, 0, 0];
-    if (kids.length === 1) return quatBetween(d[0], e[0]);
-    return fitRotation(d, e);
-  });
+    if (kids.length === 0) restAlign.push(inherited);
+    else if (kids.length === 1) restAlign.push(quatNormalize(quatMul(quatBetween(quatRotate(inherited, d[0]), e[0]), inherited)));
+    else restAlign.push(fitRotation(d, e));
+  }
 
   const usedSrc = new Set(targets.flatMap((t) => (t ? (t.to >= 0 ? [t.from, t.to] : [t.from]) : [])));
   const report: RetargetReport = {
