@@ -78,6 +78,60 @@ int mc_sim_ncon(const mc_sim* sim);
 // Name of body i ("" if unnamed or out of range); valid until mc_sim_free.
 const char* mc_sim_body_name(const mc_sim* sim, int i);
 
+// ---- physical character (seed Sec. 1.1, Tables 1-3) ----------------------------
+
+typedef struct mc_character mc_character;
+
+// Build options: a flat array of MC_OPT_COUNT doubles, indexed as below.
+enum {
+  MC_OPT_TOTAL_MASS = 0,     // kg, default 53.5 (Table 2)
+  MC_OPT_FRICTION,           // sliding friction, default 0.9 (Table 2)
+  MC_OPT_ROLLING_FRICTION,   // metres; > 0 uses condim 6 contacts; default 0 (see docs/character.md)
+  MC_OPT_SUBSTEPS,           // MuJoCo steps per 1/240 s control step, default 2 (Table 2)
+  MC_OPT_IMPLICIT_DAMPING,   // 1: Kd as implicit joint damping (default), 0: fully explicit PD
+  MC_OPT_GAIN_SCALE,         // multiplies every Kp and Kd of Table 1, default 1 (see docs/character.md)
+  MC_OPT_COUNT
+};
+void mc_character_default_options(double* out);
+
+// Number of movable (ball) joints and of target-pose values (3 per joint).
+enum { MC_MOVABLE_JOINTS = 17, MC_TARGET_DOF = 51 };
+
+// Builds a character from 24 SMPL joint locations (n_values must be 72: x y z
+// per joint, SMPL order, SMPL T-pose frame, +y up, metres), or from the
+// built-in neutral skeleton when joints is NULL. options may be NULL
+// (defaults). Returns NULL, creating nothing, on a bad skeleton (non-finite,
+// zero-length bone, wrong count) or bad options; mc_last_error() says which.
+mc_character* mc_character_build(const double* joints, int n_values, const double* options);
+
+void mc_character_free(mc_character* ch);
+
+// The generated MJCF, and the JSON description for the viewer (bodies,
+// geoms, joints in target-pose order with gains and bounds, sites).
+// Valid until mc_character_free.
+const char* mc_character_mjcf(const mc_character* ch);
+const char* mc_character_json(const mc_character* ch);
+
+// The symmetrised rest joints the body was built on: 72 doubles, SMPL frame.
+void mc_character_rest_joints(const mc_character* ch, double* out);
+
+// A simulation of the character with its PD controller, standing in the
+// rest pose with PD targets at the rest pose. Independent of ch afterwards.
+mc_sim* mc_sim_from_character(const mc_character* ch);
+
+// PD targets: MC_TARGET_DOF doubles, axis-angle per movable joint in its
+// local (parent-relative, SMPL) frame, in the order of the JSON's "joints".
+// Returns -1 (changing nothing) if the sim has no character or a value is
+// not finite.
+int mc_sim_set_pd_targets(mc_sim* sim, const double* axis_angle);
+
+// n control steps of 1/240 s: PD torques recomputed from the current state at
+// every one. Returns 0, or -1 on an instability (as mc_sim_step).
+int mc_sim_control_step(mc_sim* sim, int n);
+
+// The PD torques applied in the last control step: MC_TARGET_DOF doubles.
+void mc_sim_pd_torques(const mc_sim* sim, double* out);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif

@@ -8,27 +8,37 @@
 
 #include "mocon.h"
 #include "mocon_error.h"
+#include "sim.h"
 
-struct mc_sim {
-  mjModel* m = nullptr;
-  mjData* d = nullptr;
-  ~mc_sim() {
-    if (d) mj_deleteData(d);
-    if (m) mj_deleteModel(m);
+namespace mocon {
+
+mjModel* compile_mjcf(const std::string& xml, std::string* error) {
+  // MuJoCo 2.2.2 loads MJCF from a file name only; a virtual file system
+  // holding one file turns the string into one. mjVFS is ~1 MB: heap.
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "model.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, (int)xml.size()) != 0) {
+    *error = "cannot allocate the in-memory file";
+    return nullptr;
   }
-};
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(name, vfs.get(), err, sizeof(err));
+  mj_deleteVFS(vfs.get());
+  if (!m) *error = err[0] ? err : "unknown error";
+  return m;
+}
 
-namespace {
-
-int state_size(const mjModel* m) { return 1 + m->nq + 2 * m->nv + m->na; }
-
-// Counts of the warnings that mean the simulation blew up; MuJoCo resets the
-// data when they fire, so the caller must know.
 int instability_count(const mjData* d) {
   return d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQVEL].number +
          d->warning[mjWARN_BADQPOS].number;
 }
+}  // namespace mocon
 
+namespace {
+int state_size(const mjModel* m) { return 1 + m->nq + 2 * m->nv + m->na; }
+using mocon::instability_count;
 }  // namespace
 
 extern "C" {
@@ -46,22 +56,9 @@ mc_sim* mc_sim_from_xml(const char* xml) {
     const int len = (int)std::strlen(xml);
     if (len == 0) return mocon::fail<mc_sim*>(nullptr, "mc_sim_from_xml: xml is empty");
 
-    // MuJoCo 2.2.2 loads MJCF from a file name only; a virtual file system
-    // holding one file turns the string into one. mjVFS is ~1 MB: heap.
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    const char* name = "model.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), name, len) != 0) {
-      return mocon::fail<mc_sim*>(nullptr, "mc_sim_from_xml: cannot allocate the in-memory file");
-    }
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml, len);
-
-    char err[1024] = "";
-    mjModel* m = mj_loadXML(name, vfs.get(), err, sizeof(err));
-    mj_deleteVFS(vfs.get());
-    if (!m) {
-      return mocon::fail<mc_sim*>(nullptr, std::string("MJCF: ") + (err[0] ? err : "unknown error"));
-    }
+    std::string error;
+    mjModel* m = mocon::compile_mjcf(std::string(xml, len), &error);
+    if (!m) return mocon::fail<mc_sim*>(nullptr, "MJCF: " + error);
     auto sim = std::make_unique<mc_sim>();
     sim->m = m;
     sim->d = mj_makeData(m);

@@ -3,7 +3,12 @@
 //
 //   mocon_native bench MODEL.xml STEPS      bare mj_step throughput
 //   mocon_native trace MODEL.xml STEPS      qpos and contact count per step
+//   mocon_native character-bench STEPS      control steps/s of the default character
+//   mocon_native character-study            standing under PD, per integration
+//                                           scheme and gain scale (docs/character.md)
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,7 +22,10 @@
 namespace {
 
 int usage() {
-  std::fprintf(stderr, "usage: mocon_native bench|trace MODEL.xml STEPS\n");
+  std::fprintf(stderr,
+               "usage: mocon_native bench|trace MODEL.xml STEPS\n"
+               "       mocon_native character-bench STEPS\n"
+               "       mocon_native character-study\n");
   return 2;
 }
 
@@ -67,7 +75,88 @@ int trace(mc_sim* sim, int steps) {
 
 }  // namespace
 
+// Control steps per second of the default character holding its rest pose
+// (stepping restarts from the rest state every 240 steps so it never lies
+// on the floor, where contacts differ).
+int character_bench(int steps) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  mc_sim* sim = mc_sim_from_character(ch);
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(sim, dims);
+  std::vector<double> rest(dims[MC_DIM_STATE]);
+  mc_sim_get_state(sim, rest.data());
+  mc_sim_control_step(sim, 240);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int done = 0; done < steps; done += 240) {
+    mc_sim_set_state(sim, rest.data());
+    mc_sim_control_step(sim, 240);
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("{\"steps\":%d,\"seconds\":%.6f,\"steps_per_second\":%.1f}\n", steps, s, steps / s);
+  mc_sim_free(sim);
+  mc_character_free(ch);
+  return 0;
+}
+
+struct StandResult {
+  bool unstable = false;
+  double fell_at = -1;      // s, first time the pelvis dropped 0.3 m
+  double drift = 0;         // max |pelvis z - start|, m
+};
+
+StandResult stand(const double* options, double seconds) {
+  StandResult r;
+  mc_character* ch = mc_character_build(nullptr, 0, options);
+  if (!ch) {
+    r.unstable = true;
+    return r;
+  }
+  mc_sim* sim = mc_sim_from_character(ch);
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(sim, dims);
+  std::vector<double> s(dims[MC_DIM_STATE]);
+  mc_sim_get_state(sim, s.data());
+  const double z0 = s[1 + 2];
+  for (int i = 0; i < (int)(seconds * 240); i++) {
+    if (mc_sim_control_step(sim, 1) != 0) {
+      r.unstable = true;
+      break;
+    }
+    mc_sim_get_state(sim, s.data());
+    r.drift = std::max(r.drift, std::abs(s[1 + 2] - z0));
+    if (r.fell_at < 0 && z0 - s[1 + 2] > 0.3) r.fell_at = s[0];
+  }
+  mc_sim_free(sim);
+  mc_character_free(ch);
+  return r;
+}
+
+int character_study() {
+  std::printf("| PD integration | substeps | gain scale | rolling friction | 10 s of standing |\n|---|---:|---:|---:|---|\n");
+  struct Row { int implicit; int substeps; double gain; double rolling; };
+  const Row rows[] = {{0, 1, 1, 0}, {0, 2, 1, 0}, {0, 4, 1, 0}, {1, 1, 1, 0}, {1, 2, 1, 0},
+                      {1, 1, 1, 0.3}, {1, 1, 1.5, 0}, {1, 1, 2, 0}, {1, 1, 2, 0.3}, {1, 2, 2, 0}};
+  for (const Row& row : rows) {
+    double o[MC_OPT_COUNT];
+    mc_character_default_options(o);
+    o[MC_OPT_IMPLICIT_DAMPING] = row.implicit;
+    o[MC_OPT_SUBSTEPS] = row.substeps;
+    o[MC_OPT_GAIN_SCALE] = row.gain;
+    o[MC_OPT_ROLLING_FRICTION] = row.rolling;
+    const StandResult r = stand(o, 10.0);
+    char what[128];
+    if (r.unstable) std::snprintf(what, sizeof(what), "numerically unstable (MuJoCo reset)");
+    else if (r.fell_at >= 0) std::snprintf(what, sizeof(what), "falls at t = %.2f s", r.fell_at);
+    else std::snprintf(what, sizeof(what), "stands, pelvis drift %.1f mm", 1000 * r.drift);
+    std::printf("| %s | %d | %.1f | %.1f | %s |\n", row.implicit ? "Kd implicit (joint damping)" : "explicit",
+                row.substeps, row.gain, row.rolling, what);
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "character-bench") == 0) return character_bench(std::atoi(argv[2]));
+  if (argc == 2 && std::strcmp(argv[1], "character-study") == 0) return character_study();
   if (argc != 4) return usage();
   std::string xml;
   if (!read_file(argv[2], &xml)) {

@@ -25,6 +25,16 @@ export interface CoreModule {
   _mc_sim_body_poses(sim: number, out: number): void;
   _mc_sim_ncon(sim: number): number;
   _mc_sim_body_name(sim: number, i: number): number;
+  _mc_character_default_options(out: number): void;
+  _mc_character_build(joints: number, nValues: number, options: number): number;
+  _mc_character_free(ch: number): void;
+  _mc_character_mjcf(ch: number): number;
+  _mc_character_json(ch: number): number;
+  _mc_character_rest_joints(ch: number, out: number): void;
+  _mc_sim_from_character(ch: number): number;
+  _mc_sim_set_pd_targets(sim: number, axisAngle: number): number;
+  _mc_sim_control_step(sim: number, n: number): number;
+  _mc_sim_pd_torques(sim: number, out: number): void;
 }
 
 export type CoreFactory = (opts: { wasmBinary: ArrayBuffer | Uint8Array }) => Promise<CoreModule>;
@@ -48,6 +58,39 @@ export interface SimDims {
 }
 
 const DIMS_COUNT = 6; // MC_DIMS_COUNT
+/** Number of target-pose values: 17 ball joints × axis-angle (MC_TARGET_DOF). */
+export const TARGET_DOF = 51;
+
+/** Character build options (mocon.h MC_OPT_*); omitted fields keep the defaults. */
+export interface CharacterOptions {
+  /** kg, default 53.5 (seed Table 2) */
+  totalMass?: number;
+  /** sliding friction, default 0.9 (Table 2) */
+  friction?: number;
+  /** metres; > 0 switches contacts to condim 6; default 0 */
+  rollingFriction?: number;
+  /** MuJoCo steps per 1/240 s control step, default 2 (Table 2 NumSubSteps) */
+  substeps?: number;
+  /** Kd as implicit joint damping (default true) or fully explicit PD */
+  implicitDamping?: boolean;
+  /** multiplies Table 1's Kp and Kd, default 1 */
+  gainScale?: number;
+}
+const OPTION_ORDER: (keyof CharacterOptions)[] = ['totalMass', 'friction', 'rollingFriction', 'substeps', 'implicitDamping', 'gainScale'];
+
+/** The viewer's description of a character (mc_character_json). */
+export interface CharacterDescription {
+  version: number;
+  total_mass: number;
+  nq: number;
+  nv: number;
+  timestep: number;
+  substeps: number;
+  bodies: { name: string; parent: number; smpl: number; mass: number; pos: number[]; quat: number[] }[];
+  geoms: { body: number; type: string; size: number[]; pos: number[]; quat: number[] }[];
+  joints: { name: string; smpl: number; qposadr: number; dofadr: number; kp: number; kd: number; force_limit: number; lower: number[]; upper: number[] }[];
+  sites: { name: string; body: number; pos: number[] }[];
+}
 
 export class Core {
   constructor(readonly mod: CoreModule) {}
@@ -72,6 +115,31 @@ export class Core {
     return new Sim(this, ptr);
   }
 
+  /**
+   * Builds the physical character from 24 SMPL joints (72 numbers, SMPL
+   * T-pose frame, +y up, metres) or, without joints, from the built-in
+   * neutral skeleton. Throws EngineError naming the bad joint, bone or option.
+   */
+  buildCharacter(joints?: ArrayLike<number>, options: CharacterOptions = {}): Character {
+    const m = this.mod;
+    const opts = m._malloc(8 * OPTION_ORDER.length);
+    const pts = joints ? m._malloc(8 * Math.max(1, joints.length)) : 0;
+    try {
+      m._mc_character_default_options(opts);
+      OPTION_ORDER.forEach((key, i) => {
+        const v = options[key];
+        if (v !== undefined) m.HEAPF64[(opts >> 3) + i] = typeof v === 'boolean' ? Number(v) : v;
+      });
+      if (joints) m.HEAPF64.set(joints, pts >> 3);
+      const ptr = m._mc_character_build(pts, joints ? joints.length : 0, opts);
+      if (ptr === 0) throw new EngineError(this.lastError());
+      return new Character(this, ptr);
+    } finally {
+      m._free(opts);
+      if (pts) m._free(pts);
+    }
+  }
+
   /** Copies s into the wasm heap for the duration of fn. */
   withString<T>(s: string, fn: (ptr: number) => T): T {
     const n = this.mod.lengthBytesUTF8(s) + 1;
@@ -85,12 +153,49 @@ export class Core {
   }
 }
 
+/** A built character: its MJCF, its description, and simulations of it. */
+export class Character {
+  readonly mjcf: string;
+  readonly description: CharacterDescription;
+  /** the symmetrised rest joints it was built on (72, SMPL frame) */
+  readonly restJoints: Float64Array;
+  private ptr: number;
+
+  constructor(
+    private readonly core: Core,
+    ptr: number,
+  ) {
+    this.ptr = ptr;
+    const m = core.mod;
+    this.mjcf = m.UTF8ToString(m._mc_character_mjcf(ptr));
+    this.description = JSON.parse(m.UTF8ToString(m._mc_character_json(ptr))) as CharacterDescription;
+    const buf = m._malloc(8 * 72);
+    m._mc_character_rest_joints(ptr, buf);
+    this.restJoints = m.HEAPF64.slice(buf >> 3, (buf >> 3) + 72);
+    m._free(buf);
+  }
+
+  /** A new simulation standing in the rest pose, PD targets at rest. */
+  simulate(): Sim {
+    if (this.ptr === 0) throw new EngineError('Character used after free()');
+    const sim = this.core.mod._mc_sim_from_character(this.ptr);
+    if (sim === 0) throw new EngineError(this.core.lastError());
+    return new Sim(this.core, sim);
+  }
+
+  free(): void {
+    if (this.ptr !== 0) this.core.mod._mc_character_free(this.ptr);
+    this.ptr = 0;
+  }
+}
+
 /** One mjModel + mjData. Buffers are allocated once, here, not per call. */
 export class Sim {
   readonly dims: SimDims;
   private ptr: number;
   private readonly stateBuf: number;
   private readonly posesBuf: number;
+  private readonly targetBuf: number;
 
   constructor(
     private readonly core: Core,
@@ -105,6 +210,7 @@ export class Sim {
     this.dims = { nq, nv, na, nu, nbody, state };
     this.stateBuf = m._malloc(8 * state);
     this.posesBuf = m._malloc(8 * 7 * nbody);
+    this.targetBuf = m._malloc(8 * TARGET_DOF);
   }
 
   private get live(): number {
@@ -142,6 +248,26 @@ export class Sim {
     return this.heapCopy(this.posesBuf, 7 * this.dims.nbody);
   }
 
+  /** PD targets of a character sim: 51 axis-angle values, joint order of the description. */
+  setPdTargets(axisAngle: ArrayLike<number>): void {
+    if (axisAngle.length !== TARGET_DOF) {
+      throw new EngineError(`setPdTargets: expected ${TARGET_DOF} values, got ${axisAngle.length}`);
+    }
+    this.core.mod.HEAPF64.set(axisAngle, this.targetBuf >> 3);
+    if (this.core.mod._mc_sim_set_pd_targets(this.live, this.targetBuf) !== 0) throw new EngineError(this.core.lastError());
+  }
+
+  /** n control steps of 1/240 s with the PD torque recomputed at each. */
+  controlStep(n = 1): void {
+    if (this.core.mod._mc_sim_control_step(this.live, n) !== 0) throw new EngineError(this.core.lastError());
+  }
+
+  /** The clamped PD torques of the last control step (51). */
+  pdTorques(): Float64Array {
+    this.core.mod._mc_sim_pd_torques(this.live, this.targetBuf);
+    return this.heapCopy(this.targetBuf, TARGET_DOF);
+  }
+
   ncon(): number {
     return this.core.mod._mc_sim_ncon(this.live);
   }
@@ -156,6 +282,7 @@ export class Sim {
     m._mc_sim_free(this.ptr);
     m._free(this.stateBuf);
     m._free(this.posesBuf);
+    m._free(this.targetBuf);
     this.ptr = 0;
   }
 

@@ -1,0 +1,204 @@
+// Native tests of the physical character: structure, mass, rest pose,
+// symmetry, standing under PD, bad skeletons.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "mocon.h"
+#include "../../wasm/src/character.h"
+#include "../../wasm/src/sim.h"
+
+namespace {
+
+std::vector<double> neutral_joints() {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  std::vector<double> j(72);
+  mc_character_rest_joints(ch, j.data());
+  mc_character_free(ch);
+  return j;
+}
+
+struct Standing {
+  double max_pelvis_drift = 0;   // |z - z0| of the pelvis, m
+  double min_foot_z = 1e9;       // lowest foot-box point, m
+  bool unstable = false;
+};
+
+// Lowest point of the two foot boxes in world z (box corners).
+double lowest_foot_z(const mjModel* m, const mjData* d) {
+  double lo = 1e9;
+  for (int g = 0; g < m->ngeom; g++) {
+    if (m->geom_type[g] != mjGEOM_BOX) continue;
+    const char* body = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+    if (std::string(body).find("ankle") == std::string::npos) continue;
+    const double* s = m->geom_size + 3 * g;
+    const double* R = d->geom_xmat + 9 * g;
+    for (int c = 0; c < 8; c++) {
+      const double l[3] = {(c & 1 ? 1 : -1) * s[0], (c & 2 ? 1 : -1) * s[1], (c & 4 ? 1 : -1) * s[2]};
+      const double z = d->geom_xpos[3 * g + 2] + R[6] * l[0] + R[7] * l[1] + R[8] * l[2];
+      lo = std::fmin(lo, z);
+    }
+  }
+  return lo;
+}
+
+Standing stand(const double* options, double seconds) {
+  mc_character* ch = mc_character_build(nullptr, 0, options);
+  EXPECT_NE(ch, nullptr) << mc_last_error();
+  mc_sim* sim = mc_sim_from_character(ch);
+  Standing r;
+  const double z0 = sim->d->qpos[2];
+  const int steps = (int)std::lround(seconds * 240);
+  for (int i = 0; i < steps; i++) {
+    if (mc_sim_control_step(sim, 1) != 0) {
+      r.unstable = true;
+      break;
+    }
+    mj_kinematics(sim->m, sim->d);
+    for (int k = 0; k < sim->m->nq; k++) {
+      if (!std::isfinite(sim->d->qpos[k])) r.unstable = true;
+    }
+    r.max_pelvis_drift = std::fmax(r.max_pelvis_drift, std::fabs(sim->d->qpos[2] - z0));
+    if (i > 24) r.min_foot_z = std::fmin(r.min_foot_z, lowest_foot_z(sim->m, sim->d));  // after touch-down
+  }
+  mc_sim_free(sim);
+  mc_character_free(ch);
+  return r;
+}
+
+TEST(Character, StructureOfTheSeed) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  ASSERT_NE(ch, nullptr) << mc_last_error();
+  mc_sim* sim = mc_sim_from_character(ch);
+  const mjModel* m = sim->m;
+  EXPECT_EQ(m->nv, 57);
+  EXPECT_EQ(m->nq, 7 + 17 * 4);
+  int balls = 0, frees = 0;
+  for (int j = 0; j < m->njnt; j++) {
+    balls += m->jnt_type[j] == mjJNT_BALL;
+    frees += m->jnt_type[j] == mjJNT_FREE;
+  }
+  EXPECT_EQ(balls, 17);
+  EXPECT_EQ(frees, 1);
+  // 20 links (pelvis + 17 jointed + 2 fixed wrists) + world
+  EXPECT_EQ(m->nbody, 21);
+  for (const char* wrist : {"left_wrist", "right_wrist"}) {
+    const int b = mj_name2id(m, mjOBJ_BODY, wrist);
+    ASSERT_GE(b, 0);
+    EXPECT_EQ(m->body_jntnum[b], 0) << wrist << " must be fixed";
+  }
+  double mass = 0;
+  for (int b = 1; b < m->nbody; b++) mass += m->body_mass[b];
+  EXPECT_NEAR(mass, 53.5, 1e-9);
+  EXPECT_NEAR(m->opt.timestep * sim->substeps, 1.0 / 240, 1e-15);  // control at 240 Hz
+  EXPECT_EQ(sim->substeps, 2);                                       // Table 2: NumSubSteps
+  EXPECT_EQ(m->opt.iterations, 10);
+  EXPECT_NEAR(m->opt.gravity[2], -9.81, 1e-15);
+  mc_sim_free(sim);
+  mc_character_free(ch);
+}
+
+TEST(Character, RestPoseJointsEqualSymmetrisedInput) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  std::vector<double> j(72);
+  mc_character_rest_joints(ch, j.data());
+  mc_sim* sim = mc_sim_from_character(ch);
+  const mjModel* m = sim->m;
+  mj_kinematics(m, sim->d);
+  // world = Rx(+90) * (J - J_pelvis) + pelvis world position
+  const double* p0 = sim->d->xpos + 3 * mj_name2id(m, mjOBJ_BODY, "pelvis");
+  for (int k = 0; k < 24; k++) {
+    const char* name = mocon::kSmplNames[k];
+    int b = mj_name2id(m, mjOBJ_BODY, name);
+    const double* x = b >= 0 ? sim->d->xpos + 3 * b : sim->d->site_xpos + 3 * mj_name2id(m, mjOBJ_SITE, name);
+    const double rel[3] = {j[3 * k] - j[0], j[3 * k + 1] - j[1], j[3 * k + 2] - j[2]};
+    const double want[3] = {p0[0] + rel[0], p0[1] - rel[2], p0[2] + rel[1]};
+    for (int a = 0; a < 3; a++) EXPECT_NEAR(x[a], want[a], 1e-3) << name << " axis " << a;
+  }
+  // left and right bone lengths equal
+  for (int k = 1; k < 24; k++) {
+    const int mk = mocon::smpl_mirror(k);
+    auto len = [&](int c) {
+      const int p = mocon::kSmplParents[c];
+      return std::hypot(j[3 * c] - j[3 * p], j[3 * c + 1] - j[3 * p + 1], j[3 * c + 2] - j[3 * p + 2]);
+    };
+    EXPECT_NEAR(len(k), len(mk), 1e-12) << mocon::kSmplNames[k];
+  }
+  mc_sim_free(sim);
+  mc_character_free(ch);
+}
+
+// Table 1's gains keep the simulation numerically stable with implicit
+// damping, but are too soft to hold any upright pose without feedback (see
+// docs/character.md: sum of m g h / Kp along the chain > 1); twice the gains
+// hold it. Balance is the sampler's job; this pins both facts.
+TEST(Character, StandsUnderPdForTenSecondsWithDoubledGains) {
+  double o[MC_OPT_COUNT];
+  mc_character_default_options(o);
+  o[MC_OPT_GAIN_SCALE] = 2;
+  const Standing r = stand(o, 10.0);
+  EXPECT_FALSE(r.unstable);
+  EXPECT_LE(r.max_pelvis_drift, 0.03);
+  EXPECT_GE(r.min_foot_z, -0.005);
+  std::printf("standing 10 s, gains x2: pelvis drift %.4f m, lowest foot point %.4f m\n", r.max_pelvis_drift,
+              r.min_foot_z);
+}
+
+TEST(Character, TableOneGainsAreNumericallyStableExplicitPdIsNot) {
+  const Standing implicit = stand(nullptr, 10.0);
+  EXPECT_FALSE(implicit.unstable);  // it may fall over, but never blows up
+  double o[MC_OPT_COUNT];
+  mc_character_default_options(o);
+  o[MC_OPT_IMPLICIT_DAMPING] = 0;
+  EXPECT_TRUE(stand(o, 1.0).unstable);  // explicit Kd on 1 kg links at 1/240 s
+}
+
+TEST(Character, BadSkeletonsAreRejectedWithAReason) {
+  std::vector<double> j = neutral_joints();
+  auto expect_error = [](const std::vector<double>& v, int n, const char* needle) {
+    EXPECT_EQ(mc_character_build(v.data(), n, nullptr), nullptr);
+    EXPECT_NE(std::string(mc_last_error()).find(needle), std::string::npos) << mc_last_error();
+  };
+  std::vector<double> nan = j;
+  nan[3 * 7 + 1] = NAN;
+  expect_error(nan, 72, "left_ankle");
+  std::vector<double> zero = j;
+  for (int a = 0; a < 3; a++) zero[3 * 4 + a] = zero[3 * 1 + a];  // knee on the hip
+  expect_error(zero, 72, "left_hip -> left_knee");
+  expect_error(j, 69, "expected 72 values");
+  std::vector<double> huge = j;
+  huge[5] = 1e6;
+  expect_error(huge, 72, "metres");
+  double bad_opts[MC_OPT_COUNT];
+  mc_character_default_options(bad_opts);
+  bad_opts[MC_OPT_TOTAL_MASS] = 10;  // less than the links weigh
+  EXPECT_EQ(mc_character_build(nullptr, 0, bad_opts), nullptr);
+  EXPECT_NE(std::string(mc_last_error()).find("total_mass"), std::string::npos);
+  // and the module still builds afterwards
+  mc_character* ok = mc_character_build(j.data(), 72, nullptr);
+  EXPECT_NE(ok, nullptr);
+  mc_character_free(ok);
+}
+
+TEST(Character, PdTorquesAreClampedToTheForceLimit) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  mc_sim* sim = mc_sim_from_character(ch);
+  std::vector<double> targets(51, 0.0);
+  targets[0] = 1.5;  // left hip: 1.5 rad error x Kp 500 = 750 Nm > 300 limit
+  ASSERT_EQ(mc_sim_set_pd_targets(sim, targets.data()), 0);
+  ASSERT_EQ(mc_sim_control_step(sim, 1), 0);
+  std::vector<double> tau(51);
+  mc_sim_pd_torques(sim, tau.data());
+  EXPECT_DOUBLE_EQ(tau[0], 300.0);
+  for (int i = 0; i < 51; i++) EXPECT_LE(std::fabs(tau[i]), 300.0);
+  targets[4] = NAN;
+  EXPECT_EQ(mc_sim_set_pd_targets(sim, targets.data()), -1);
+  EXPECT_NE(std::string(mc_last_error()).find("right_hip"), std::string::npos) << mc_last_error();
+  mc_sim_free(sim);
+  mc_character_free(ch);
+}
+
+}  // namespace

@@ -1,0 +1,35 @@
+// PD control of the character's ball joints (seed Sec. 1.4): the torque is
+// recomputed from the target orientation and the simulated state at every
+// 1/240 s control step, clamped to the joint's force limit (Table 1) and
+// applied as joint torque. Allocation-free: it runs inside the sampler.
+#ifndef MOCON_PD_H_
+#define MOCON_PD_H_
+
+#include <mujoco/mujoco.h>
+
+#include "character.h"
+
+namespace mocon {
+
+// Axis-angle targets (kMovableJoints x 3, local joint frames) to quaternions
+// (kMovableJoints x 4, w x y z). Done once per target pose, not per step.
+void pd_targets_from_axis_angle(const double* axis_angle, double* quats);
+
+// Writes the PD torques of every movable joint into d->qfrc_applied:
+//   tau = clamp(Kp * log(q^-1 q_target) - Kd * omega, +-force_limit)   per axis
+// With implicit damping the joints carry damping = Kd, which MuJoCo's Euler
+// integrator applies implicitly as -Kd * omega_next; we add Kd * omega back so
+// the total stays the clamped PD torque while the damping is unconditionally
+// stable (Kd/I is far beyond what an explicit 1/240 s step tolerates).
+// torques (kMovableJoints x 3) receives the clamped PD torques themselves.
+void pd_apply(const mjModel* m, mjData* d, const PdJoint* joints, const double* target_quats,
+              bool implicit_damping, double* torques);
+
+// One 1/240 s control step: PD torques, then `substeps` MuJoCo steps with the
+// torque held (as PyBullet holds it over its substeps).
+void pd_control_step(const mjModel* m, mjData* d, const PdJoint* joints, const double* target_quats,
+                     bool implicit_damping, int substeps, double* torques);
+
+}  // namespace mocon
+
+#endif  // MOCON_PD_H_

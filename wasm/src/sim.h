@@ -1,0 +1,39 @@
+// What an mc_sim handle is (internal to the core; mocon.h keeps it opaque):
+// one mjModel + mjData, and for a character its PD controller.
+#ifndef MOCON_SIM_H_
+#define MOCON_SIM_H_
+
+#include <array>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "character.h"
+
+struct mc_sim {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  // set when the sim was made from a character
+  bool has_pd = false;
+  std::array<mocon::PdJoint, mocon::kMovableJoints> pd{};
+  std::array<double, 4 * mocon::kMovableJoints> target_quats{};
+  std::array<double, 3 * mocon::kMovableJoints> pd_torques{};  // of the last control step
+  bool implicit_damping = true;
+  int substeps = 1;
+
+  ~mc_sim() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+namespace mocon {
+// Compiles MJCF held in memory; nullptr with MuJoCo's message on failure.
+mjModel* compile_mjcf(const std::string& xml, std::string* error);
+
+// Counts the warnings that mean the simulation blew up (MuJoCo then resets
+// the data itself, so callers must be told).
+int instability_count(const mjData* d);
+}  // namespace mocon
+
+#endif  // MOCON_SIM_H_
