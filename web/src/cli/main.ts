@@ -1,0 +1,26 @@
+// `mocon` command-line entry: a thin registry of commands, one file each.
+import { Command } from 'commander';
+
+import { registerConvert } from './convert';
+
+export function buildProgram(): Command {
+  const program = new Command('mocon')
+    .description('MoCon Web: physics-based motion capture tools')
+    .exitOverride()
+    .configureOutput({ writeErr: (s) => process.stderr.write(s) });
+  registerConvert(program);
+  return program;
+}
+
+/** Runs the CLI; resolves to the process exit code. */
+export async function main(argv: string[]): Promise<number> {
+  try {
+    await buildProgram().parseAsync(argv);
+    return 0;
+  } catch (e) {
+    const err = e as { code?: string; exitCode?: number; message?: string };
+    if (err.code?.startsWith('commander.')) return err.exitCode ?? 1;  // commander already printed it
+    process.stderr.write(`mocon: error: ${err.message ?? String(e)}\n`);
+    return 1;
+  }
+}
