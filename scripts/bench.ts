@@ -41,6 +41,39 @@ function wasmStepsPerSecond(core: Core, xml: string): number {
   return STEPS / seconds;
 }
 
+function nativeCharacterRate(): number {
+  const tool = resolve(repoRoot, '.cache/build/native/mocon_native');
+  return JSON.parse(execFileSync(tool, ['character-bench', String(STEPS)], { encoding: 'utf8' })).steps_per_second;
+}
+
+// Same loop as mocon_native character-bench: rest pose under PD, restarted
+// from the rest state every 240 control steps.
+function wasmCharacterRate(core: Core): number {
+  const ch = core.buildCharacter();
+  const sim = ch.simulate();
+  const rest = sim.getState();
+  sim.controlStep(240);
+  const t0 = performance.now();
+  for (let done = 0; done < STEPS; done += 240) {
+    sim.setState(rest);
+    sim.controlStep(240);
+  }
+  const seconds = (performance.now() - t0) / 1000;
+  sim.free();
+  ch.free();
+  return STEPS / seconds;
+}
+
+function characterStepping(core: Core): Row {
+  let native = 0;
+  let wasm = 0;
+  for (let r = 0; r < ROUNDS; r++) {
+    native = Math.max(native, nativeCharacterRate());
+    wasm = Math.max(wasm, wasmCharacterRate(core));
+  }
+  return { what: 'default character, PD control step (1/240 s = 2 MuJoCo steps)', native, wasm };
+}
+
 async function bareStepping(core: Core, what: string, modelPath: string): Promise<Row> {
   const xml = readFileSync(modelPath, 'utf8');
   let native = 0;
@@ -59,7 +92,10 @@ function fmt(n: number): string {
 async function main(): Promise<void> {
   const core = await loadCoreNode();
   const humanoid = resolve(repoRoot, '.cache/third_party/mujoco/model/humanoid/humanoid.xml');
-  const rows: Row[] = [await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid)];
+  const rows: Row[] = [
+    await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid),
+    characterStepping(core),
+  ];
 
   const lines = [
     '# Benchmarks',
