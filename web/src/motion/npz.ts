@@ -10,13 +10,14 @@ import type { MotionMeta, ReferenceMotion } from './types';
 const WANTED = ['poses', 'trans', 'betas', 'mocap_framerate', 'mocap_frame_rate', 'gender', 'root_orient', 'pose_body', 'mocon_meta'];
 const MAX_ENTRY_BYTES = 1 << 30;
 
-export function readNpz(bytes: Uint8Array, file: string): ReferenceMotion {
+/** The arrays of an .npz archive whose names are in `wanted` (zip via fflate). */
+export function readNpzArrays(bytes: Uint8Array, file: string, wanted: readonly string[]): Map<string, NpyArray> {
   let entries: Unzipped;
   try {
     entries = unzipSync(bytes, {
       filter: (f) => {
         if (f.originalSize > MAX_ENTRY_BYTES) throw new MotionFormatError(file, f.name, `an entry of at most ${MAX_ENTRY_BYTES} bytes`, `claims ${f.originalSize}`);
-        return WANTED.includes(f.name.replace(/\.npy$/, ''));
+        return wanted.includes(f.name.replace(/\.npy$/, ''));
       },
     });
   } catch (e) {
@@ -28,6 +29,11 @@ export function readNpz(bytes: Uint8Array, file: string): ReferenceMotion {
     const key = name.replace(/\.npy$/, '');
     arrays.set(key, readNpy(data, file, key));
   }
+  return arrays;
+}
+
+export function readNpz(bytes: Uint8Array, file: string): ReferenceMotion {
+  const arrays = readNpzArrays(bytes, file, WANTED);
   const numeric = (key: string): { shape: number[]; data: Float64Array } => {
     const a = arrays.get(key)!;
     if (!(a.data instanceof Float64Array)) throw new MotionFormatError(file, key, 'a numeric array', `dtype ${a.dtype}`);
