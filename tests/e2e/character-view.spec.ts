@@ -1,0 +1,93 @@
+// The start page draws the default character, simulated live in a Worker,
+// standing on the ground grid: the canvas renders real content, the pelvis
+// stays at standing height, and nothing fails on the way.
+import { expect, test, type Page } from '@playwright/test';
+
+/**
+ * Decodes a PNG with the page's own image decoder: mean per-channel variance
+ * of its RGB values, and the fraction of clearly blue (character) pixels.
+ */
+async function pngStats(page: Page, png: Buffer): Promise<{ variance: number; characterFraction: number; width: number; height: number }> {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight);
+    const ctx = c.getContext('2d')!;
+    ctx.drawImage(img, 0, 0);
+    const px = ctx.getImageData(0, 0, c.width, c.height).data;
+    let blue = 0;
+    for (let i = 0; i < px.length; i += 4) if (px[i + 2] - px[i] > 50) blue++;
+    let variance = 0;
+    for (let ch = 0; ch < 3; ch++) {
+      let s = 0;
+      let s2 = 0;
+      for (let i = ch; i < px.length; i += 4) {
+        s += px[i];
+        s2 += px[i] * px[i];
+      }
+      const n = px.length / 4;
+      variance += s2 / n - (s / n) ** 2;
+    }
+    return { variance: variance / 3, characterFraction: blue / (px.length / 4), width: c.width, height: c.height };
+  }, png.toString('base64'));
+}
+
+test('the character stands on the grid, simulated live, and the canvas renders', async ({ page }, testInfo) => {
+  const problems: string[] = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(m.text());
+  });
+  page.on('pageerror', (e) => problems.push(e.message));
+  await page.setViewportSize({ width: 1100, height: 760 });
+
+  await page.goto('/');
+  await expect(page.locator('#engine-version')).toHaveText(/^mocon \S+ \/ MuJoCo 2\.2\.2$/, { timeout: 20_000 });
+  await expect(page.locator('#engine-model')).toHaveText(/SMPL neutral character/);
+  await expect(page.locator('#engine-rate')).toHaveText(/^[\d,]+ steps\/s$/, { timeout: 20_000 });
+  await expect(page.locator('#first-frame')).toHaveText(/^[\d,]+ ms$/, { timeout: 20_000 });
+  await expect(page.locator('#demo-caption')).toHaveText(/PD gains ×2 for this idle demo; tracking uses the seed's Table 1 gains/);
+
+  // Live: the simulated clock advances; standing: after 3 s the pelvis is
+  // still at its rest height (0.945 m), not on the floor.
+  const simTime = async (): Promise<number> => Number((await page.locator('#sim-time').textContent())!.replace(/[^\d.]/g, ''));
+  const t0 = await simTime();
+  await expect.poll(simTime, { timeout: 10_000 }).toBeGreaterThan(t0 + 2);
+  const pelvis = Number((await page.locator('#pelvis-height').textContent())!.replace(/[^\d.]/g, ''));
+  expect(pelvis).toBeGreaterThan(0.9);
+  expect(pelvis).toBeLessThan(1.0);
+
+  const canvas = page.locator('#view canvas');
+  await expect(canvas).toBeVisible();
+  const box = (await canvas.boundingBox())!;
+  expect(box.width).toBeGreaterThan(800); // fills the main area
+  expect(box.height).toBeGreaterThan(600);
+
+  // Artefacts: the page as a user sees it, and the canvas alone (panel
+  // hidden) for the pixel checks.
+  await page.screenshot({ path: testInfo.outputPath('page.png') });
+  await page.locator('#panel').evaluate((el: HTMLElement) => (el.style.visibility = 'hidden'));
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const shot = await canvas.screenshot({ path: testInfo.outputPath('character-view.png') });
+  await page.locator('#panel').evaluate((el: HTMLElement) => (el.style.visibility = ''));
+  await testInfo.attach('character-view', { body: shot, contentType: 'image/png' });
+  const stats = await pngStats(page, shot);
+  console.log(
+    `canvas ${stats.width}×${stats.height}: RGB variance ${stats.variance.toFixed(1)}, character pixels ${(100 * stats.characterFraction).toFixed(2)} %; ` +
+      `first frame ${await page.locator('#first-frame').textContent()}, ${await page.locator('#engine-rate').textContent()}`,
+  );
+  expect(stats.variance).toBeGreaterThan(100); // a blank or single-colour canvas is ~0
+  // The character's blue (b − r ≈ 90) is far from the grey ground and grid (b − r < 30).
+  expect(stats.characterFraction).toBeGreaterThan(0.01);
+
+  // The demo restarts every 10 s of simulated time, standing again.
+  await expect.poll(simTime, { timeout: 15_000 }).toBeGreaterThan(9);
+  await expect.poll(simTime, { timeout: 5_000 }).toBeLessThan(2);
+  const pelvisAfter = Number((await page.locator('#pelvis-height').textContent())!.replace(/[^\d.]/g, ''));
+  expect(pelvisAfter).toBeGreaterThan(0.9);
+
+  const contextLost = await canvas.evaluate((c: HTMLCanvasElement) => (c.getContext('webgl2') ?? c.getContext('webgl'))?.isContextLost() ?? true);
+  expect(contextLost).toBe(false);
+  await expect(page.locator('#engine-error')).toBeHidden();
+  expect(problems).toEqual([]);
+});
