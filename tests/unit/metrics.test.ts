@@ -269,6 +269,28 @@ describe('accuracy', () => {
 describe('Procrustes alignment', () => {
   const matrix = fc.array(fc.double({ min: -10, max: 10, noNaN: true }), { minLength: 9, maxLength: 9 });
 
+  it('svd3 stays orthonormal for tiny entries whose products underflow', () => {
+    // fast-check found this one: both non-zero entries in one row, 1e-218 and 1e-230
+    const a = [0, 0, 0, 0, 0, 0, -1.04e-218, 0, -1.04e-230];
+    const { u, s, v } = svd3(a);
+    for (let r = 0; r < 3; r++) {
+      for (let c = 0; c < 3; c++) {
+        let uu = 0;
+        let vv = 0;
+        let usv = 0;
+        for (let k = 0; k < 3; k++) {
+          uu += u[3 * k + r] * u[3 * k + c];
+          vv += v[3 * k + r] * v[3 * k + c];
+          usv += u[3 * r + k] * s[k] * v[3 * c + k];
+        }
+        expect(uu).toBeCloseTo(r === c ? 1 : 0, 12);
+        expect(vv).toBeCloseTo(r === c ? 1 : 0, 12);
+        expect(Math.abs(usv - a[3 * r + c])).toBeLessThan(1e-240);
+      }
+    }
+    expect(s[0] / 1e-218).toBeCloseTo(1.04, 12);
+  });
+
   it('svd3 reconstructs, with orthonormal factors and ordered values', () => {
     fc.assert(
       fc.property(matrix, (a) => {

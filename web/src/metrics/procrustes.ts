@@ -25,7 +25,12 @@ const PAIRS: readonly (readonly [number, number])[] = [
 
 /** a = U·diag(s)·Vᵀ for a 3×3 matrix a (row-major). */
 export function svd3(a: ArrayLike<number>): Svd3 {
-  const w = Float64Array.from({ length: 9 }, (_, i) => a[i]); // becomes U·diag(s)
+  // Work on a / max|a|: products of tiny entries would underflow to 0 and
+  // make non-orthogonal columns look orthogonal; the scale returns at the end.
+  let scale = 0;
+  for (let i = 0; i < 9; i++) scale = Math.max(scale, Math.abs(a[i]));
+  const inv = scale > 0 ? 1 / scale : 1;
+  const w = Float64Array.from({ length: 9 }, (_, i) => a[i] * inv); // becomes U·diag(s)
   const v = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
   for (let sweep = 0; sweep < JACOBI_MAX_SWEEPS; sweep++) {
     let rotated = false;
@@ -55,6 +60,7 @@ export function svd3(a: ArrayLike<number>): Svd3 {
   const norms = [0, 1, 2].map((k) => Math.hypot(w[k], w[3 + k], w[6 + k]));
   const order = [0, 1, 2].sort((i, j) => norms[j] - norms[i]);
   const s = new Float64Array(order.map((k) => norms[k]));
+  const unit = new Float64Array(s);
   const u = new Float64Array(9);
   const vs = new Float64Array(9);
   for (let c = 0; c < 3; c++) {
@@ -63,7 +69,8 @@ export function svd3(a: ArrayLike<number>): Svd3 {
       u[3 * r + c] = w[3 * r + order[c]];
     }
   }
-  completeLeftVectors(u, s);
+  completeLeftVectors(u, unit);
+  for (let k = 0; k < 3; k++) s[k] = unit[k] * (scale > 0 ? scale : 1);
   return { u, s, v: vs };
 }
 
