@@ -132,6 +132,42 @@ int mc_sim_control_step(mc_sim* sim, int n);
 // The PD torques applied in the last control step: MC_TARGET_DOF doubles.
 void mc_sim_pd_torques(const mc_sim* sim, double* out);
 
+// Lowest world z of the character's (or any model's) geometry for the
+// current qpos, world geoms excluded: the true lowest body point.
+double mc_sim_lowest_point(mc_sim* sim);
+
+// ---- sampler: sampling-based control, one 30 Hz frame at a time (Sec. 1.4) ----
+
+typedef struct mc_sampler mc_sampler;
+
+// A sampler for one character, with its own model copy and buffers for up
+// to max_starts start states and max_keep kept samples per run.
+mc_sampler* mc_sampler_create(const mc_character* ch, int max_starts, int max_keep);
+void mc_sampler_free(mc_sampler* s);
+
+// Length of one kept-sample record (see wasm/src/sampler.h for its layout).
+int mc_sampler_record_size(const mc_sampler* s);
+
+// Cost weights: 5 doubles (pose, root, effector, balance, com).
+void mc_sampler_set_weights(mc_sampler* s, const double* weights);
+
+// The frame to reach: reference qpos (nq) at the previous and the target
+// frame, reference qvel (nv) at the target, and the PD reference of each of
+// the 8 control steps, 8 x 17 quaternions (w x y z). -1 if not finite.
+int mc_sampler_set_reference(mc_sampler* s, const double* qpos_prev, const double* qpos, const double* qvel,
+                             const double* step_quats);
+
+// k start states (k x MC_DIM_STATE) and per start state the mean and
+// standard deviation of the 51-D offset (k x 51 each). -1 on NaN, k out of
+// range or a negative deviation, changing nothing.
+int mc_sampler_set_starts(mc_sampler* s, int k, const double* states, const double* mean, const double* std);
+
+// Evaluates sample ids [first, first+count) for (seed, frame): costs[count]
+// (+inf for a sample that went unstable) and the best `keep` as records,
+// best first. Returns how many records were written.
+int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int keep, double* costs,
+                   double* records);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif

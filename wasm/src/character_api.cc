@@ -9,10 +9,6 @@
 #include "pd.h"
 #include "sim.h"
 
-struct mc_character {
-  std::unique_ptr<mocon::Character> ch;
-};
-
 namespace {
 
 mocon::CharacterOptions options_from(const double* o) {

@@ -4,6 +4,7 @@
 #define MOCON_SIM_H_
 
 #include <array>
+#include <memory>
 #include <string>
 
 #include <mujoco/mujoco.h>
@@ -25,6 +26,11 @@ struct mc_sim {
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
   }
+};
+
+// What an mc_character handle is.
+struct mc_character {
+  std::unique_ptr<mocon::Character> ch;
 };
 
 namespace mocon {

@@ -8,6 +8,7 @@
 
 #include "mocon.h"
 #include "mocon_error.h"
+#include "sampler.h"
 #include "sim.h"
 
 namespace mocon {
@@ -96,19 +97,7 @@ int mc_sim_step(mc_sim* sim, int n) {
   });
 }
 
-void mc_sim_get_state(const mc_sim* sim, double* out) {
-  const mjModel* m = sim->m;
-  const mjData* d = sim->d;
-  out[0] = d->time;
-  out += 1;
-  mju_copy(out, d->qpos, m->nq);
-  out += m->nq;
-  mju_copy(out, d->qvel, m->nv);
-  out += m->nv;
-  mju_copy(out, d->act, m->na);
-  out += m->na;
-  mju_copy(out, d->qacc_warmstart, m->nv);
-}
+void mc_sim_get_state(const mc_sim* sim, double* out) { mocon::data_to_state(sim->m, sim->d, out); }
 
 int mc_sim_set_state(mc_sim* sim, const double* state) {
   const mjModel* m = sim->m;
@@ -120,15 +109,7 @@ int mc_sim_set_state(mc_sim* sim, const double* state) {
                                       std::to_string(n) + " is not finite");
     }
   }
-  d->time = state[0];
-  state += 1;
-  mju_copy(d->qpos, state, m->nq);
-  state += m->nq;
-  mju_copy(d->qvel, state, m->nv);
-  state += m->nv;
-  mju_copy(d->act, state, m->na);
-  state += m->na;
-  mju_copy(d->qacc_warmstart, state, m->nv);
+  mocon::state_to_data(m, state, d);
   mocon::clear_error();
   return 0;
 }
@@ -149,6 +130,28 @@ void mc_sim_body_poses(mc_sim* sim, double* out) {
 }
 
 int mc_sim_ncon(const mc_sim* sim) { return sim->d->ncon; }
+
+double mc_sim_lowest_point(mc_sim* sim) {
+  const mjModel* m = sim->m;
+  mjData* d = sim->d;
+  mj_kinematics(m, d);
+  double lowest = mjMAXVAL;
+  for (int g = 0; g < m->ngeom; g++) {
+    if (m->geom_bodyid[g] == 0) continue;
+    const double* x = d->geom_xpos + 3 * g;
+    const double* R = d->geom_xmat + 9 * g;  // row-major: world z row is R[6..8]
+    const double* s = m->geom_size + 3 * g;
+    double z = x[2];
+    switch (m->geom_type[g]) {
+      case mjGEOM_SPHERE: z -= s[0]; break;
+      case mjGEOM_CAPSULE: z -= std::fabs(R[8]) * s[1] + s[0]; break;
+      case mjGEOM_BOX: z -= std::fabs(R[6]) * s[0] + std::fabs(R[7]) * s[1] + std::fabs(R[8]) * s[2]; break;
+      default: z -= m->geom_rbound[g]; break;
+    }
+    lowest = std::fmin(lowest, z);
+  }
+  return lowest;
+}
 
 const char* mc_sim_body_name(const mc_sim* sim, int i) {
   if (i < 0 || i >= sim->m->nbody) return "";

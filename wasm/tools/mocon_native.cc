@@ -4,6 +4,9 @@
 //   mocon_native bench MODEL.xml STEPS      bare mj_step throughput
 //   mocon_native trace MODEL.xml STEPS      qpos and contact count per step
 //   mocon_native character-bench STEPS      control steps/s of the default character
+//   mocon_native sampler-costs SEED COUNT   costs of samples 0..COUNT-1 from the
+//                                           rest pose towards the rest pose, std 0.1
+//                                           (the same inputs tests give the wasm build)
 //   mocon_native character-study            standing under PD, per integration
 //                                           scheme and gain scale (docs/character.md)
 #include <algorithm>
@@ -154,7 +157,35 @@ int character_study() {
   return 0;
 }
 
+int sampler_costs(int seed, int count) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  mc_sim* sim = mc_sim_from_character(ch);
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(sim, dims);
+  std::vector<double> state(dims[MC_DIM_STATE]);
+  mc_sim_get_state(sim, state.data());
+  std::vector<double> qpos(state.begin() + 1, state.begin() + 1 + dims[MC_DIM_NQ]);
+  std::vector<double> qvel(dims[MC_DIM_NV], 0.0), quats(8 * 17 * 4, 0.0), mean(51, 0.0), sd(51, 0.1);
+  for (size_t q = 0; q < quats.size(); q += 4) quats[q] = 1;
+  mc_sampler* s = mc_sampler_create(ch, 1, 0);
+  std::vector<double> costs(count);
+  if (mc_sampler_set_reference(s, qpos.data(), qpos.data(), qvel.data(), quats.data()) != 0 ||
+      mc_sampler_set_starts(s, 1, state.data(), mean.data(), sd.data()) != 0 ||
+      mc_sampler_run(s, seed, 1, 0, count, 0, costs.data(), nullptr) < 0) {
+    std::fprintf(stderr, "%s\n", mc_last_error());
+    return 1;
+  }
+  std::printf("[");
+  for (int i = 0; i < count; i++) std::printf("%s%.17g", i ? "," : "", costs[i]);
+  std::printf("]\n");
+  mc_sampler_free(s);
+  mc_sim_free(sim);
+  mc_character_free(ch);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::strcmp(argv[1], "sampler-costs") == 0) return sampler_costs(std::atoi(argv[2]), std::atoi(argv[3]));
   if (argc == 3 && std::strcmp(argv[1], "character-bench") == 0) return character_bench(std::atoi(argv[2]));
   if (argc == 2 && std::strcmp(argv[1], "character-study") == 0) return character_study();
   if (argc != 4) return usage();

@@ -2,6 +2,7 @@
 import { Command } from 'commander';
 
 import { registerConvert } from './convert';
+import { registerTrack } from './track';
 
 export function buildProgram(): Command {
   const program = new Command('mocon')
@@ -9,6 +10,7 @@ export function buildProgram(): Command {
     .exitOverride()
     .configureOutput({ writeErr: (s) => process.stderr.write(s) });
   registerConvert(program);
+  registerTrack(program);
   return program;
 }
 

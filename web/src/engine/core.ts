@@ -35,6 +35,14 @@ export interface CoreModule {
   _mc_sim_set_pd_targets(sim: number, axisAngle: number): number;
   _mc_sim_control_step(sim: number, n: number): number;
   _mc_sim_pd_torques(sim: number, out: number): void;
+  _mc_sim_lowest_point(sim: number): number;
+  _mc_sampler_create(ch: number, maxStarts: number, maxKeep: number): number;
+  _mc_sampler_free(s: number): void;
+  _mc_sampler_record_size(s: number): number;
+  _mc_sampler_set_weights(s: number, w: number): void;
+  _mc_sampler_set_reference(s: number, qposPrev: number, qpos: number, qvel: number, stepQuats: number): number;
+  _mc_sampler_set_starts(s: number, k: number, states: number, mean: number, std: number): number;
+  _mc_sampler_run(s: number, seed: number, frame: number, first: number, count: number, keep: number, costs: number, records: number): number;
 }
 
 export type CoreFactory = (opts: { wasmBinary: ArrayBuffer | Uint8Array }) => Promise<CoreModule>;
@@ -175,6 +183,14 @@ export class Character {
     m._free(buf);
   }
 
+  /** A sampler for this character (its own model copy; see Sampler). */
+  sampler(maxStarts: number, maxKeep: number): Sampler {
+    if (this.ptr === 0) throw new EngineError('Character used after free()');
+    const ptr = this.core.mod._mc_sampler_create(this.ptr, maxStarts, maxKeep);
+    if (ptr === 0) throw new EngineError(this.core.lastError());
+    return new Sampler(this.core, ptr, maxStarts, maxKeep, this.description);
+  }
+
   /** A new simulation standing in the rest pose, PD targets at rest. */
   simulate(): Sim {
     if (this.ptr === 0) throw new EngineError('Character used after free()');
@@ -268,6 +284,11 @@ export class Sim {
     return this.heapCopy(this.targetBuf, TARGET_DOF);
   }
 
+  /** Lowest world z of the body's geometry for the current qpos. */
+  lowestPoint(): number {
+    return this.core.mod._mc_sim_lowest_point(this.live);
+  }
+
   ncon(): number {
     return this.core.mod._mc_sim_ncon(this.live);
   }
@@ -295,4 +316,120 @@ export class Sim {
 /** Instantiates the module from its factory and bytes. */
 export async function createCore(factory: CoreFactory, wasmBinary: ArrayBuffer | Uint8Array): Promise<Core> {
   return new Core(await factory({ wasmBinary }));
+}
+
+/** Cost weights of the sampler (wasm/src/cost.h). */
+export interface CostWeights {
+  pose: number;
+  root: number;
+  effector: number;
+  balance: number;
+  com: number;
+}
+
+/** Layout of one kept-sample record (wasm/src/sampler.h). */
+export const RECORD = { sample: 0, start: 1, cost: 2, leftFoot: 3, rightFoot: 4, otherContacts: 5, offset: 6, torques: 57, terms: 108, state: 113 } as const;
+
+/**
+ * One frame of sampling-based control in the core (mc_sampler_*). Buffers on
+ * the wasm heap are sized once here; every call copies its inputs in.
+ */
+export class Sampler {
+  readonly recordSize: number;
+  readonly stateSize: number;
+  private ptr: number;
+  private readonly nq: number;
+  private readonly nv: number;
+  private readonly buf: { [k in 'qprev' | 'q' | 'qvel' | 'steps' | 'states' | 'mean' | 'std' | 'weights']: number };
+  private costsBuf = 0;
+  private recordsBuf = 0;
+  private costsCap = 0;
+
+  constructor(
+    private readonly core: Core,
+    ptr: number,
+    private readonly maxStarts: number,
+    private readonly maxKeep: number,
+    desc: CharacterDescription,
+  ) {
+    const m = core.mod;
+    this.ptr = ptr;
+    this.nq = desc.nq;
+    this.nv = desc.nv;
+    this.stateSize = 1 + desc.nq + 2 * desc.nv;
+    this.recordSize = m._mc_sampler_record_size(ptr);
+    this.buf = {
+      qprev: m._malloc(8 * this.nq),
+      q: m._malloc(8 * this.nq),
+      qvel: m._malloc(8 * this.nv),
+      steps: m._malloc(8 * 8 * 17 * 4),
+      states: m._malloc(8 * maxStarts * this.stateSize),
+      mean: m._malloc(8 * maxStarts * TARGET_DOF),
+      std: m._malloc(8 * maxStarts * TARGET_DOF),
+      weights: m._malloc(8 * 5),
+    };
+    this.recordsBuf = m._malloc(8 * Math.max(1, maxKeep) * this.recordSize);
+  }
+
+  private get live(): number {
+    if (this.ptr === 0) throw new EngineError('Sampler used after free()');
+    return this.ptr;
+  }
+
+  private put(ptr: number, values: ArrayLike<number>, expected: number, what: string): void {
+    if (values.length !== expected) throw new EngineError(`${what}: expected ${expected} values, got ${values.length}`);
+    this.core.mod.HEAPF64.set(values, ptr >> 3);
+  }
+
+  setWeights(w: CostWeights): void {
+    this.put(this.buf.weights, [w.pose, w.root, w.effector, w.balance, w.com], 5, 'weights');
+    this.core.mod._mc_sampler_set_weights(this.live, this.buf.weights);
+  }
+
+  setReference(qposPrev: ArrayLike<number>, qpos: ArrayLike<number>, qvel: ArrayLike<number>, stepQuats: ArrayLike<number>): void {
+    this.put(this.buf.qprev, qposPrev, this.nq, 'reference qpos_prev');
+    this.put(this.buf.q, qpos, this.nq, 'reference qpos');
+    this.put(this.buf.qvel, qvel, this.nv, 'reference qvel');
+    this.put(this.buf.steps, stepQuats, 8 * 17 * 4, 'reference step quaternions');
+    if (this.core.mod._mc_sampler_set_reference(this.live, this.buf.qprev, this.buf.q, this.buf.qvel, this.buf.steps) !== 0) {
+      throw new EngineError(this.core.lastError());
+    }
+  }
+
+  setStarts(k: number, states: ArrayLike<number>, mean: ArrayLike<number>, std: ArrayLike<number>): void {
+    if (!(k >= 1 && k <= this.maxStarts)) throw new EngineError(`start states: expected 1..${this.maxStarts}, got ${k}`);
+    this.put(this.buf.states, states, k * this.stateSize, 'start states');
+    this.put(this.buf.mean, mean, k * TARGET_DOF, 'sampling mean');
+    this.put(this.buf.std, std, k * TARGET_DOF, 'sampling std');
+    if (this.core.mod._mc_sampler_set_starts(this.live, k, this.buf.states, this.buf.mean, this.buf.std) !== 0) {
+      throw new EngineError(this.core.lastError());
+    }
+  }
+
+  /** Evaluates sample ids [first, first+count); returns their costs and the best `keep` records. */
+  run(seed: number, frame: number, first: number, count: number, keep: number): { costs: Float64Array; records: Float64Array } {
+    const m = this.core.mod;
+    if (keep > this.maxKeep) throw new EngineError(`keep: at most ${this.maxKeep}, got ${keep}`);
+    if (count > this.costsCap) {
+      if (this.costsBuf) m._free(this.costsBuf);
+      this.costsCap = count;
+      this.costsBuf = m._malloc(8 * Math.max(1, count));
+    }
+    const kept = m._mc_sampler_run(this.live, seed | 0, frame, first, count, keep, this.costsBuf, this.recordsBuf);
+    if (kept < 0) throw new EngineError(this.core.lastError());
+    return {
+      costs: m.HEAPF64.slice(this.costsBuf >> 3, (this.costsBuf >> 3) + count),
+      records: m.HEAPF64.slice(this.recordsBuf >> 3, (this.recordsBuf >> 3) + kept * this.recordSize),
+    };
+  }
+
+  free(): void {
+    if (this.ptr === 0) return;
+    const m = this.core.mod;
+    m._mc_sampler_free(this.ptr);
+    for (const p of Object.values(this.buf)) m._free(p);
+    m._free(this.recordsBuf);
+    if (this.costsBuf) m._free(this.costsBuf);
+    this.ptr = 0;
+  }
 }

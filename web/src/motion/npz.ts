@@ -122,6 +122,8 @@ export interface NpzWriteOptions {
   /** 'smplh' (156 columns, AMASS layout) or 'smpl' (72). Default: SMPL-H unless the
    *  SMPL hand joints 22/23 carry rotations, which SMPL-H cannot hold. */
   layout?: 'smplh' | 'smpl';
+  /** further arrays stored beside the AMASS ones (e.g. the tracker's qpos, costs) */
+  extra?: Record<string, { shape: number[]; data: ArrayLike<number> }>;
 }
 
 export function writeNpz(motion: ReferenceMotion, options: NpzWriteOptions = {}): Uint8Array {
@@ -142,5 +144,6 @@ export function writeNpz(motion: ReferenceMotion, options: NpzWriteOptions = {})
     'mocap_frame_rate.npy': writeNpy([], [motion.fps]),
     'mocon_meta.npy': writeNpy([], [JSON.stringify(motion.meta)]),
   };
+  for (const [name, a] of Object.entries(options.extra ?? {})) files[`${name}.npy`] = writeNpy(a.shape, a.data);
   return zipSync(files, { level: 6 });
 }

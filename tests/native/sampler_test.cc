@@ -1,0 +1,91 @@
+// Native tests of the sampler: repeatability, split invariance, bad input.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mocon.h"
+
+namespace {
+
+struct Fixture {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  mc_sim* sim = mc_sim_from_character(ch);
+  mc_sampler* s = mc_sampler_create(ch, 4, 8);
+  std::vector<double> state, qpos, qvel, quats, mean, sd;
+  Fixture() {
+    int dims[MC_DIMS_COUNT];
+    mc_sim_dims(sim, dims);
+    state.resize(dims[MC_DIM_STATE]);
+    mc_sim_get_state(sim, state.data());
+    qpos.assign(state.begin() + 1, state.begin() + 1 + dims[MC_DIM_NQ]);
+    qvel.assign(dims[MC_DIM_NV], 0.0);
+    quats.assign(8 * 17 * 4, 0.0);
+    for (size_t q = 0; q < quats.size(); q += 4) quats[q] = 1;
+    mean.assign(51, 0.0);
+    sd.assign(51, 0.1);
+    EXPECT_EQ(mc_sampler_set_reference(s, qpos.data(), qpos.data(), qvel.data(), quats.data()), 0);
+    EXPECT_EQ(mc_sampler_set_starts(s, 1, state.data(), mean.data(), sd.data()), 0);
+  }
+  ~Fixture() {
+    mc_sampler_free(s);
+    mc_sim_free(sim);
+    mc_character_free(ch);
+  }
+  std::vector<double> costs(int seed, int first, int count) {
+    std::vector<double> c(count);
+    EXPECT_GE(mc_sampler_run(s, seed, 1, first, count, 0, c.data(), nullptr), 0) << mc_last_error();
+    return c;
+  }
+};
+
+TEST(Sampler, SameSampleTwiceGivesTheSameCost) {
+  Fixture f;
+  const std::vector<double> a = f.costs(7, 13, 1);
+  const std::vector<double> b = f.costs(7, 13, 1);
+  EXPECT_EQ(a, b);
+  EXPECT_TRUE(std::isfinite(a[0]));
+}
+
+TEST(Sampler, CostsDoNotDependOnHowSamplesAreSplit) {
+  Fixture f;
+  const std::vector<double> whole = f.costs(3, 0, 40);
+  std::vector<double> parts = f.costs(3, 0, 17);
+  const std::vector<double> rest = f.costs(3, 17, 23);
+  parts.insert(parts.end(), rest.begin(), rest.end());
+  EXPECT_EQ(whole, parts);
+  EXPECT_NE(f.costs(4, 0, 40), whole);  // another seed, other samples
+}
+
+TEST(Sampler, KeepsTheBestSamplesInOrder) {
+  Fixture f;
+  std::vector<double> c(50);
+  const int rs = mc_sampler_record_size(f.s);
+  std::vector<double> rec(8 * rs);
+  ASSERT_EQ(mc_sampler_run(f.s, 5, 1, 0, 50, 8, c.data(), rec.data()), 8);
+  std::vector<double> sorted = c;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < 8; i++) {
+    EXPECT_EQ(rec[i * rs + 2], sorted[i]);
+    EXPECT_EQ(c[(int)rec[i * rs]], rec[i * rs + 2]);  // the id points at its cost
+  }
+}
+
+TEST(Sampler, NonFiniteStartStateIsRejectedNotSimulated) {
+  Fixture f;
+  std::vector<double> bad = f.state;
+  bad[5] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(mc_sampler_set_starts(f.s, 1, bad.data(), f.mean.data(), f.sd.data()), -1);
+  EXPECT_NE(std::string(mc_last_error()).find("start state 0"), std::string::npos) << mc_last_error();
+  std::vector<double> neg = f.sd;
+  neg[3] = -1;
+  EXPECT_EQ(mc_sampler_set_starts(f.s, 1, f.state.data(), f.mean.data(), neg.data()), -1);
+  EXPECT_EQ(mc_sampler_set_starts(f.s, 5, f.state.data(), f.mean.data(), f.sd.data()), -1);  // > max_starts
+  // the previous starts are still in place
+  EXPECT_TRUE(std::isfinite(f.costs(1, 0, 1)[0]));
+}
+
+}  // namespace

@@ -1,0 +1,165 @@
+// The tracker in Node: determinism over worker counts and against the native
+// build, bad input, worker replacement, the CLI.
+import { execFile, execFileSync, spawn } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { promisify } from 'node:util';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+
+import { EngineError, type Character, type Core } from '../../web/src/engine/core';
+import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
+import { demoMotion } from '../../web/src/motion/demo';
+import { readMotion } from '../../web/src/motion/index';
+import { SamplerPool } from '../../web/src/tracking/pool';
+import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
+import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
+import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
+
+const boxing = resolve(repoRoot, '.cache/motion/Boxing_Toes.bvh');
+const init = { type: 'init', joints: null, options: {}, maxStarts: 8, maxKeep: 8, weights: DEFAULT_WEIGHTS } as const;
+const small = { samples: 48, saved: 6, seed: 11, first: 0, last: 6 };
+
+let core: Core;
+let ch: Character;
+let ref: TrackingReference;
+beforeAll(async () => {
+  core = await loadCoreNode();
+  ch = core.buildCharacter();
+  const sim = ch.simulate();
+  ref = makeReference(demoMotion(readFileSync(boxing, 'utf8')), ch, sim);
+  sim.free();
+});
+afterAll(() => ch.free());
+
+async function trackWith(workers: number): Promise<string> {
+  const pool = await SamplerPool.create(workers, spawnNodeWorker, init);
+  try {
+    return await resultHash(await track(ref, pool, small));
+  } finally {
+    pool.close();
+  }
+}
+
+describe('tracker determinism', () => {
+  it('gives bit-identical results on 1, 2 and 4 workers', async () => {
+    const one = await trackWith(1);
+    expect(await trackWith(2)).toBe(one);
+    expect(await trackWith(4)).toBe(one);
+    expect(one).toMatch(/^[0-9a-f]{64}$/);
+  });
+
+  it('matches the native build of the sampler', () => {
+    const native = JSON.parse(execFileSync(resolve(repoRoot, '.cache/build/native/mocon_native'), ['sampler-costs', '9', '30'], { encoding: 'utf8' })) as number[];
+    const sim = ch.simulate();
+    const state = sim.getState();
+    sim.free();
+    const s = ch.sampler(1, 0);
+    const quats = new Float64Array(8 * 17 * 4);
+    for (let q = 0; q < quats.length; q += 4) quats[q] = 1;
+    const qpos = state.subarray(1, 1 + ref.nq);
+    s.setReference(qpos, qpos, new Float64Array(ref.nv), quats);
+    s.setStarts(1, state, new Float64Array(51), new Float64Array(51).fill(0.1));
+    const { costs } = s.run(9, 1, 0, 30, 0);
+    s.free();
+    // same sources, FMA contraction off, same qsort and RNG: only libm's last bits differ
+    costs.forEach((c, i) => expect(Math.abs(c - native[i])).toBeLessThanOrEqual(1e-9 * Math.max(1, Math.abs(native[i]))));
+  });
+});
+
+describe('tracker inputs and failures', () => {
+  it('rejects a start state full of NaN with an error, and the pool keeps working', async () => {
+    const s = ch.sampler(2, 2);
+    const nan = new Float64Array(s.stateSize).fill(Number.NaN);
+    expect(() => s.setStarts(1, nan, new Float64Array(51), new Float64Array(51))).toThrow(EngineError);
+    expect(() => s.setStarts(1, nan, new Float64Array(51), new Float64Array(51))).toThrow(/start state 0 .*not finite/);
+    s.free();
+
+    const pool = await SamplerPool.create(1, spawnNodeWorker, init);
+    try {
+      const base = {
+        seed: 1, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
+        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: new Float64Array(8 * 17 * 4).fill(0.5),
+        starts: 1, mean: new Float64Array(51), std: new Float64Array(51).fill(0.05), first: 0, count: 4, keep: 2,
+      };
+      await expect(pool.run({ ...base, states: new Float64Array(pool.stateSize).fill(Number.NaN) })).rejects.toThrow(/not finite/);
+      const ok = await pool.run({ ...base, states: (() => { const x = new Float64Array(pool.stateSize); x.set(ref.qpos.subarray(0, ref.nq), 1); return x; })() });
+      expect(ok.costs).toHaveLength(4);
+    } finally {
+      pool.close();
+    }
+  });
+
+  it('replaces a worker that dies and reruns its batch with the same result', async () => {
+    const expected = await trackWith(2);
+    const pool = await SamplerPool.create(2, spawnNodeWorker, init);
+    try {
+      let killed = false;
+      const result = await track(ref, pool, small, {
+        onProgress: (p) => {
+          if (!killed && p.done === 2) {
+            killed = true;
+            pool.crashWhenBusyForTest(0); // mid-batch of the next frame
+          }
+        },
+      });
+      expect(pool.restarts).toBe(1);
+      expect(pool.reruns).toBe(1);
+      expect(result.stats.workerRestarts).toBe(1);
+      expect(await resultHash(result)).toBe(expected);
+    } finally {
+      pool.close();
+    }
+  });
+
+  it('refuses impossible settings with a clear message', async () => {
+    const pool = await SamplerPool.create(1, spawnNodeWorker, init);
+    try {
+      await expect(track(ref, pool, { ...small, saved: 100, samples: 10 })).rejects.toThrow(/saved/);
+      await expect(track(ref, pool, { ...small, first: 5, last: 5 })).rejects.toThrow(/at least two frames/);
+    } finally {
+      pool.close();
+    }
+  });
+});
+
+describe('mocon track (CLI)', () => {
+  const run = promisify(execFile);
+  const cli = resolve(repoRoot, 'bin/mocon.js');
+  const dir = mkdtempSync(join(tmpdir(), 'mocon-track-'));
+
+  it('tracks a frame range, writes the motion with its simulation arrays, prints the hash', async () => {
+    const out = join(dir, 'out.npz');
+    const { stderr } = await run('node', [cli, 'track', boxing, '--out', out, '--samples', '40', '--saved', '4', '--frames', '0:5', '--workers', '2', '--quiet']);
+    expect(stderr).toMatch(/result hash [0-9a-f]{64}/);
+    expect(stderr).toMatch(/6 frames/);
+    const m = readMotion(readFileSync(out), 'out.npz');
+    expect(m.frames).toBe(6);
+    expect(m.fps).toBe(30);
+  });
+
+  it('fails clearly on bad arguments', async () => {
+    for (const [args, msg] of [
+      [['--frames', '9:3'], /--frames: B must be greater than A/],
+      [['--samples', '10', '--saved', '20'], /--saved \(20\) cannot exceed --samples \(10\)/],
+      [['--workers', '0'], /--workers must be an integer/],
+    ] as const) {
+      await expect(run('node', [cli, 'track', boxing, '--out', join(dir, 'x.npz'), ...args])).rejects.toMatchObject({ stderr: expect.stringMatching(msg), code: 1 });
+    }
+    await expect(run('node', [cli, 'track', join(dir, 'missing.bvh'), '--out', join(dir, 'x.npz')])).rejects.toMatchObject({ stderr: expect.stringMatching(/cannot read .*missing\.bvh/) });
+  });
+
+  it('stops cleanly on Ctrl-C and writes what is done', async () => {
+    const out = join(dir, 'partial.npz');
+    const child = spawn('node', [cli, 'track', boxing, '--out', out, '--samples', '200', '--saved', '4', '--workers', '1', '--quiet']);
+    let err = '';
+    child.stderr.on('data', (d) => (err += d));
+    await new Promise((r) => setTimeout(r, 4000));
+    child.kill('SIGINT');
+    const code = await new Promise<number | null>((r) => child.on('exit', r));
+    expect(err).toMatch(/cancelled: \d+ frames/);
+    expect(code).toBe(0);
+    expect(existsSync(out)).toBe(true);
+    expect(readMotion(readFileSync(out), 'partial.npz').frames).toBeGreaterThan(1);
+  });
+});

@@ -1,0 +1,95 @@
+// Sampling-based motion control, one 30 Hz frame at a time (seed Sec. 1.4):
+// from K saved start states, draw target-pose offsets around the reference,
+// simulate each for one frame (8 control steps of 1/240 s, PD recomputed at
+// each), score the end state, keep the best. A small class with a fixed cycle
+// (as MuJoCo MPC's planners): construct (allocates everything once) ->
+// SetReference -> SetStarts -> Run (the hot loop, allocation-free), repeated
+// per frame. One Sampler per worker; workers split the sample ids.
+#ifndef MOCON_SAMPLER_H_
+#define MOCON_SAMPLER_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "character.h"
+#include "cost.h"
+
+namespace mocon {
+
+constexpr int kControlStepsPerFrame = 8;  // 240 Hz control / 30 Hz frames
+
+// One kept sample, written into a flat record (see Sampler::RecordSize):
+//   [0] sample id  [1] start index  [2] cost  [3] left-foot contacts
+//   [4] right-foot contacts  [5] contacts of other bodies with the floor
+//   [6 .. 6+51)   offset (axis-angle, after clamping to Table 3)
+//   [57 .. 57+51) PD torques of the last control step
+//   [108 .. 108+5) cost terms (pose, root, effector, balance, com)
+//   [113 ..)      end state (mc_sim state layout)
+constexpr int kRecordHeader = 113;
+
+class Sampler {
+ public:
+  // max_starts / max_keep bound the buffers allocated here.
+  Sampler(const Character& ch, int max_starts, int max_keep);
+  ~Sampler();
+  Sampler(const Sampler&) = delete;
+  Sampler& operator=(const Sampler&) = delete;
+
+  int state_size() const { return state_size_; }
+  int record_size() const { return kRecordHeader + state_size_; }
+  const mjModel* model() const { return m_; }
+
+  // The frame to reach: reference qpos at the previous and the target frame
+  // (CoM velocity by difference), reference qvel at the target, and the PD
+  // reference of each of the 8 control steps: 8 x 17 joint quaternions
+  // (the 240 Hz interpolation, slerped between the two frames).
+  bool SetReference(const double* qpos_prev, const double* qpos, const double* qvel, const double* step_quats,
+                    std::string* error);
+
+  // K start states (mc_sim layout) and, per start state, the sampling
+  // distribution of the 51-D offset: mean and standard deviation.
+  bool SetStarts(int k, const double* states, const double* mean, const double* std, std::string* error);
+
+  // Evaluates sample ids [first, first + count): sample s starts from state
+  // s mod K; its offset is mean + std * N(0, 1) keyed by (seed, frame, s),
+  // clamped to Table 3. costs[i] is the cost of sample first + i (+inf if
+  // the simulation went unstable). The best `keep` samples of this batch are
+  // written to `records` (keep x record_size), best first; returns how many.
+  int Run(uint64_t seed, int frame, int first, int count, int keep, double* costs, double* records);
+
+  CostWeights weights;
+
+ private:
+  double Rollout(uint64_t seed, int frame, int sample, double* offset);
+  void WriteRecord(int sample, double cost, const double* offset, double* rec);
+
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  mjData* scratch_ = nullptr;
+  std::array<PdJoint, kMovableJoints> pd_{};
+  bool implicit_damping_ = true;
+  int substeps_ = 1;
+  int state_size_ = 0;
+  int max_starts_, max_keep_;
+  CostModel cost_;
+  CostReference ref_;
+
+  // per frame
+  std::vector<double> step_quats_;  // 8 x 17 x 4
+  int starts_ = 0;
+  std::vector<double> start_states_, mean_, std_;
+  // per sample scratch
+  std::vector<double> offset_, targets_, torques_, terms_;
+  std::vector<int> left_foot_geoms_, right_foot_geoms_;
+};
+
+// Copies a flat state (mc_sim layout) into d / out of d.
+void state_to_data(const mjModel* m, const double* state, mjData* d);
+void data_to_state(const mjModel* m, const mjData* d, double* state);
+
+}  // namespace mocon
+
+#endif  // MOCON_SAMPLER_H_

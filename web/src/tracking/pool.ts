@@ -1,0 +1,179 @@
+// A pool of sampler workers. Host-neutral: the browser and Node each supply
+// a `spawn` that returns a WorkerPort (pool-node.ts, pool-browser.ts).
+// Batches go to idle workers first-come; a worker that dies or errors is
+// replaced and its batch rerun on the replacement, a bounded number of times.
+import type { FromWorker, InitMessage, RunMessage } from './protocol';
+
+export interface WorkerPort {
+  post(msg: InitMessage | RunMessage): void;
+  /** every message from the worker */
+  onMessage(cb: (msg: FromWorker) => void): void;
+  /** the worker died (uncaught error, exit, out of memory) */
+  onFailure(cb: (err: Error) => void): void;
+  terminate(): void;
+}
+
+export type Spawn = () => WorkerPort;
+
+export interface RunResult {
+  costs: Float64Array;
+  records: Float64Array;
+  seconds: number;
+}
+
+const MAX_RESTARTS_PER_BATCH = 3;
+
+interface Slot {
+  port: WorkerPort;
+  ready: Promise<FromWorker & { type: 'ready' }>;
+  isReady: boolean;
+  busy: boolean;
+  generation: number;
+}
+
+interface Job {
+  msg: RunMessage;
+  restarts: number;
+  resolve: (r: RunResult) => void;
+  reject: (e: Error) => void;
+}
+
+export class SamplerPool {
+  readonly size: number;
+  recordSize = 0;
+  stateSize = 0;
+  version = '';
+  /** workers replaced so far (for tests and the summary) */
+  restarts = 0;
+  /** batches that were rerun because their worker died */
+  reruns = 0;
+  private slots: Slot[] = [];
+  private queue: Job[] = [];
+  private running = new Map<number, { job: Job; slot: number }>();
+  private nextId = 1;
+  private closed = false;
+
+  private constructor(
+    size: number,
+    private readonly spawn: Spawn,
+    private readonly init: InitMessage,
+  ) {
+    this.size = size;
+  }
+
+  static async create(size: number, spawn: Spawn, init: InitMessage): Promise<SamplerPool> {
+    if (!(size >= 1 && size <= 64)) throw new Error(`workers: expected 1..64, got ${size}`);
+    const pool = new SamplerPool(size, spawn, init);
+    for (let i = 0; i < size; i++) pool.slots.push(pool.startWorker(i, 0));
+    const ready = await Promise.all(pool.slots.map((s) => s.ready));
+    pool.recordSize = ready[0].recordSize;
+    pool.stateSize = ready[0].stateSize;
+    pool.version = ready[0].version;
+    return pool;
+  }
+
+  private startWorker(index: number, generation: number): Slot {
+    const port = this.spawn();
+    let resolveReady!: (m: FromWorker & { type: 'ready' }) => void;
+    let rejectReady!: (e: Error) => void;
+    const ready = new Promise<FromWorker & { type: 'ready' }>((res, rej) => {
+      resolveReady = res;
+      rejectReady = rej;
+    });
+    const slot: Slot = { port, ready, isReady: false, busy: false, generation };
+    port.onMessage((msg) => {
+      if (this.slots[index] !== slot) return; // a replaced worker's late message
+      if (msg.type === 'ready') {
+        slot.isReady = true;
+        resolveReady(msg);
+        this.pump();
+      } else if (msg.type === 'result') {
+        this.finish(msg.id, { costs: msg.costs, records: msg.records, seconds: msg.seconds });
+      } else if (msg.id === null) {
+        rejectReady(new Error(`sampler worker failed to start: ${msg.message}`));
+      } else {
+        // an error inside a run is a bad input, not a dead worker: fail the batch
+        const entry = this.running.get(msg.id);
+        if (entry) {
+          this.running.delete(msg.id);
+          slot.busy = false;
+          entry.job.reject(new Error(msg.message));
+          this.pump();
+        }
+      }
+    });
+    port.onFailure((err) => {
+      if (this.closed || this.slots[index] !== slot) return;
+      this.replace(index, err);
+    });
+    port.post(this.init);
+    return slot;
+  }
+
+  private replace(index: number, err: Error): void {
+    const old = this.slots[index];
+    old.port.terminate();
+    this.restarts++;
+    const orphans = [...this.running.entries()].filter(([, r]) => r.slot === index);
+    for (const [id, { job }] of orphans) {
+      this.running.delete(id);
+      if (job.restarts >= MAX_RESTARTS_PER_BATCH) {
+        job.reject(new Error(`sampler worker died ${job.restarts + 1} times on one batch: ${err.message}`));
+      } else {
+        job.restarts++;
+        this.reruns++;
+        this.queue.unshift(job);
+      }
+    }
+    this.slots[index] = this.startWorker(index, old.generation + 1);
+  }
+
+  private finish(id: number, result: RunResult): void {
+    const entry = this.running.get(id);
+    if (!entry) return;
+    this.running.delete(id);
+    this.slots[entry.slot].busy = false;
+    entry.job.resolve(result);
+    this.pump();
+  }
+
+  private pump(): void {
+    for (let i = 0; i < this.slots.length && this.queue.length > 0; i++) {
+      const slot = this.slots[i];
+      if (slot.busy || !slot.isReady) continue;
+      const job = this.queue.shift()!;
+      slot.busy = true;
+      const id = this.nextId++;
+      this.running.set(id, { job, slot: i });
+      slot.port.post({ ...job.msg, id });
+    }
+  }
+
+  /** Runs one batch on the next free worker. */
+  run(msg: Omit<RunMessage, 'id' | 'type'>): Promise<RunResult> {
+    if (this.closed) return Promise.reject(new Error('sampler pool is closed'));
+    return new Promise((resolve, reject) => {
+      this.queue.push({ msg: { ...msg, type: 'run', id: 0 }, restarts: 0, resolve, reject });
+      this.pump();
+    });
+  }
+
+  /** Kills worker i, as if it had crashed, as soon as it is busy with a batch (tests of the replacement path). */
+  crashWhenBusyForTest(i: number): void {
+    const poll = (): void => {
+      if (this.closed) return;
+      if (this.slots[i].busy) this.replace(i, new Error('killed by test'));
+      else setTimeout(poll, 0);
+    };
+    poll();
+  }
+
+  close(): void {
+    this.closed = true;
+    for (const s of this.slots) s.port.terminate();
+    for (const { job } of this.running.values()) job.reject(new Error('sampler pool closed'));
+    for (const job of this.queue) job.reject(new Error('sampler pool closed'));
+    this.running.clear();
+    this.queue = [];
+  }
+}

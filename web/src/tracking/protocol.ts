@@ -1,0 +1,40 @@
+// Messages between the tracker and its sampler workers (Web Workers in the
+// browser, worker_threads in Node). Workers hold no per-frame state: every
+// run message carries the reference and the start states, so a replaced
+// worker can take over any batch.
+import type { CharacterOptions, CostWeights } from '../engine/core';
+
+export interface InitMessage {
+  type: 'init';
+  /** 72 SMPL joints, or null for the built-in neutral skeleton */
+  joints: number[] | null;
+  options: CharacterOptions;
+  maxStarts: number;
+  maxKeep: number;
+  weights: CostWeights;
+}
+
+export interface RunMessage {
+  type: 'run';
+  id: number;
+  seed: number;
+  frame: number;
+  qposPrev: Float64Array;
+  qpos: Float64Array;
+  qvel: Float64Array;
+  stepQuats: Float64Array;
+  starts: number;
+  states: Float64Array;
+  mean: Float64Array;
+  std: Float64Array;
+  first: number;
+  count: number;
+  keep: number;
+}
+
+export type ToWorker = InitMessage | RunMessage;
+
+export type FromWorker =
+  | { type: 'ready'; version: string; recordSize: number; stateSize: number }
+  | { type: 'result'; id: number; costs: Float64Array; records: Float64Array; seconds: number }
+  | { type: 'error'; id: number | null; message: string };

@@ -1,0 +1,121 @@
+// The kinematic reference in the character's own coordinates: per 30 Hz
+// frame the generalised position (qpos) and velocity (qvel) that the sampler
+// compares against, and the 240 Hz PD reference between two frames.
+//
+// Because every body frame of the character is the SMPL T-pose frame
+// (docs/character.md), an SMPL pose maps to qpos without conversion: the root
+// quaternion is the global orientation, each ball joint's quaternion its
+// local rotation, and the pelvis sits at trans + J_pelvis.
+import type { Character, CharacterDescription, Sim } from '../engine/core';
+import { resample } from '../motion/process';
+import {
+  quatConj, quatFromAxisAngleAt, quatMul, quatSlerp, axisAngleFromQuat, type Quat,
+} from '../motion/rotation';
+import type { ReferenceMotion } from '../motion/types';
+
+export const FRAME_RATE = 30;
+export const CONTROL_STEPS = 8; // 240 Hz / 30 Hz
+
+export interface TrackingReference {
+  frames: number;
+  nq: number;
+  nv: number;
+  /** frames × nq */
+  qpos: Float64Array;
+  /** frames × nv, central differences */
+  qvel: Float64Array;
+  /** metres added to z so that the body's lowest point over the clip touches z = 0 */
+  groundShift: number;
+  /** pelvis rest joint of the character (SMPL frame) */
+  pelvisRest: [number, number, number];
+  /** the 30 Hz motion the reference was made from */
+  motion: ReferenceMotion;
+  description: CharacterDescription;
+}
+
+function quatAt(q: Float64Array, offset: number): Quat {
+  return [q[offset], q[offset + 1], q[offset + 2], q[offset + 3]];
+}
+
+/** log(a⁻¹ b): the rotation from a to b as a local (body-frame) vector. */
+function localDelta(a: Quat, b: Quat): [number, number, number] {
+  let d = quatMul(quatConj(a), b);
+  if (d[0] < 0) d = [-d[0], -d[1], -d[2], -d[3]];
+  return axisAngleFromQuat(d);
+}
+
+/** qpos of one SMPL pose (72 axis-angle + 3 translation) for the character. */
+export function poseToQpos(
+  desc: CharacterDescription, pelvisRest: readonly number[], poses: ArrayLike<number>, pOff: number,
+  trans: ArrayLike<number>, tOff: number, zShift: number, out: Float64Array, qOff = 0,
+): void {
+  out[qOff] = trans[tOff] + pelvisRest[0];
+  out[qOff + 1] = trans[tOff + 1] + pelvisRest[1];
+  out[qOff + 2] = trans[tOff + 2] + pelvisRest[2] + zShift;
+  out.set(quatFromAxisAngleAt(poses, pOff), qOff + 3);
+  for (const j of desc.joints) out.set(quatFromAxisAngleAt(poses, pOff + 3 * j.smpl), qOff + j.qposadr);
+}
+
+/**
+ * Builds the reference. `sim` (a simulation of the same character) is used
+ * to find the body's lowest point over the clip for the ground shift.
+ */
+export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim): TrackingReference {
+  const m30 = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
+  const desc = character.description;
+  const { nq, nv } = desc;
+  const frames = m30.frames;
+  const pelvisRest: [number, number, number] = [character.restJoints[0], character.restJoints[1], character.restJoints[2]];
+  const qpos = new Float64Array(frames * nq);
+  for (let f = 0; f < frames; f++) poseToQpos(desc, pelvisRest, m30.poses, 72 * f, m30.trans, 3 * f, 0, qpos, f * nq);
+
+  // Ground: the lowest point of the body's geometry over the whole clip on z = 0.
+  const state = new Float64Array(sim.dims.state);
+  let lowest = Infinity;
+  for (let f = 0; f < frames; f++) {
+    state.set(qpos.subarray(f * nq, f * nq + nq), 1);
+    sim.setState(state);
+    lowest = Math.min(lowest, sim.lowestPoint());
+  }
+  const groundShift = -lowest;
+  for (let f = 0; f < frames; f++) qpos[f * nq + 2] += groundShift;
+
+  const qvel = new Float64Array(frames * nv);
+  for (let f = 0; f < frames; f++) {
+    const a = Math.max(f - 1, 0);
+    const b = Math.min(f + 1, frames - 1);
+    const dt = (b - a) / FRAME_RATE;
+    if (dt === 0) continue;
+    const v = qvel.subarray(f * nv, f * nv + nv);
+    for (let k = 0; k < 3; k++) v[k] = (qpos[b * nq + k] - qpos[a * nq + k]) / dt;
+    const root = localDelta(quatAt(qpos, a * nq + 3), quatAt(qpos, b * nq + 3));
+    for (let k = 0; k < 3; k++) v[3 + k] = root[k] / dt;
+    for (const j of desc.joints) {
+      const w = localDelta(quatAt(qpos, a * nq + j.qposadr), quatAt(qpos, b * nq + j.qposadr));
+      for (let k = 0; k < 3; k++) v[j.dofadr + k] = w[k] / dt;
+    }
+  }
+  return { frames, nq, nv, qpos, qvel, groundShift, pelvisRest, motion: m30, description: desc };
+}
+
+/** PD reference of the 8 control steps from frame t to t+1: 8 × 17 quaternions, slerped. */
+export function controlStepTargets(ref: TrackingReference, t: number, out = new Float64Array(CONTROL_STEPS * 17 * 4)): Float64Array {
+  const { nq } = ref;
+  const joints = ref.description.joints;
+  for (let k = 1; k <= CONTROL_STEPS; k++) {
+    const a = k / CONTROL_STEPS;
+    joints.forEach((j, i) => {
+      const q = quatSlerp(quatAt(ref.qpos, t * nq + j.qposadr), quatAt(ref.qpos, (t + 1) * nq + j.qposadr), a);
+      out.set(q, ((k - 1) * 17 + i) * 4);
+    });
+  }
+  return out;
+}
+
+/** The initial state: reference frame `f` with its velocity (seed Sec. 1.4). */
+export function initialState(ref: TrackingReference, f: number, stateSize: number): Float64Array {
+  const s = new Float64Array(stateSize);
+  s.set(ref.qpos.subarray(f * ref.nq, (f + 1) * ref.nq), 1);
+  s.set(ref.qvel.subarray(f * ref.nv, (f + 1) * ref.nv), 1 + ref.nq);
+  return s;
+}

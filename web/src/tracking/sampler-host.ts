@@ -1,0 +1,35 @@
+// The worker side of the sampler protocol, shared by the browser Worker and
+// the Node worker thread: one core, one character, one sampler per worker.
+import type { Core, Sampler } from '../engine/core';
+import type { FromWorker, ToWorker } from './protocol';
+
+export function createSamplerHost(
+  loadCore: () => Promise<Core>,
+  post: (msg: FromWorker, transfer: ArrayBuffer[]) => void,
+): (msg: ToWorker) => Promise<void> {
+  let sampler: Sampler | null = null;
+  let core: Core | null = null;
+  return async (msg) => {
+    try {
+      if (msg.type === 'init') {
+        core ??= await loadCore();
+        sampler?.free();
+        const ch = core.buildCharacter(msg.joints ?? undefined, msg.options);
+        sampler = ch.sampler(msg.maxStarts, msg.maxKeep);
+        ch.free();
+        sampler.setWeights(msg.weights);
+        post({ type: 'ready', version: core.version(), recordSize: sampler.recordSize, stateSize: sampler.stateSize }, []);
+        return;
+      }
+      if (!sampler) throw new Error('sampler worker: run before init');
+      const t0 = performance.now();
+      sampler.setReference(msg.qposPrev, msg.qpos, msg.qvel, msg.stepQuats);
+      sampler.setStarts(msg.starts, msg.states, msg.mean, msg.std);
+      const { costs, records } = sampler.run(msg.seed, msg.frame, msg.first, msg.count, msg.keep);
+      const seconds = (performance.now() - t0) / 1000;
+      post({ type: 'result', id: msg.id, costs, records, seconds }, [costs.buffer as ArrayBuffer, records.buffer as ArrayBuffer]);
+    } catch (e) {
+      post({ type: 'error', id: msg.type === 'run' ? msg.id : null, message: e instanceof Error ? e.message : String(e) }, []);
+    }
+  };
+}
