@@ -14,6 +14,7 @@ export default defineConfig({
     alias: {
       '@wasm': resolve(root, '.cache/build/wasm'),
       '@mujoco-models': resolve(root, '.cache/third_party/mujoco/model'),
+      '@motion-data': resolve(root, '.cache/motion'),
     },
   },
   server: { fs: { allow: [root] } },

@@ -86,6 +86,6 @@ describe('rotation helpers', () => {
     const us: Vec3[] = [[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0]];
     const vs = us.map((u, i) => quatRotate(q, u).map((x, k) => x + 1e-3 * Math.sin(7 * i + k)) as Vec3);
     expect(quatAngle(fitRotation(us, vs), q)).toBeLessThan(5e-3);
-    expect(quatAngle(quatMul(q, [1, 0, 0, 0]), q)).toBe(0);
+    expect(quatAngle(quatMul(q, [1, 0, 0, 0]), q)).toBeLessThan(1e-15); // zero up to rounding
   });
 });

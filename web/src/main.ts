@@ -4,6 +4,7 @@
 import { CharacterMesh } from './view/character-mesh';
 import { SceneView } from './view/scene';
 import type { DemoMessage } from './workers/character-demo.worker';
+import type { TrackerMessage, TrackerRequest } from './workers/tracker.worker';
 
 const $ = (id: string): HTMLElement => document.getElementById(id)!;
 const fmt = (v: number, digits = 0): string => v.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits });
@@ -90,4 +91,70 @@ window.addEventListener('pagehide', () => {
   worker.terminate();
   character?.dispose();
   view?.dispose();
+});
+
+// ---- tracking the demo motion (tracker worker with its own sampler pool) ----
+
+const trackForm = $('track-form') as HTMLFormElement;
+const input = (id: string): HTMLInputElement => $(id) as HTMLInputElement;
+let tracker: Worker | null = null;
+
+function parseFrameRange(v: string): [number, number] {
+  const m = /^\s*(\d+)\s*:\s*(\d+)\s*$/.exec(v);
+  if (!m || Number(m[2]) <= Number(m[1])) throw new Error(`Frames must look like A:B with B > A (e.g. 0:89), got '${v}'`);
+  return [Number(m[1]), Number(m[2])];
+}
+
+trackForm.addEventListener('submit', (ev) => {
+  ev.preventDefault();
+  let frames: [number, number];
+  try {
+    frames = parseFrameRange(input('track-frames').value);
+  } catch (e) {
+    $('track-status').textContent = (e as Error).message;
+    return;
+  }
+  const settings = {
+    samples: Number(input('track-samples').value), saved: Number(input('track-saved').value),
+    seed: Number(input('track-seed').value), first: frames[0], last: frames[1],
+  };
+  tracker?.terminate();
+  tracker = new Worker(new URL('./workers/tracker.worker.ts', import.meta.url), { type: 'module' });
+  ($('track-start') as HTMLButtonElement).disabled = true;
+  ($('track-cancel') as HTMLButtonElement).disabled = false;
+  $('track-status').textContent = 'starting…';
+  $('track-hash').textContent = '–';
+  tracker.onmessage = (e: MessageEvent<TrackerMessage>) => {
+    const m = e.data;
+    const progress = $('track-progress') as HTMLProgressElement;
+    if (m.type === 'progress') {
+      progress.max = m.total;
+      progress.value = m.done;
+      $('track-status').textContent =
+        `${m.done}/${m.total} frames · ${fmt(m.framesPerSecond, 2)} frames/s · ETA ${fmt(m.etaSeconds)} s · best cost ${fmt(m.bestCost, 2)}`;
+      return;
+    }
+    ($('track-start') as HTMLButtonElement).disabled = false;
+    ($('track-cancel') as HTMLButtonElement).disabled = true;
+    if (m.type === 'error') {
+      $('track-status').textContent = `Tracking failed: ${m.message}`;
+      return;
+    }
+    $('track-hash').textContent = m.hash;
+    $('track-hash').title = `reference hash ${m.referenceHash}`;
+    $('track-status').textContent =
+      `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}`}: ` +
+      `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s`;
+  };
+  tracker.onerror = (e) => {
+    $('track-status').textContent = `Tracker worker failed: ${e.message}`;
+    ($('track-start') as HTMLButtonElement).disabled = false;
+  };
+  const request: TrackerRequest = { type: 'track', source: { kind: 'demo' }, settings, workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)) };
+  tracker.postMessage(request);
+});
+
+$('track-cancel').addEventListener('click', () => {
+  const request: TrackerRequest = { type: 'cancel' };
+  tracker?.postMessage(request);
 });

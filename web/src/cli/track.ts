@@ -2,18 +2,22 @@
 // Node, on worker_threads (the same engine and tracker as the browser).
 import { readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
-import { basename } from 'node:path';
+import { basename, resolve } from 'node:path';
 
 import { SingleBar } from 'cli-progress';
 import type { Command } from 'commander';
 
-import { loadCoreNode } from '../engine/load-node';
+import { loadCoreNode, repoRoot } from '../engine/load-node';
+import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion, writeMotion } from '../motion/index';
 import { physicalToReference } from '../tracking/export';
-import { SamplerPool } from '../tracking/pool';
 import { spawnNodeWorker } from '../tracking/pool-node';
-import { makeReference } from '../tracking/reference';
-import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash, track, type PhysicalMotion } from '../tracking/tracker';
+import { trackMotion } from '../tracking/session';
+import { DEFAULT_SETTINGS, floatsHash, resultHash, type PhysicalMotion } from '../tracking/tracker';
+
+/** `mocon track demo …` tracks the app's built-in demo motion. */
+export const DEMO = 'demo';
+export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
 interface TrackOptions {
   out: string; samples: string; saved: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
@@ -54,24 +58,15 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const seed = int('seed', o.seed, 0, 2 ** 31 - 1);
   const workers = int('workers', o.workers ?? String(availableParallelism()), 1, 64);
   const [first, last] = parseFrames(o.frames);
-  let bytes: Uint8Array;
+  let bytes = new Uint8Array();
   try {
-    bytes = readFileSync(input);
+    if (input !== DEMO) bytes = readFileSync(input);
   } catch (e) {
     throw new Error(`cannot read ${input}: ${(e as Error).message}`);
   }
-  const motion = readMotion(bytes, basename(input));
+  const motion = input === DEMO ? demoMotion(readFileSync(demoBvhPath(), 'utf8')) : readMotion(bytes, basename(input));
 
   const core = await loadCoreNode();
-  const character = core.buildCharacter();
-  const sim = character.simulate();
-  const ref = makeReference(motion, character, sim);
-  sim.free();
-  if (first >= ref.frames - 1) throw new Error(`--frames: the motion has ${ref.frames} frames at 30 Hz, cannot start at ${first}`);
-
-  const pool = await SamplerPool.create(workers, spawnNodeWorker, {
-    type: 'init', joints: null, options: {}, maxStarts: saved, maxKeep: saved, weights: DEFAULT_WEIGHTS,
-  });
   const abort = new AbortController();
   const onSigint = (): void => {
     log('\nstopping after this frame (Ctrl-C again to quit at once)…');
@@ -83,29 +78,32 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     format: 'tracking [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}',
     stream: process.stderr, hideCursor: true,
   });
-  const total = Math.min(ref.frames - 1, last) - first;
-  bar?.start(total, 0, { fps: '0.00', cost: '-', retries: 0 });
-  let result: PhysicalMotion;
+  let started = false;
+  let session;
   try {
-    result = await track(ref, pool, { ...DEFAULT_SETTINGS, samples, saved, seed, first, last }, {
+    session = await trackMotion(core, motion, spawnNodeWorker, workers, { ...DEFAULT_SETTINGS, samples, saved, seed, first, last }, {
       signal: abort.signal,
-      onProgress: (p) => bar?.update(p.done, { fps: p.framesPerSecond.toFixed(2), cost: p.bestCost.toFixed(2), retries: p.retries }),
+      onProgress: (p) => {
+        if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
+        started = true;
+        bar?.update(p.done, { fps: p.framesPerSecond.toFixed(2), cost: p.bestCost.toFixed(2), retries: p.retries });
+      },
     });
   } finally {
     bar?.stop();
-    pool.close();
     process.removeListener('SIGINT', onSigint);
   }
+  const { result, reference: ref } = session;
   const physical = physicalToReference(result, ref);
   writeFileSync(o.out, writeMotion(physical, outFormat, { npz: { extra: physicalExtras(result) } }));
-  character.free();
   const hash = await resultHash(result);
+  const referenceHash = await floatsHash(ref.qpos);
   const s = result.stats;
   log(
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nresult hash ${hash}`,
+      ` | ${o.out}\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
   return { result, hash };
 }
@@ -114,7 +112,7 @@ export function registerTrack(program: Command): void {
   program
     .command('track')
     .description('track a motion (.npz, .json, .bvh) with the physical character; writes the simulated motion')
-    .argument('<input>', 'motion file')
+    .argument('<input>', "motion file, or 'demo' for the app's built-in demo motion")
     .requiredOption('--out <file>', 'output (.npz, .json or .bvh; .npz also holds qpos, costs, contacts, torques)')
     .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
     .option('--saved <k>', 'saved start states per frame', String(DEFAULT_SETTINGS.saved))

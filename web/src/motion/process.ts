@@ -3,6 +3,7 @@
 // 240 Hz reference uses the same rule), up-axis conversion, ground alignment,
 // facing normalisation, trimming. Every step returns a new motion and appends
 // itself to `meta.steps` with what is needed to undo it (`undoLastStep`).
+import { datan2 } from './detmath';
 import { fkAll } from './fk';
 import {
   quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, quatRotate, quatSlerp,
@@ -94,7 +95,7 @@ export function alignGround(m: ReferenceMotion, clearance = 0): ReferenceMotion 
 /** Heading (radians about +z) of the body's forward axis (+z of the SMPL body frame) at `frame`. */
 export function heading(m: ReferenceMotion, frame = 0): number {
   const fwd = quatRotate(quatFromAxisAngleAt(m.poses, 72 * frame), [0, 0, 1]);
-  return Math.atan2(fwd[1], fwd[0]);
+  return datan2(fwd[1], fwd[0]);
 }
 
 /** The heading of the AMASS standing pose (root +90° about x): forward is world −y. */

@@ -3,6 +3,7 @@
 // axis-angle is a 3-vector whose direction is the axis and length the angle
 // (radians). Functions return new tuples; the `*At` variants read/write flat
 // arrays at an offset for per-frame loops over `poses`.
+import { dsin, dcos, datan2, dacos, dhypot } from './detmath';
 
 export type Vec3 = [number, number, number];
 export type Quat = [number, number, number, number];
@@ -27,7 +28,7 @@ export function quatConj(q: Readonly<Quat>): Quat {
 }
 
 export function quatNormalize(q: Readonly<Quat>): Quat {
-  const n = Math.hypot(q[0], q[1], q[2], q[3]);
+  const n = dhypot(q[0], q[1], q[2], q[3]);
   if (n === 0) return [1, 0, 0, 0];
   return [q[0] / n, q[1] / n, q[2] / n, q[3] / n];
 }
@@ -52,19 +53,19 @@ export function quatFromAxisAngle(aa: Readonly<Vec3>): Quat {
 /** Quaternion of the axis-angle vector at `src[offset..offset+3]`. */
 export function quatFromAxisAngleAt(src: ArrayLike<number>, offset: number): Quat {
   const x = src[offset], y = src[offset + 1], z = src[offset + 2];
-  const angle = Math.hypot(x, y, z);
+  const angle = dhypot(x, y, z);
   if (angle < 1e-12) return quatNormalize([1, x / 2, y / 2, z / 2]);
-  const s = Math.sin(angle / 2) / angle;
-  return [Math.cos(angle / 2), x * s, y * s, z * s];
+  const s = dsin(angle / 2) / angle;
+  return [dcos(angle / 2), x * s, y * s, z * s];
 }
 
 /** Axis-angle of q with angle in [0, π] (q and -q give the same vector). */
 export function axisAngleFromQuat(q: Readonly<Quat>): Vec3 {
   let [w, x, y, z] = q;
   if (w < 0) { w = -w; x = -x; y = -y; z = -z; }
-  const s = Math.hypot(x, y, z);
+  const s = dhypot(x, y, z);
   if (s < 1e-12) return [2 * x, 2 * y, 2 * z];
-  const k = (2 * Math.atan2(s, w)) / s;
+  const k = (2 * datan2(s, w)) / s;
   return [x * k, y * k, z * k];
 }
 
@@ -82,36 +83,37 @@ export function quatSlerp(a: Readonly<Quat>, b: Readonly<Quat>, t: number): Quat
   if (dot > 0.9999995) {
     ka = 1 - t; kb = t;            // nearly equal: lerp, then normalise
   } else {
-    const theta = Math.acos(dot);
-    const s = Math.sin(theta);
-    ka = Math.sin((1 - t) * theta) / s;
-    kb = Math.sin(t * theta) / s;
+    const theta = dacos(dot);
+    const s = dsin(theta);
+    ka = dsin((1 - t) * theta) / s;
+    kb = dsin(t * theta) / s;
   }
   return quatNormalize([ka * a[0] + kb * bw, ka * a[1] + kb * bx, ka * a[2] + kb * by, ka * a[3] + kb * bz]);
 }
 
 /** Angle (radians, in [0, π]) of the rotation taking a to b. */
 export function quatAngle(a: Readonly<Quat>, b: Readonly<Quat>): number {
-  const d = Math.abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
-  return 2 * Math.acos(Math.min(1, d));
+  // 2·atan2(|vec(a⁻¹b)|, |w|): exact 0 for a = b and accurate near 0, where acos of the dot is not
+  const d = quatMul(quatConj(a), b);
+  return 2 * datan2(dhypot(d[1], d[2], d[3]), Math.abs(d[0]));
 }
 
 export function quatFromAxisAngleParts(axis: Readonly<Vec3>, angle: number): Quat {
-  const n = Math.hypot(axis[0], axis[1], axis[2]);
-  const s = Math.sin(angle / 2) / n;
-  return [Math.cos(angle / 2), axis[0] * s, axis[1] * s, axis[2] * s];
+  const n = dhypot(axis[0], axis[1], axis[2]);
+  const s = dsin(angle / 2) / n;
+  return [dcos(angle / 2), axis[0] * s, axis[1] * s, axis[2] * s];
 }
 
 /** Smallest rotation taking direction u onto direction v (neither need be unit). */
 export function quatBetween(u: Readonly<Vec3>, v: Readonly<Vec3>): Quat {
-  const nu = Math.hypot(u[0], u[1], u[2]);
-  const nv = Math.hypot(v[0], v[1], v[2]);
+  const nu = dhypot(u[0], u[1], u[2]);
+  const nv = dhypot(v[0], v[1], v[2]);
   if (nu === 0 || nv === 0) return [1, 0, 0, 0];
   const a: Vec3 = [u[0] / nu, u[1] / nu, u[2] / nu];
   const b: Vec3 = [v[0] / nv, v[1] / nv, v[2] / nv];
   const dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   const c = cross(a, b);
-  if (dot < 0 && Math.hypot(c[0], c[1], c[2]) < 1e-9) {
+  if (dot < 0 && dhypot(c[0], c[1], c[2]) < 1e-9) {
     // Opposite: half turn about any axis perpendicular to a.
     const axis: Vec3 = Math.abs(a[0]) < 0.9 ? cross(a, [1, 0, 0]) : cross(a, [0, 1, 0]);
     return quatFromAxisAngleParts(axis, Math.PI);
@@ -170,15 +172,15 @@ export function eulerFromQuat(q: Readonly<Quat>, order: readonly EulerAxis[]): V
   // Parity: +1 for cyclic (xyz, yzx, zxy), -1 otherwise.
   const sgn = (j - i + 3) % 3 === 1 ? 1 : -1;
   const sb = sgn * at(i, k);
-  const cb = Math.hypot(at(i, i), at(i, j));
-  const beta = Math.atan2(sb, cb);
+  const cb = dhypot(at(i, i), at(i, j));
+  const beta = datan2(sb, cb);
   let alpha: number, gamma: number;
   if (cb > 1e-7) {
-    alpha = Math.atan2(-sgn * at(j, k), at(k, k));
-    gamma = Math.atan2(-sgn * at(i, j), at(i, i));
+    alpha = datan2(-sgn * at(j, k), at(k, k));
+    gamma = datan2(-sgn * at(i, j), at(i, i));
   } else {
     // Gimbal lock: only α ± γ is defined; put it all in α.
-    alpha = Math.atan2(sgn * at(k, j), at(j, j));
+    alpha = datan2(sgn * at(k, j), at(j, j));
     gamma = 0;
   }
   return [alpha, beta, gamma];
@@ -197,7 +199,7 @@ export function sub(a: Readonly<Vec3>, b: Readonly<Vec3>): Vec3 {
 }
 
 export function norm(a: Readonly<Vec3>): number {
-  return Math.hypot(a[0], a[1], a[2]);
+  return dhypot(a[0], a[1], a[2]);
 }
 
 /**

@@ -251,9 +251,14 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
   return out;
 }
 
-/** sha256 of the simulated qpos bits: equal hashes mean bit-identical results. */
-export async function resultHash(m: PhysicalMotion): Promise<string> {
-  const bytes = new Uint8Array(m.qpos.buffer, m.qpos.byteOffset, m.qpos.byteLength);
+/** sha256 of a float array's bits, hex. */
+export async function floatsHash(a: Float64Array): Promise<string> {
+  const bytes = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
   const digest = await globalThis.crypto.subtle.digest('SHA-256', bytes.slice());
   return Array.from(new Uint8Array(digest), (b) => b.toString(16).padStart(2, '0')).join('');
+}
+
+/** sha256 of the simulated qpos bits: equal hashes mean bit-identical results. */
+export function resultHash(m: PhysicalMotion): Promise<string> {
+  return floatsHash(m.qpos);
 }
