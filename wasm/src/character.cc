@@ -231,7 +231,7 @@ std::string make_mjcf(const BuildInput& in, double root_height) {
   x += "  <option timestep=\"" + num(1.0 / (240.0 * o.substeps)) +
        "\" gravity=\"0 0 -9.81\" iterations=\"10\" integrator=\"Euler\"/>\n";
   x += "  <default><geom condim=\"" + std::string(rolling ? "6" : "3") + "\" friction=\"" + num(o.friction) +
-       " 0.005 " + num(rolling ? o.rolling_friction : 0.0001) + "\" rgba=\"0.8 0.6 0.4 1\"/></default>\n";
+       " 0.005 " + num(rolling ? o.rolling_friction : 0.0001) + "\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.6 0.4 1\"/></default>\n";
   x += "  <worldbody>\n";
   x += "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" rgba=\"0.9 0.9 0.9 1\"/>\n";
   std::string bodies;

@@ -77,6 +77,8 @@ export interface TrackingReportOptions {
   footJoints?: readonly number[];
   /** per output frame: lowest geometry point height from the simulator (m) */
   outputLowest?: ArrayLike<number>;
+  /** per reference frame (from its first): lowest geometry point height of the posed body (m) */
+  referenceLowest?: ArrayLike<number>;
   /** fallback surface offset below the lowest joint (m), for whichever motion has no `*Lowest` */
   soleOffset?: number;
   /** fall criterion (m); default FALL_DISTANCE */
@@ -126,6 +128,9 @@ export function trackingReport(
     },
     run,
     output: plausibilityReport(output, { ...common, lowest: opts.outputLowest, contact: refContact }),
-    reference: plausibilityReport(ref, { ...common, contact: refContact }),
+    reference: plausibilityReport(ref, {
+      ...common, contact: refContact,
+      lowest: opts.referenceLowest ? Array.from(opts.referenceLowest).slice(0, ref.frames) : undefined,
+    }),
   };
 }
