@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # npm test: set up what is missing, build the core, run every suite:
 #   native GoogleTest (ctest) · Node unit tests (vitest) · browser tests
-#   (Playwright in Debian's Chromium) — and print one closing count.
+#   (Playwright in Debian's Chromium), the quick evaluation — and print one
+#   closing count.
 # Suites keep running after one fails, so a run shows every failure.
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,6 +28,7 @@ run_suite unit npx vitest run --reporter=default --reporter=json --outputFile.js
 if [ -d tests/training ] && compgen -G "tests/training/test_*.py" >/dev/null; then
   run_suite training bash scripts/test-training.sh "$reports/training.xml"
 fi
+run_suite eval-quick npx tsx scripts/eval.ts --quick
 run_suite browser env PLAYWRIGHT_JSON_OUTPUT_NAME="$reports/browser.json" npx playwright test --reporter=list,json
 
 echo
