@@ -1,6 +1,8 @@
 // `mocon` command-line entry: a thin registry of commands, one file each.
 import { Command } from 'commander';
 
+import { registerBatch } from './batch';
+import { registerBatchReport } from './batch-report';
 import { registerConvert } from './convert';
 import { registerTrack } from './track';
 
@@ -11,6 +13,8 @@ export function buildProgram(): Command {
     .configureOutput({ writeErr: (s) => process.stderr.write(s) });
   registerConvert(program);
   registerTrack(program);
+  registerBatch(program);
+  registerBatchReport(program);
   return program;
 }
 

@@ -12,14 +12,16 @@ import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion, writeMotion } from '../motion/index';
 import { physicalToReference } from '../tracking/export';
 import { spawnNodeWorker } from '../tracking/pool-node';
-import { trackMotion } from '../tracking/session';
-import { DEFAULT_SETTINGS, floatsHash, resultHash, type PhysicalMotion } from '../tracking/tracker';
+import { trackMotion, type SessionResult } from '../tracking/session';
+import { DEFAULT_SETTINGS, floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import type { Core } from '../engine/core';
+import type { MotionFormat, ReferenceMotion } from '../motion/types';
 
 /** `mocon track demo …` tracks the app's built-in demo motion. */
 export const DEMO = 'demo';
 export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
-interface TrackOptions {
+export interface TrackOptions {
   out: string; samples: string; saved: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
 }
 
@@ -50,14 +52,51 @@ export function physicalExtras(m: PhysicalMotion): Record<string, { shape: numbe
   };
 }
 
-export async function runTrack(input: string, o: TrackOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<{ result: PhysicalMotion; hash: string }> {
-  const outFormat = formatOf(o.out);
+/** The tracker settings and worker count of track options, checked (shared with `mocon batch`). */
+export function trackSettings(
+  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames'>, defaultWorkers = availableParallelism(),
+): { settings: Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; workers: number } {
   const samples = int('samples', o.samples, 1, 1_000_000);
   const saved = int('saved', o.saved, 1, 4096);
   if (saved > samples) throw new Error(`--saved (${saved}) cannot exceed --samples (${samples})`);
   const seed = int('seed', o.seed, 0, 2 ** 31 - 1);
-  const workers = int('workers', o.workers ?? String(availableParallelism()), 1, 64);
+  const workers = int('workers', o.workers ?? String(defaultWorkers), 1, 64);
   const [first, last] = parseFrames(o.frames);
+  return { settings: { samples, saved, seed, first, last }, workers };
+}
+
+/** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
+export async function trackWithProgress(
+  core: Core, motion: ReferenceMotion, settings: Partial<TrackSettings>, workers: number,
+  o: { quiet?: boolean; signal?: AbortSignal; label?: string } = {},
+): Promise<SessionResult> {
+  const bar = o.quiet ? null : new SingleBar({
+    format: `${o.label ?? 'tracking'} [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}`,
+    stream: process.stderr, hideCursor: true,
+  });
+  let started = false;
+  try {
+    return await trackMotion(core, motion, spawnNodeWorker, workers, { ...DEFAULT_SETTINGS, ...settings }, {
+      signal: o.signal,
+      onProgress: (p) => {
+        if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
+        started = true;
+        bar?.update(p.done, { fps: p.framesPerSecond.toFixed(2), cost: p.bestCost.toFixed(2), retries: p.retries });
+      },
+    });
+  } finally {
+    bar?.stop();
+  }
+}
+
+/** The file of a tracking result: the simulated motion; an .npz also holds the simulation arrays. */
+export function encodeResult({ result, reference }: SessionResult, format: MotionFormat): Uint8Array {
+  return writeMotion(physicalToReference(result, reference), format, { npz: { extra: physicalExtras(result) } });
+}
+
+export async function runTrack(input: string, o: TrackOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<{ result: PhysicalMotion; hash: string }> {
+  const outFormat = formatOf(o.out);
+  const { settings, workers } = trackSettings(o);
   let bytes = new Uint8Array();
   try {
     if (input !== DEMO) bytes = readFileSync(input);
@@ -74,28 +113,14 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     process.once('SIGINT', () => process.exit(130));
   };
   process.once('SIGINT', onSigint);
-  const bar = o.quiet ? null : new SingleBar({
-    format: 'tracking [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}',
-    stream: process.stderr, hideCursor: true,
-  });
-  let started = false;
   let session;
   try {
-    session = await trackMotion(core, motion, spawnNodeWorker, workers, { ...DEFAULT_SETTINGS, samples, saved, seed, first, last }, {
-      signal: abort.signal,
-      onProgress: (p) => {
-        if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
-        started = true;
-        bar?.update(p.done, { fps: p.framesPerSecond.toFixed(2), cost: p.bestCost.toFixed(2), retries: p.retries });
-      },
-    });
+    session = await trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal: abort.signal });
   } finally {
-    bar?.stop();
     process.removeListener('SIGINT', onSigint);
   }
   const { result, reference: ref } = session;
-  const physical = physicalToReference(result, ref);
-  writeFileSync(o.out, writeMotion(physical, outFormat, { npz: { extra: physicalExtras(result) } }));
+  writeFileSync(o.out, encodeResult(session, outFormat));
   const hash = await resultHash(result);
   const referenceHash = await floatsHash(ref.qpos);
   const s = result.stats;
