@@ -1,47 +1,70 @@
-// Start page: the default physical character standing on the ground, simulated
-// live in a Worker (workers/character-demo.worker.ts) and drawn here, with the
-// engine version and the step rate in a small panel.
+// The app: the idle physical character on the ground grid (character-demo
+// worker), the current motion as a ghost, tracking in the tracker worker
+// (sampler pool nested in it) with its candidates drawn live, then the
+// result solid with plots, metrics, export and a shareable link.
+// Everything heavy (parsing, posing, tracking, metrics, writing files) runs
+// in Workers; this thread only wires the panels (web/src/ui) and the scene
+// (web/src/view).
+import type { MotionFormat } from './motion/types';
+import { $, button, errorText, fmt, input, MessageList } from './ui/dom';
+import { ExportPanel } from './ui/export-panel';
+import { renderMetrics } from './ui/metrics-summary';
+import { installMotionInput } from './ui/motion-input';
+import { Plots } from './ui/plots';
+import { SettingsForm } from './ui/settings';
+import { decodeShare, encodeShare, type ShareState } from './ui/share-link';
+import { Timeline } from './ui/timeline';
 import { CharacterMesh } from './view/character-mesh';
 import { SceneView } from './view/scene';
+import { MAX_CANDIDATES, MotionStage } from './view/stage';
 import type { DemoMessage } from './workers/character-demo.worker';
-import type { TrackerMessage, TrackerRequest } from './workers/tracker.worker';
+import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
 
-const $ = (id: string): HTMLElement => document.getElementById(id)!;
-const fmt = (v: number, digits = 0): string => v.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits });
-
-const errors: string[] = [];
-function showError(message: string): void {
-  errors.push(message);
+const engineErrors: string[] = [];
+function showEngineError(message: string): void {
+  engineErrors.push(message);
   const el = $('engine-error');
-  el.textContent = errors.join('\n');
+  el.textContent = engineErrors.join('\n');
   el.hidden = false;
 }
+const messages = new MessageList($('messages'));
 
 function createView(): SceneView | null {
   try {
     const view = new SceneView($('view'));
     view.canvas.addEventListener('webglcontextlost', (ev) => {
       ev.preventDefault();
-      showError('The 3D view lost its WebGL context (GPU reset or too many pages using WebGL); reload the page.');
+      showEngineError('The 3D view lost its WebGL context (GPU reset or too many pages using WebGL); reload the page.');
     });
     view.start();
     return view;
   } catch (e) {
-    showError(`3D view unavailable: ${e instanceof Error ? e.message : String(e)}. The simulation still runs; WebGL is needed to draw it.`);
+    showEngineError(`3D view unavailable: ${errorText(e)}. The simulation still runs; WebGL is needed to draw it.`);
     return null;
   }
 }
 
 const view = createView();
-let character: CharacterMesh | null = null;
-let pending: Float64Array | null = null; // latest poses, applied at the next frame
+const stage = new MotionStage();
+view?.world.add(stage.group);
+const timeline = new Timeline();
+const plots = new Plots($('plots'));
+const settingsForm = new SettingsForm();
+
+// ---- the idle character (character-demo worker) ----
+
+let idle: CharacterMesh | null = null;
+let pendingIdle: Float64Array | null = null; // latest poses, applied at the next frame
 let firstFrameShown = false;
 let pelvis = 1; // body index of the root link, from the description
 
-view?.addFrameCallback(() => {
-  if (character === null || pending === null) return;
-  character.setPoses(pending);
-  pending = null;
+view?.addFrameCallback((_t, dt) => {
+  const t0 = performance.now();
+  timeline.tick(dt);
+  performance.measure('mocon:frame-update', { start: t0, end: performance.now() });
+  if (idle === null || pendingIdle === null) return;
+  idle.setPoses(pendingIdle);
+  pendingIdle = null;
   if (!firstFrameShown) {
     firstFrameShown = true;
     // Runs after this frame's render, which follows the callbacks synchronously.
@@ -49,8 +72,8 @@ view?.addFrameCallback(() => {
   }
 });
 
-const worker = new Worker(new URL('./workers/character-demo.worker.ts', import.meta.url), { type: 'module' });
-worker.onmessage = (ev: MessageEvent<DemoMessage>) => {
+const demoWorker = new Worker(new URL('./workers/character-demo.worker.ts', import.meta.url), { type: 'module' });
+demoWorker.onmessage = (ev: MessageEvent<DemoMessage>) => {
   const msg = ev.data;
   switch (msg.type) {
     case 'ready': {
@@ -64,16 +87,17 @@ worker.onmessage = (ev: MessageEvent<DemoMessage>) => {
       pelvis = Math.max(0, msg.description.bodies.findIndex((b) => b.parent === 0));
       if (view) {
         try {
-          character = new CharacterMesh(msg.description);
-          view.world.add(character.group);
+          idle = new CharacterMesh(msg.description);
+          idle.group.visible = !stage.hasResult;
+          view.world.add(idle.group);
         } catch (e) {
-          showError(`Cannot draw the character: ${e instanceof Error ? e.message : String(e)}`);
+          showEngineError(`Cannot draw the character: ${errorText(e)}`);
         }
       }
       break;
     }
     case 'poses':
-      pending = msg.poses;
+      pendingIdle = msg.poses;
       $('sim-time').textContent = `${fmt(msg.time, 1)} s`;
       $('pelvis-height').textContent = `${fmt(msg.poses[7 * pelvis + 2], 3)} m`; // z-up
       break;
@@ -81,80 +105,253 @@ worker.onmessage = (ev: MessageEvent<DemoMessage>) => {
       $('engine-rate').textContent = `${fmt(msg.stepsPerSecond)} steps/s`;
       break;
     case 'error':
-      showError(msg.fatal ? `Engine failed: ${msg.message}` : `Engine: ${msg.message}`);
+      showEngineError(msg.fatal ? `Engine failed: ${msg.message}` : `Engine: ${msg.message}`);
       break;
   }
 };
-worker.onerror = (ev) => showError(`Engine worker failed: ${ev.message || 'could not start (see the browser console)'}`);
+demoWorker.onerror = (ev) => showEngineError(`Engine worker failed: ${ev.message || 'could not start (see the browser console)'}`);
 
-window.addEventListener('pagehide', () => {
-  worker.terminate();
-  character?.dispose();
-  view?.dispose();
-});
+// ---- the current motion and the tracker worker ----
 
-// ---- tracking the demo motion (tracker worker with its own sampler pool) ----
-
-const trackForm = $('track-form') as HTMLFormElement;
-const input = (id: string): HTMLInputElement => $(id) as HTMLInputElement;
-let tracker: Worker | null = null;
-
-function parseFrameRange(v: string): [number, number] {
-  const m = /^\s*(\d+)\s*:\s*(\d+)\s*$/.exec(v);
-  if (!m || Number(m[2]) <= Number(m[1])) throw new Error(`Frames must look like A:B with B > A (e.g. 0:89), got '${v}'`);
-  return [Number(m[1]), Number(m[2])];
+interface CurrentMotion {
+  source: MotionSource;
+  name: string;
+  frames: number;
 }
+let current: CurrentMotion = { source: { kind: 'demo' }, name: 'demo', frames: 0 };
+let loadId = 0;
+let afterLoad: (() => void) | null = null;
+let tracking = false;
+let trackerWorker: Worker | null = null;
 
-trackForm.addEventListener('submit', (ev) => {
-  ev.preventDefault();
-  let frames: [number, number];
-  try {
-    frames = parseFrameRange(input('track-frames').value);
-  } catch (e) {
-    $('track-status').textContent = (e as Error).message;
+function tracker(): Worker {
+  if (trackerWorker) return trackerWorker;
+  const w = new Worker(new URL('./workers/tracker.worker.ts', import.meta.url), { type: 'module' });
+  w.onmessage = (e: MessageEvent<TrackerMessage>) => {
+    // Each handler is measured (performance 'measure' entries "mocon:<type>"):
+    // the page's own work per message must stay far below a long task.
+    const t0 = performance.now();
+    onTrackerMessage(e.data);
+    performance.measure(`mocon:${e.data.type}`, { start: t0, end: performance.now() });
+  };
+  w.onerror = (e) => {
+    e.preventDefault();
+    messages.show(`Tracker worker failed: ${e.message || 'could not start (see the browser console)'}`);
+    w.terminate();
+    trackerWorker = null;
+    if (tracking) endTracking('tracking stopped: the tracker worker failed');
+  };
+  trackerWorker = w;
+  return w;
+}
+const send = (m: TrackerRequest, transfer: Transferable[] = []): void => tracker().postMessage(m, transfer);
+
+function loadMotion(source: MotionSource, then: (() => void) | null = null): void {
+  if (tracking) {
+    messages.show(`${source.kind === 'file' ? source.name : 'demo'}: not loaded, a tracking run is in progress (cancel it first)`);
     return;
   }
-  const settings = {
-    samples: Number(input('track-samples').value), saved: Number(input('track-saved').value),
-    seed: Number(input('track-seed').value), first: frames[0], last: frames[1],
-  };
-  tracker?.terminate();
-  tracker = new Worker(new URL('./workers/tracker.worker.ts', import.meta.url), { type: 'module' });
-  ($('track-start') as HTMLButtonElement).disabled = true;
-  ($('track-cancel') as HTMLButtonElement).disabled = false;
-  $('track-status').textContent = 'starting…';
-  $('track-hash').textContent = '–';
-  tracker.onmessage = (e: MessageEvent<TrackerMessage>) => {
-    const m = e.data;
-    const progress = $('track-progress') as HTMLProgressElement;
-    if (m.type === 'progress') {
+  afterLoad = then;
+  $('motion-status').textContent = `reading ${source.kind === 'file' ? source.name : 'the demo motion'}…`;
+  // The worker gets a copy: `current` keeps the bytes for tracking and links.
+  const copy: MotionSource = source.kind === 'file' ? { kind: 'file', name: source.name, bytes: source.bytes.slice() } : source;
+  send({ type: 'load', id: ++loadId, source: copy }, copy.kind === 'file' ? [copy.bytes.buffer] : []);
+  pendingSource = source;
+}
+let pendingSource: MotionSource | null = null;
+
+function onTrackerMessage(m: TrackerMessage): void {
+  switch (m.type) {
+    case 'loaded': {
+      if (m.id !== loadId || pendingSource === null) return; // superseded by a later drop
+      current = { source: pendingSource, name: m.name, frames: m.frames };
+      pendingSource = null;
+      $('motion-name').textContent = m.name;
+      $('motion-frames').textContent = String(m.frames);
+      $('motion-source-frames').textContent = String(m.sourceFrames);
+      $('motion-source-fps').textContent = fmt(m.sourceFps, m.sourceFps % 1 ? 2 : 0);
+      $('motion-status').textContent = m.warnings.length ? `warnings: ${m.warnings.join('; ')}` : '';
+      $('reference-hash').textContent = m.referenceHash;
+      clearResult();
+      stage.setReference(m.description, m.poses);
+      timeline.setLength(m.frames);
+      timeline.start();
+      updateShareLink();
+      const then = afterLoad;
+      afterLoad = null;
+      then?.();
+      return;
+    }
+    case 'load-error':
+      if (m.id !== loadId) return;
+      pendingSource = null;
+      afterLoad = null;
+      $('motion-status').textContent = '';
+      messages.show(`Not loaded, the current motion (${current.name}) stays: ${m.message}`);
+      return;
+    case 'progress': {
+      const progress = $('track-progress') as HTMLProgressElement;
       progress.max = m.total;
       progress.value = m.done;
       $('track-status').textContent =
         `${m.done}/${m.total} frames · ${fmt(m.framesPerSecond, 2)} frames/s · ETA ${fmt(m.etaSeconds)} s · best cost ${fmt(m.bestCost, 2)}`;
       return;
     }
-    ($('track-start') as HTMLButtonElement).disabled = false;
-    ($('track-cancel') as HTMLButtonElement).disabled = true;
-    if (m.type === 'error') {
-      $('track-status').textContent = `Tracking failed: ${m.message}`;
+    case 'candidates':
+      timeline.pause();
+      timeline.seek(m.frame);
+      stage.showCandidates(m.frame, m.poses, m.costs);
+      return;
+    case 'done': {
+      endTracking(
+        `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}`}: ` +
+          `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s`,
+      );
+      $('track-hash').textContent = m.hash;
+      $('track-hash').title = `reference hash ${m.referenceHash}`;
+      stage.setResult(m.poses, m.first);
+      if (idle) idle.group.visible = false;
+      timeline.setLength(m.frames, m.failedFrames);
+      $('results').hidden = false;
+      plots.show(m.series, m.frames, m.failedFrames);
+      renderMetrics($('metrics') as HTMLTableElement, m.report);
+      exportPanel.setAvailable(true);
+      timeline.start();
       return;
     }
-    $('track-hash').textContent = m.hash;
-    $('track-hash').title = `reference hash ${m.referenceHash}`;
-    $('track-status').textContent =
-      `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}`}: ` +
-      `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s`;
-  };
-  tracker.onerror = (e) => {
-    $('track-status').textContent = `Tracker worker failed: ${e.message}`;
-    ($('track-start') as HTMLButtonElement).disabled = false;
-  };
-  const request: TrackerRequest = { type: 'track', source: { kind: 'demo' }, settings, workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)) };
-  tracker.postMessage(request);
-});
+    case 'file':
+      exportPanel.save(m.name, m.bytes);
+      return;
+    case 'error':
+      if (tracking) endTracking(`Tracking failed: ${m.message}`);
+      messages.show(tracking ? `Tracking failed: ${m.message}` : m.message);
+      return;
+  }
+}
 
-$('track-cancel').addEventListener('click', () => {
-  const request: TrackerRequest = { type: 'cancel' };
-  tracker?.postMessage(request);
+function clearResult(): void {
+  stage.clearResult();
+  if (idle) idle.group.visible = true;
+  plots.clear();
+  $('results').hidden = true;
+  exportPanel.setAvailable(false);
+  $('track-hash').textContent = '–';
+}
+
+function endTracking(status: string): void {
+  tracking = false;
+  stage.clearCandidates();
+  $('track-status').textContent = status;
+  button('track-start').disabled = false;
+  button('track-cancel').disabled = true;
+  settingsForm.setEnabled(true);
+}
+
+function startTracking(): void {
+  if (tracking) return;
+  let settings;
+  try {
+    settings = settingsForm.read();
+  } catch (e) {
+    $('track-status').textContent = errorText(e);
+    return;
+  }
+  clearResult();
+  tracking = true;
+  button('track-start').disabled = true;
+  button('track-cancel').disabled = false;
+  settingsForm.setEnabled(false);
+  $('track-status').textContent = 'starting…';
+  ($('track-progress') as HTMLProgressElement).value = 0;
+  const source = current.source.kind === 'file'
+    ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
+    : current.source;
+  send({
+    type: 'track', source, settings, candidates: MAX_CANDIDATES,
+    workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)),
+  }, source.kind === 'file' ? [source.bytes.buffer] : []);
+  updateShareLink();
+}
+
+($('track-form') as HTMLFormElement).addEventListener('submit', (ev) => {
+  ev.preventDefault();
+  startTracking();
+});
+button('track-cancel').addEventListener('click', () => send({ type: 'cancel' }));
+
+const exportPanel = new ExportPanel((format: MotionFormat) => send({ type: 'export', format }), view, (msg) => messages.show(msg));
+
+// ---- timeline, view toggles ----
+
+timeline.onFrame((f) => {
+  stage.showFrame(f);
+  plots.setFrame(f);
+});
+const ghostBeside = input('ghost-beside');
+ghostBeside.addEventListener('change', () => stage.setGhostBeside(ghostBeside.checked));
+stage.setGhostBeside(ghostBeside.checked);
+
+// ---- motion input ----
+
+installMotionInput(document.body, input('file-picker'), (f) => loadMotion({ kind: 'file', name: f.name, bytes: f.bytes }), (msg) => messages.show(msg));
+button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' }));
+
+// ---- shareable link ----
+
+function shareState(run: boolean): ShareState {
+  const settings = settingsForm.read();
+  const s = current.source;
+  return { source: s.kind === 'demo' ? s : { kind: 'clip', name: s.name, bytes: s.bytes }, settings, run };
+}
+
+function updateShareLink(): void {
+  const out = input('share-url');
+  try {
+    out.value = `${location.origin}${location.pathname}${location.search}#${encodeShare(shareState(true))}`;
+    $('share-status').textContent = '';
+  } catch (e) {
+    out.value = '';
+    $('share-status').textContent = errorText(e);
+  }
+}
+
+button('share-copy').addEventListener('click', async () => {
+  updateShareLink();
+  const url = input('share-url').value;
+  if (!url) return;
+  try {
+    await navigator.clipboard.writeText(url);
+    $('share-status').textContent = 'copied';
+  } catch {
+    input('share-url').select();
+    $('share-status').textContent = 'select and copy the link above';
+  }
+});
+for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames']) input(id).addEventListener('change', updateShareLink);
+
+function openFromLink(): void {
+  let state: ShareState | null = null;
+  try {
+    state = decodeShare(location.hash);
+  } catch (e) {
+    messages.show(`${errorText(e)}. Opened the demo with default settings instead.`);
+  }
+  if (state === null) {
+    loadMotion({ kind: 'demo' });
+    return;
+  }
+  settingsForm.set(state.settings);
+  const source: MotionSource = state.source.kind === 'demo' ? state.source : { kind: 'file', name: state.source.name, bytes: state.source.bytes };
+  loadMotion(source, state.run ? startTracking : null);
+}
+
+openFromLink();
+
+window.addEventListener('pagehide', () => {
+  demoWorker.terminate();
+  trackerWorker?.terminate();
+  idle?.dispose();
+  stage.dispose();
+  plots.clear();
+  view?.dispose();
 });

@@ -11,6 +11,7 @@ import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion, writeMotion } from '../motion/index';
 import { physicalToReference } from '../tracking/export';
+import { physicalExtras } from './physical-extras';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
@@ -19,6 +20,7 @@ import type { MotionFormat, ReferenceMotion } from '../motion/types';
 
 /** `mocon track demo …` tracks the app's built-in demo motion. */
 export const DEMO = 'demo';
+export { physicalExtras };
 export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
 export interface TrackOptions {
@@ -40,16 +42,6 @@ export function parseFrames(v: string | undefined): [number, number] {
   const b = m[2] ? Number(m[2]) : Infinity;
   if (!(b > a)) throw new Error(`--frames: B must be greater than A, got '${v}'`);
   return [a, b];
-}
-
-export function physicalExtras(m: PhysicalMotion): Record<string, { shape: number[]; data: ArrayLike<number> }> {
-  return {
-    sim_qpos: { shape: [m.frames, m.nq], data: m.qpos },
-    sim_cost: { shape: [m.frames], data: m.cost },
-    sim_contacts: { shape: [m.frames, 3], data: m.contacts },
-    sim_torques: { shape: [m.frames, 51], data: m.torques },
-    sim_failed_frames: { shape: [m.failedFrames.length], data: m.failedFrames },
-  };
 }
 
 /** The tracker settings and worker count of track options, checked (shared with `mocon batch`). */

@@ -1,65 +1,221 @@
-// Tracker worker: runs one tracking session off the main thread, with its own
-// pool of sampler workers (nested Web Workers), and reports progress.
-// In:  { type: 'track', source, settings, workers } | { type: 'cancel' }
-// Out: TrackerMessage
+// Tracker worker: everything heavy the page needs, off the main thread.
+//  - load:   parse a dropped motion (or the demo), map it to the character,
+//            pose the character for every reference frame (the ghost)
+//  - track:  one tracking session with its own pool of sampler workers
+//            (nested Web Workers); per frame the body poses of the best saved
+//            states (the candidates) and their costs; at the end the result,
+//            its body poses, per-frame series and the metrics report
+//  - export: the last result as .npz / .json / .bvh bytes
+// In: TrackerRequest; out: TrackerMessage. Arrays travel as transferables.
 import demoBvhUrl from '@motion-data/Boxing_Toes.bvh?url';
 
+import { physicalExtras } from '../cli/physical-extras';
+import type { CharacterDescription, Core, Sim } from '../engine/core';
 import { loadCoreBrowser } from '../engine/load-browser';
+import { globalMpjpePerFrame, type TrackingReport } from '../metrics/index';
 import { demoMotion } from '../motion/demo';
-import { readMotion } from '../motion/index';
+import { fkAll } from '../motion/fk';
+import { readMotion, writeMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
+import { evaluateTracking, referenceOnFloor } from '../tracking/evaluate';
+import { physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
+import { makeReference, type TrackingReference } from '../tracking/reference';
 import { trackMotion } from '../tracking/session';
-import { floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
+import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 
 export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; bytes: Uint8Array };
 
 export type TrackerRequest =
-  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number }
-  | { type: 'cancel' };
+  | { type: 'load'; id: number; source: MotionSource }
+  /** candidates: how many of the best saved states to pose and send per frame (default 0) */
+  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number }
+  | { type: 'cancel' }
+  | { type: 'export'; format: MotionFormat };
+
+/** Per-frame series of a result, index = result frame. */
+export interface ResultSeries {
+  cost: Float64Array;
+  /** pelvis height above the floor, m */
+  rootHeight: Float64Array;
+  /** frames × 3: contacts of the left foot, right foot, other bodies */
+  contacts: Float64Array;
+  /** global MPJPE against the reference, mm */
+  jointError: Float64Array;
+}
 
 export type TrackerMessage =
+  | {
+    type: 'loaded'; id: number; name: string; sourceFps: number; sourceFrames: number;
+    /** 30 Hz reference frames */
+    frames: number; nbody: number; description: CharacterDescription;
+    /** frames × nbody × 7 body poses of the character posed at the reference (world, z-up) */
+    poses: Float64Array; referenceHash: string; warnings: string[];
+  }
+  | { type: 'load-error'; id: number; message: string }
   | { type: 'progress'; done: number; total: number; framesPerSecond: number; etaSeconds: number; bestCost: number; retries: number; samplesPerSecond: number }
-  | { type: 'done'; hash: string; referenceHash: string; success: boolean; cancelled: boolean; frames: number; failedFrames: number[]; seconds: number; samplesPerSecond: number; qpos: Float64Array; nq: number }
+  /** frame: reference frame the candidates reached; poses: count × nbody × 7; costs best first */
+  | { type: 'candidates'; frame: number; count: number; poses: Float64Array; costs: Float64Array }
+  | {
+    type: 'done'; hash: string; referenceHash: string; success: boolean; cancelled: boolean; frames: number; failedFrames: number[];
+    seconds: number; samplesPerSecond: number; qpos: Float64Array; nq: number;
+    /** first reference frame of the result */
+    first: number;
+    /** frames × nbody × 7 body poses of the result */
+    poses: Float64Array;
+    series: ResultSeries;
+    /** null when the result is too short to measure */
+    report: TrackingReport | null;
+  }
+  | { type: 'file'; format: MotionFormat; name: string; bytes: Uint8Array }
   | { type: 'error'; message: string };
 
 let abort: AbortController | null = null;
+let corePromise: Promise<Core> | null = null;
+let last: { result: PhysicalMotion; reference: TrackingReference; name: string } | null = null;
 const post = (m: TrackerMessage, transfer: Transferable[] = []): void => postMessage(m, { transfer });
+const message = (e: unknown): string => (e instanceof Error ? e.message : String(e));
 
-async function loadSource(source: MotionSource) {
+function core(): Promise<Core> {
+  corePromise ??= loadCoreBrowser();
+  return corePromise;
+}
+
+async function loadSource(source: MotionSource): Promise<ReferenceMotion> {
   if (source.kind === 'file') return readMotion(source.bytes, source.name);
   const res = await fetch(demoBvhUrl);
   if (!res.ok) throw new Error(`cannot fetch the demo motion: HTTP ${res.status}`);
   return demoMotion(await res.text());
 }
 
-self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
-  const msg = ev.data;
-  if (msg.type === 'cancel') {
-    abort?.abort();
-    return;
+/** Body poses (frames × nbody × 7) of a qpos sequence. */
+function posesOf(sim: Sim, qpos: Float64Array, nq: number, frames: number): Float64Array {
+  const state = new Float64Array(sim.dims.state);
+  const nb = 7 * sim.dims.nbody;
+  const out = new Float64Array(frames * nb);
+  for (let f = 0; f < frames; f++) {
+    state.set(qpos.subarray(f * nq, (f + 1) * nq), 1);
+    sim.setState(state);
+    out.set(sim.bodyPoses(), f * nb);
   }
-  abort = new AbortController();
+  return out;
+}
+
+async function load(id: number, source: MotionSource): Promise<void> {
+  const c = await core();
+  const motion = await loadSource(source);
+  const character = c.buildCharacter();
   try {
-    const core = await loadCoreBrowser();
-    const motion = await loadSource(msg.source);
-    const { result, reference } = await trackMotion(core, motion, spawnBrowserWorker, msg.workers, msg.settings, {
+    const sim = character.simulate();
+    try {
+      const ref = makeReference(motion, character, sim);
+      const poses = posesOf(sim, ref.qpos, ref.nq, ref.frames);
+      post({
+        type: 'loaded', id, name: source.kind === 'demo' ? 'demo' : source.name,
+        sourceFps: motion.meta.sourceFps, sourceFrames: motion.meta.sourceFrames,
+        frames: ref.frames, nbody: sim.dims.nbody, description: character.description, poses,
+        referenceHash: await floatsHash(ref.qpos), warnings: motion.meta.warnings ?? [],
+      }, [poses.buffer]);
+    } finally {
+      sim.free();
+    }
+  } finally {
+    character.free();
+  }
+}
+
+async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<void> {
+  abort = new AbortController();
+  last = null;
+  const c = await core();
+  const motion = await loadSource(msg.source);
+  const character = c.buildCharacter();
+  const sim = character.simulate();
+  try {
+    const wanted = Math.max(0, Math.floor(msg.candidates ?? 0));
+    const S = sim.dims.state;
+    const { result, reference } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, msg.settings, {
       signal: abort.signal,
-      onProgress: (p) => post({
-        type: 'progress', done: p.done, total: p.total, framesPerSecond: p.framesPerSecond, etaSeconds: p.etaSeconds,
-        bestCost: p.bestCost, retries: p.retries, samplesPerSecond: p.samplesPerSecond,
-      }),
+      onProgress: (p) => {
+        post({
+          type: 'progress', done: p.done, total: p.total, framesPerSecond: p.framesPerSecond, etaSeconds: p.etaSeconds,
+          bestCost: p.bestCost, retries: p.retries, samplesPerSecond: p.samplesPerSecond,
+        });
+        const count = Math.min(wanted, Math.floor(p.elites.length / S));
+        if (count === 0) return;
+        const nb = 7 * sim.dims.nbody;
+        const poses = new Float64Array(count * nb);
+        for (let i = 0; i < count; i++) {
+          sim.setState(p.elites.subarray(i * S, (i + 1) * S));
+          poses.set(sim.bodyPoses(), i * nb);
+        }
+        // The elites are the K lowest costs of the frame, best first.
+        const costs = Float64Array.from(p.costs).sort().slice(0, count);
+        post({ type: 'candidates', frame: p.frame, count, poses, costs }, [poses.buffer, costs.buffer]);
+      },
     });
     const hash = await resultHash(result);
     const referenceHash = await floatsHash(reference.qpos);
+    const poses = posesOf(sim, result.qpos, result.nq, result.frames);
+    const nb = 7 * sim.dims.nbody;
+    const pelvis = Math.max(0, reference.description.bodies.findIndex((b) => b.parent === 0));
+    const rootHeight = new Float64Array(result.frames);
+    for (let f = 0; f < result.frames; f++) rootHeight[f] = poses[f * nb + 7 * pelvis + 2];
+    const out = physicalToReference(result, reference);
+    const input = referenceOnFloor(reference, result.first, result.frames);
+    const jointError = globalMpjpePerFrame(
+      { fps: out.fps, frames: out.frames, joints: fkAll(out) },
+      { fps: input.fps, frames: input.frames, joints: fkAll(input) },
+    ).map((m) => m * 1000);
+    let report: TrackingReport | null = null;
+    if (result.frames >= 3) report = evaluateTracking(result, reference, sim);
+    last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, '') };
     const s = result.stats;
+    const series: ResultSeries = { cost: result.cost.slice(), rootHeight, contacts: result.contacts.slice(), jointError };
+    const qpos = result.qpos.slice(); // the worker keeps its own for export
     post({
       type: 'done', hash, referenceHash, success: result.success, cancelled: result.cancelled, frames: result.frames,
       failedFrames: result.failedFrames, seconds: s.seconds, samplesPerSecond: s.samplesEvaluated / s.seconds,
-      qpos: result.qpos, nq: result.nq,
-    }, [result.qpos.buffer]);
-  } catch (e) {
-    post({ type: 'error', message: e instanceof Error ? e.message : String(e) });
+      qpos, nq: result.nq, first: result.first, poses, series, report,
+    }, [qpos.buffer, poses.buffer, series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer]);
   } finally {
     abort = null;
+    sim.free();
+    character.free();
+  }
+}
+
+function exportResult(format: MotionFormat): void {
+  if (last === null) throw new Error('export: there is no tracking result yet; press Track first');
+  const { result, reference, name } = last;
+  const bytes = writeMotion(physicalToReference(result, reference), format, { npz: { extra: physicalExtras(result) } });
+  post({ type: 'file', format, name: `${name}-physical.${format}`, bytes }, [bytes.buffer]);
+}
+
+self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
+  const msg = ev.data;
+  switch (msg.type) {
+    case 'cancel':
+      abort?.abort();
+      return;
+    case 'load':
+      try {
+        await load(msg.id, msg.source);
+      } catch (e) {
+        post({ type: 'load-error', id: msg.id, message: message(e) });
+      }
+      return;
+    case 'track':
+      try {
+        await run(msg);
+      } catch (e) {
+        post({ type: 'error', message: message(e) });
+      }
+      return;
+    case 'export':
+      try {
+        exportResult(msg.format);
+      } catch (e) {
+        post({ type: 'error', message: message(e) });
+      }
   }
 };

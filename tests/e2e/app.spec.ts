@@ -1,0 +1,229 @@
+// The app as a user drives it: the demo opens ready to track, a 30-frame
+// track gives the CLI's hash, its shared link reproduces it in a fresh page,
+// dropped files load (or fail readably without replacing the motion), and
+// the result view renders.
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+
+import { expect, test, type Page } from '@playwright/test';
+
+const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
+
+function cliHash(): string {
+  const out = join(mkdtempSync(join(tmpdir(), 'mocon-e2e-')), 'cli.npz');
+  const r = spawnSync('node', [resolve('bin/mocon.js'), 'track', 'demo', '--out', out, '--quiet',
+    '--samples', settings.samples, '--saved', settings.saved, '--seed', settings.seed, '--frames', settings.frames], { encoding: 'utf8' });
+  const m = /result hash ([0-9a-f]{64})/.exec(r.stderr);
+  if (!m) throw new Error(`the CLI printed no hash (exit ${r.status}): ${r.stderr}`);
+  return m[1];
+}
+
+function watchProblems(page: Page): string[] {
+  const problems: string[] = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(m.text());
+  });
+  page.on('pageerror', (e) => problems.push(e.message));
+  return problems;
+}
+
+/** Records main-thread long tasks from page start (durations in ms). */
+async function recordLongTasks(page: Page): Promise<void> {
+  await page.addInitScript(() => {
+    const w = window as unknown as { longTasks: { start: number; duration: number }[] };
+    w.longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) w.longTasks.push({ start: e.startTime, duration: e.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+}
+
+async function canvasVariance(page: Page, png: Buffer): Promise<number> {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight);
+    const ctx = c.getContext('2d')!;
+    ctx.drawImage(img, 0, 0);
+    const px = ctx.getImageData(0, 0, c.width, c.height).data;
+    let variance = 0;
+    for (let ch = 0; ch < 3; ch++) {
+      let s = 0;
+      let s2 = 0;
+      for (let i = ch; i < px.length; i += 4) {
+        s += px[i];
+        s2 += px[i] * px[i];
+      }
+      const n = px.length / 4;
+      variance += s2 / n - (s / n) ** 2;
+    }
+    return variance / 3;
+  }, png.toString('base64'));
+}
+
+test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fresh page', async ({ page, context }, testInfo) => {
+  test.setTimeout(240_000);
+  const expected = cliHash();
+  const problems = watchProblems(page);
+  await recordLongTasks(page);
+  await page.setViewportSize({ width: 1200, height: 800 });
+  await page.goto('/');
+
+  // Opens with the demo loaded and Track available, quickly.
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await expect(page.locator('#motion-frames')).toHaveText(/^\d+$/);
+  await expect(page.locator('#track-start')).toBeEnabled();
+  await expect(page.locator('#first-frame')).toHaveText(/^[\d,]+ ms$/, { timeout: 20_000 });
+  const firstFrameMs = Number((await page.locator('#first-frame').textContent())!.replace(/[^\d]/g, ''));
+  expect(firstFrameMs).toBeLessThanOrEqual(3000);
+  await expect(page.locator('#track-prior')).toBeDisabled();
+
+  await page.fill('#track-samples', settings.samples);
+  await page.fill('#track-saved', settings.saved);
+  await page.fill('#track-seed', settings.seed);
+  await page.fill('#track-frames', settings.frames);
+  const trackStart = await page.evaluate(() => performance.now());
+  await page.click('#track-start');
+  await expect(page.locator('#track-status')).toHaveText(/frames\/s · ETA/, { timeout: 30_000 });
+  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
+  const trackEnd = await page.evaluate(() => performance.now());
+  await expect(page.locator('#track-status')).toHaveText(/: 30 frames in/);
+  expect(await page.locator('#track-hash').textContent()).toBe(expected);
+
+  // The page stayed responsive while tracking: the page's own work per
+  // tracker message and per animation frame (measured by the app) stays far
+  // below a 50 ms long task. (Headless Chromium's software WebGL makes every
+  // render itself a long task here; the browser's long tasks are reported.)
+  const own = await page.evaluate(([a, b]) => performance.getEntriesByType('measure')
+    .filter((m) => m.name.startsWith('mocon:') && m.startTime >= a && m.startTime <= b)
+    .map((m) => ({ name: m.name, duration: m.duration })), [trackStart, trackEnd]);
+  const longTasks = await page.evaluate(([a, b]) => (window as unknown as { longTasks: { start: number; duration: number }[] }).longTasks
+    .filter((t) => t.start >= a && t.start <= b).map((t) => t.duration), [trackStart, trackEnd]);
+  const worst = new Map<string, number>();
+  for (const m of own) worst.set(m.name, Math.max(worst.get(m.name) ?? 0, m.duration));
+  console.log(`first frame ${firstFrameMs} ms; page work per event during tracking, max: ${[...worst].map(([k, v]) => `${k} ${v.toFixed(1)} ms`).join(', ')}; ` +
+    `browser long tasks: ${longTasks.length}, max ${Math.max(0, ...longTasks).toFixed(0)} ms`);
+  expect(worst.get('mocon:progress')).toBeDefined();
+  expect(worst.get('mocon:candidates')).toBeDefined();
+  for (const [name, ms] of worst) if (name !== 'mocon:done') expect(ms, name).toBeLessThan(50);
+
+  // Result view: plots, metrics, timeline over the 30 result frames, export.
+  await expect(page.locator('#results')).toBeVisible();
+  await expect(page.locator('#plots .uplot')).toHaveCount(4);
+  await expect(page.locator('#metrics')).toContainText('floor penetration');
+  await expect(page.locator('#tl-frame')).toHaveText(/^\d+ \/ 30$/);
+  await page.locator('#tl-play').focus();
+  await page.keyboard.press('Space'); // pause (it plays after tracking)
+  await page.locator('body').click({ position: { x: 600, y: 400 } });
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowRight');
+  await expect(page.locator('#tl-frame')).toHaveText('2 / 30');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+  expect(download.suggestedFilename()).toBe('demo-physical.json');
+  const exported = JSON.parse(readFileSync((await download.path())!, 'utf8')) as { format: string; frames: number };
+  expect(exported.format).toBe('mocon-motion');
+  expect(exported.frames).toBe(30);
+
+  // The canvas renders the result (artefact saved), WebGL context alive.
+  const canvas = page.locator('#view canvas');
+  const shot = await canvas.screenshot({ path: testInfo.outputPath('result-view.png') });
+  await page.screenshot({ path: testInfo.outputPath('result-page.png') });
+  await testInfo.attach('result-view', { body: shot, contentType: 'image/png' });
+  expect(await canvasVariance(page, shot)).toBeGreaterThan(100);
+  const lost = await canvas.evaluate((c: HTMLCanvasElement) => (c.getContext('webgl2') ?? c.getContext('webgl'))?.isContextLost() ?? true);
+  expect(lost).toBe(false);
+
+  // The shared link, opened in a fresh page, restores demo, settings, seed and runs to the same hash.
+  const link = await page.locator('#share-url').inputValue();
+  expect(link).toContain('src=demo');
+  expect(link).toContain('run=1');
+  await expect(page.locator('#messages')).toBeHidden();
+  expect(problems).toEqual([]);
+
+  const fresh = await context.newPage();
+  const freshProblems = watchProblems(fresh);
+  await fresh.goto(link);
+  await expect(fresh.locator('#track-samples')).toHaveValue(settings.samples);
+  await expect(fresh.locator('#track-saved')).toHaveValue(settings.saved);
+  await expect(fresh.locator('#track-seed')).toHaveValue(settings.seed);
+  await expect(fresh.locator('#track-frames')).toHaveValue(settings.frames);
+  await expect(fresh.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await expect(fresh.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
+  expect(await fresh.locator('#track-hash').textContent()).toBe(expected);
+  expect(freshProblems).toEqual([]);
+});
+
+/** Drops one file on the page the way a browser does: a DragEvent carrying a DataTransfer. */
+async function dropFile(page: Page, name: string, text: string): Promise<void> {
+  await page.evaluate(([n, t]) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([t], n, { type: 'application/octet-stream' }));
+    for (const type of ['dragenter', 'dragover', 'drop']) {
+      document.body.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, [name, text]);
+}
+
+test('a dropped BVH loads and shows its frame count; a corrupt one shows an error and keeps it', async ({ page }) => {
+  const problems = watchProblems(page);
+  const bvh = readFileSync(resolve('.cache/motion/01_01.bvh'), 'utf8');
+  const declared = /Frames:\s*(\d+)/.exec(bvh)![1];
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  const demoFrames = await page.locator('#motion-frames').textContent();
+
+  await dropFile(page, '01_01.bvh', bvh);
+  await expect(page.locator('#motion-name')).toHaveText('01_01.bvh', { timeout: 20_000 });
+  await expect(page.locator('#motion-source-frames')).toHaveText(declared);
+  await expect(page.locator('#motion-source-fps')).toHaveText('120');
+  const frames = await page.locator('#motion-frames').textContent();
+  expect(frames).toMatch(/^\d+$/);
+  expect(frames).not.toBe(demoFrames);
+  await expect(page.locator('#tl-frame')).toHaveText(new RegExp(`^\\d+ / ${frames}$`));
+
+  // Corrupt: the hierarchy cut off in the middle.
+  await dropFile(page, 'corrupt.bvh', bvh.slice(0, 900));
+  await expect(page.locator('#messages')).toContainText(/corrupt\.bvh/, { timeout: 20_000 });
+  await expect(page.locator('#messages')).toContainText('the current motion (01_01.bvh) stays');
+  await expect(page.locator('#motion-name')).toHaveText('01_01.bvh');
+  await expect(page.locator('#motion-frames')).toHaveText(frames!);
+
+  // Not a motion at all.
+  await dropFile(page, 'notes.txt', 'hello');
+  await expect(page.locator('#messages li')).toHaveCount(2);
+  await expect(page.locator('#messages li').nth(1)).toContainText('.npz, .json or .bvh');
+  await expect(page.locator('#motion-name')).toHaveText('01_01.bvh');
+  expect(problems).toEqual([]);
+});
+
+test('a small dropped clip travels in the link; a bad link is a readable error', async ({ page, context }) => {
+  const bvh = readFileSync(resolve('.cache/motion/01_01.bvh'), 'utf8');
+  // The first 30 frames (0.25 s at 120 fps) of the CMU clip: 12 KB in the link.
+  const [head, motion] = bvh.split(/^MOTION\s*$/m);
+  const lines = motion.trim().split('\n');
+  const frameTime = lines.find((l) => l.startsWith('Frame Time'))!;
+  const data = lines.filter((l) => /^[-\d]/.test(l.trim())).slice(0, 30);
+  const clip = `${head}MOTION\nFrames: ${data.length}\n${frameTime}\n${data.join('\n')}\n`;
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await dropFile(page, 'clip.bvh', clip);
+  await expect(page.locator('#motion-name')).toHaveText('clip.bvh', { timeout: 20_000 });
+  const refHash = await page.locator('#reference-hash').textContent();
+  const link = await page.locator('#share-url').inputValue();
+  expect(link).toContain('src=clip');
+  expect(link.length).toBeLessThan(20_000);
+
+  const fresh = await context.newPage();
+  await fresh.goto(link.replace('&run=1', ''));
+  await expect(fresh.locator('#motion-name')).toHaveText('clip.bvh', { timeout: 20_000 });
+  await expect(fresh.locator('#reference-hash')).toHaveText(refHash!);
+  await expect(fresh.locator('#track-hash')).toHaveText('–');
+
+  const bad = await context.newPage();
+  await bad.goto('/#v=1&src=demo&samples=abc&saved=6&seed=1&frames=0:29');
+  await expect(bad.locator('#messages')).toContainText("shared link: samples: must be an integer in [1, 1000000], got 'abc'", { timeout: 20_000 });
+  await expect(bad.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+});

@@ -1,0 +1,87 @@
+// Per-frame plots of a result (uPlot): cost, root height, foot contacts and
+// joint error; failed frames shaded, the timeline's frame as a cursor line.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+
+import type { ResultSeries } from '../workers/tracker.worker';
+
+interface PlotSpec {
+  title: string;
+  series: { label: string; stroke: string; values: (s: ResultSeries, f: number) => number }[];
+}
+
+const SPECS: PlotSpec[] = [
+  { title: 'tracking cost', series: [{ label: 'cost', stroke: '#8a3ffc', values: (s, f) => s.cost[f] }] },
+  { title: 'root height (m)', series: [{ label: 'pelvis z', stroke: '#1f6feb', values: (s, f) => s.rootHeight[f] }] },
+  {
+    title: 'floor contacts',
+    series: [
+      { label: 'left foot', stroke: '#d4380d', values: (s, f) => s.contacts[3 * f] },
+      { label: 'right foot', stroke: '#389e0d', values: (s, f) => s.contacts[3 * f + 1] },
+      { label: 'other', stroke: '#8c8c8c', values: (s, f) => s.contacts[3 * f + 2] },
+    ],
+  },
+  { title: 'joint error (mm, global MPJPE)', series: [{ label: 'error', stroke: '#cf1322', values: (s, f) => s.jointError[f] }] },
+];
+
+export class Plots {
+  private plots: uPlot[] = [];
+  private frame = 0;
+  private failed: number[] = [];
+
+  constructor(private readonly container: HTMLElement) {}
+
+  show(series: ResultSeries, frames: number, failed: number[]): void {
+    this.clear();
+    this.failed = failed;
+    const x = Float64Array.from({ length: frames }, (_, i) => i);
+    const width = Math.max(200, this.container.clientWidth - 8);
+    for (const spec of SPECS) {
+      const div = document.createElement('div');
+      div.className = 'plot';
+      this.container.append(div);
+      const data: uPlot.AlignedData = [x, ...spec.series.map((s) => Float64Array.from({ length: frames }, (_, f) => s.values(series, f)))];
+      const plot = new uPlot({
+        title: spec.title, width, height: 110,
+        scales: { x: { time: false } },
+        legend: { show: spec.series.length > 1 },
+        cursor: { drag: { x: false, y: false } },
+        series: [{ label: 'frame' }, ...spec.series.map((s) => ({ label: s.label, stroke: s.stroke, width: 1.5, points: { show: false } }))],
+        axes: [{ size: 24 }, { size: 44 }],
+        hooks: { draw: [(u) => this.decorate(u)] },
+      }, data, div);
+      this.plots.push(plot);
+    }
+  }
+
+  /** Moves the cursor line to a frame (redraws without rebuilding paths). */
+  setFrame(frame: number): void {
+    this.frame = frame;
+    for (const p of this.plots) p.redraw(false, false);
+  }
+
+  clear(): void {
+    for (const p of this.plots) p.destroy();
+    this.plots = [];
+    this.container.replaceChildren();
+  }
+
+  private decorate(u: uPlot): void {
+    const { ctx, bbox } = u;
+    ctx.save();
+    ctx.fillStyle = 'rgb(207 19 34 / 0.18)';
+    for (const f of this.failed) {
+      const a = u.valToPos(f - 0.5, 'x', true);
+      const b = u.valToPos(f + 0.5, 'x', true);
+      ctx.fillRect(a, bbox.top, Math.max(1, b - a), bbox.height);
+    }
+    const x = u.valToPos(this.frame, 'x', true);
+    ctx.strokeStyle = '#1d2433';
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(x, bbox.top);
+    ctx.lineTo(x, bbox.top + bbox.height);
+    ctx.stroke();
+    ctx.restore();
+  }
+}

@@ -1,0 +1,117 @@
+// The shareable link: the URL fragment holds the source (the demo, or a small
+// user clip deflated + base64url), the settings and the seed, so that opening
+// it reproduces the same run (`run=1` starts it). Every field is validated with
+// a readable error.
+//   #v=1&src=demo&samples=1000&saved=20&seed=1&frames=0:89&run=1
+//   #v=1&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
+import { deflateSync, inflateSync } from 'fflate';
+
+import { validateSettings, type Settings } from './settings';
+
+export const SHARE_VERSION = 1;
+/** Largest encoded clip a link carries (characters of base64url). */
+export const MAX_CLIP_CHARS = 16 * 1024;
+/** Largest clip accepted from a link once inflated (bytes). */
+const MAX_CLIP_BYTES = 16 * 1024 * 1024;
+
+export type ShareSource = { kind: 'demo' } | { kind: 'clip'; name: string; bytes: Uint8Array };
+
+export interface ShareState {
+  source: ShareSource;
+  settings: Settings;
+  run: boolean;
+}
+
+export class ShareLinkError extends Error {
+  constructor(field: string, message: string) {
+    super(`shared link: ${field}: ${message}`);
+    this.name = 'ShareLinkError';
+  }
+}
+
+export function toBase64Url(bytes: Uint8Array): string {
+  let s = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(s).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+export function fromBase64Url(text: string): Uint8Array {
+  if (!/^[A-Za-z0-9_-]*$/.test(text)) throw new Error('not base64url (A–Z, a–z, 0–9, - and _)');
+  const bin = atob(text.replace(/-/g, '+').replace(/_/g, '/') + '='.repeat((4 - (text.length % 4)) % 4));
+  const out = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
+  return out;
+}
+
+/** The encoded clip, or null when it does not fit in a link. */
+export function encodeClip(bytes: Uint8Array): string | null {
+  const text = toBase64Url(deflateSync(bytes, { level: 9 }));
+  return text.length <= MAX_CLIP_CHARS ? text : null;
+}
+
+/** The fragment (without '#'); throws ShareLinkError if a clip does not fit. */
+export function encodeShare(state: ShareState): string {
+  const p = new URLSearchParams();
+  p.set('v', String(SHARE_VERSION));
+  if (state.source.kind === 'demo') p.set('src', 'demo');
+  else {
+    const clip = encodeClip(state.source.bytes);
+    if (clip === null) {
+      throw new ShareLinkError('clip', `${state.source.name} is too large to put in a link (more than ${MAX_CLIP_CHARS / 1024} KB compressed); share the file and the settings instead`);
+    }
+    p.set('src', 'clip');
+    p.set('name', state.source.name);
+    p.set('clip', clip);
+  }
+  const s = state.settings;
+  p.set('samples', String(s.samples));
+  p.set('saved', String(s.saved));
+  p.set('seed', String(s.seed));
+  p.set('frames', `${s.first}:${s.last}`);
+  if (state.run) p.set('run', '1');
+  return p.toString();
+}
+
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'run']);
+
+/** Parses a fragment (with or without '#'); null when there is none. */
+export function decodeShare(fragment: string): ShareState | null {
+  const text = fragment.replace(/^#/, '');
+  if (text === '') return null;
+  const p = new URLSearchParams(text);
+  for (const k of p.keys()) if (!KNOWN.has(k)) throw new ShareLinkError(k, `unknown field (known: ${[...KNOWN].join(', ')})`);
+  const need = (k: string): string => {
+    const v = p.get(k);
+    if (v === null) throw new ShareLinkError(k, 'missing');
+    return v;
+  };
+  if (need('v') !== String(SHARE_VERSION)) throw new ShareLinkError('v', `version ${SHARE_VERSION} expected, got '${p.get('v')}'`);
+  let source: ShareSource;
+  const src = need('src');
+  if (src === 'demo') source = { kind: 'demo' };
+  else if (src === 'clip') {
+    const name = need('name');
+    if (!/^[^/\\]{1,200}\.(npz|json|bvh)$/i.test(name)) throw new ShareLinkError('name', `a file name ending in .npz, .json or .bvh expected, got '${name}'`);
+    const clip = need('clip');
+    if (clip.length > MAX_CLIP_CHARS * 2) throw new ShareLinkError('clip', `longer than ${MAX_CLIP_CHARS * 2} characters`);
+    let bytes: Uint8Array;
+    try {
+      const packed = fromBase64Url(clip);
+      bytes = inflateSync(packed);
+    } catch (e) {
+      throw new ShareLinkError('clip', `cannot decode the embedded clip (${e instanceof Error ? e.message : String(e)})`);
+    }
+    if (bytes.length > MAX_CLIP_BYTES) throw new ShareLinkError('clip', `inflates to more than ${MAX_CLIP_BYTES} bytes`);
+    source = { kind: 'clip', name, bytes };
+  } else throw new ShareLinkError('src', `'demo' or 'clip' expected, got '${src}'`);
+  let settings: Settings;
+  try {
+    settings = validateSettings({ samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames') });
+  } catch (e) {
+    if (e instanceof ShareLinkError) throw e;
+    throw new Error(`shared link: ${(e as Error).message}`);
+  }
+  const run = p.get('run');
+  if (run !== null && run !== '0' && run !== '1') throw new ShareLinkError('run', `0 or 1 expected, got '${run}'`);
+  return { source, settings, run: run === '1' };
+}

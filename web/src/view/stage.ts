@@ -1,0 +1,136 @@
+// What the scene shows of a motion: the reference as a translucent ghost,
+// the tracked result solid, and during tracking the candidate states of the
+// current frame (translucent, coloured by cost, best first). All poses are
+// nbody × 7 (x, y, z, qw, qx, qy, qz) in simulation coordinates; add `group`
+// under SceneView.world.
+import * as THREE from 'three';
+
+import type { CharacterDescription } from '../engine/core';
+import { CharacterMesh } from './character-mesh';
+
+/** Offset of the ghost in "beside" mode (m, simulation x). */
+const BESIDE = 1.0;
+const GHOST_COLOR = 0xf0a030;
+/** Candidate meshes built with each reference (building them during tracking would stall the page). */
+export const MAX_CANDIDATES = 8;
+
+export class MotionStage {
+  readonly group = new THREE.Group();
+  private ghost: CharacterMesh | null = null;
+  private result: CharacterMesh | null = null;
+  private candidates: CharacterMesh[] = [];
+  private nb = 0;
+  private description: CharacterDescription | null = null;
+  private referencePoses: Float64Array | null = null;
+  private resultPoses: Float64Array | null = null;
+  private resultFirst = 0;
+
+  constructor() {
+    this.group.name = 'motion stage';
+  }
+
+  get hasResult(): boolean {
+    return this.resultPoses !== null;
+  }
+
+  /** A new reference (clears result and candidates). */
+  setReference(desc: CharacterDescription, poses: Float64Array): void {
+    this.clearResult();
+    this.description = desc;
+    this.nb = 7 * desc.bodies.length;
+    this.referencePoses = poses;
+    this.ghost?.dispose();
+    this.ghost = new CharacterMesh(desc, { color: GHOST_COLOR, opacity: 0.35 });
+    this.ghost.group.name = 'reference ghost';
+    this.group.add(this.ghost.group);
+    this.ghost.group.position.x = this.ghostOffset;
+    this.disposeCandidates();
+    for (let i = 0; i < MAX_CANDIDATES; i++) {
+      const c = new CharacterMesh(desc, { opacity: 0.22 });
+      c.group.name = `candidate ${i}`;
+      c.group.visible = false;
+      this.candidates.push(c);
+      this.group.add(c.group);
+    }
+    this.result?.dispose();
+    this.result = new CharacterMesh(desc, { color: 0x4f7cac });
+    this.result.group.name = 'tracked result';
+    this.result.group.visible = false;
+    this.group.add(this.result.group);
+  }
+
+  setResult(poses: Float64Array, first: number): void {
+    if (this.description === null) throw new Error('a result needs its reference first');
+    this.clearCandidates();
+    this.resultPoses = poses;
+    this.resultFirst = first;
+    if (this.result) this.result.group.visible = true;
+  }
+
+  clearResult(): void {
+    this.resultPoses = null;
+    if (this.result) this.result.group.visible = false;
+    this.clearCandidates();
+  }
+
+  setGhostBeside(beside: boolean): void {
+    this.ghostOffset = beside ? BESIDE : 0;
+    if (this.ghost) this.ghost.group.position.x = this.ghostOffset;
+  }
+
+  private ghostOffset = 0;
+
+  /** Shows frame f: of the result when there is one, else of the reference. */
+  showFrame(f: number): void {
+    if (this.referencePoses === null) return;
+    const refFrame = this.resultPoses ? f + this.resultFirst : f;
+    this.ghostAt(refFrame);
+    if (this.resultPoses && this.result) {
+      const frames = this.resultPoses.length / this.nb;
+      const i = Math.min(frames - 1, Math.max(0, f));
+      this.result.setPoses(this.resultPoses.subarray(i * this.nb, (i + 1) * this.nb));
+    }
+  }
+
+  /** The reference frame the candidates reached, the candidates' poses and costs (best first). */
+  showCandidates(frame: number, poses: Float64Array, costs: Float64Array): void {
+    if (this.description === null) return;
+    this.ghostAt(frame);
+    const n = Math.min(costs.length, this.candidates.length);
+    const lo = costs[0];
+    const hi = costs[n - 1];
+    const color = new THREE.Color();
+    this.candidates.forEach((c, i) => {
+      c.group.visible = i < n;
+      if (i >= n) return;
+      c.setPoses(poses.subarray(i * this.nb, (i + 1) * this.nb));
+      const t = hi > lo ? (costs[i] - lo) / (hi - lo) : 0;
+      c.setColor(color.setHSL((1 - t) / 3, 0.85, 0.45)); // green (best) → red (worst)
+    });
+  }
+
+  clearCandidates(): void {
+    for (const c of this.candidates) c.group.visible = false;
+  }
+
+  dispose(): void {
+    this.disposeCandidates();
+    this.result?.dispose();
+    this.result = null;
+    this.ghost?.dispose();
+    this.ghost = null;
+    this.group.removeFromParent();
+  }
+
+  private disposeCandidates(): void {
+    for (const c of this.candidates) c.dispose();
+    this.candidates = [];
+  }
+
+  private ghostAt(frame: number): void {
+    if (!this.ghost || !this.referencePoses) return;
+    const frames = this.referencePoses.length / this.nb;
+    const i = Math.min(frames - 1, Math.max(0, frame));
+    this.ghost.setPoses(this.referencePoses.subarray(i * this.nb, (i + 1) * this.nb));
+  }
+}
