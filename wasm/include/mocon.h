@@ -168,6 +168,15 @@ int mc_sampler_set_starts(mc_sampler* s, int k, const double* states, const doub
 int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int keep, double* costs,
                    double* records);
 
+// CMA-ES (seed Sec. 1.2) on this frame's tracking cost from start state
+// `start` of the last mc_sampler_set_starts: offset mean 0, step size sigma0,
+// Table 3 bounds (out-of-bounds samples are redrawn up to 100 times, then
+// clamped), `generations` x `population` rollouts. Writes the final mean and
+// per-coordinate standard deviation (51 each) and the best sample as one
+// record (its sample id is -1). Returns the number of rollouts, or -1.
+int mc_sampler_optimize(mc_sampler* s, int start, int seed, int frame, int generations, int population, double sigma0,
+                        double* mean, double* std, double* record);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cmaes.h"
 #include "pd.h"
 #include "rng.h"
 #include "sim.h"
@@ -76,6 +77,12 @@ Sampler::Sampler(const Character& ch, int max_starts, int max_keep)
   ref_.qvel.assign(m_->nv, 0.0);
   geoms_of_body(m_, kSmplNames[kLeftAnkle], &left_foot_geoms_);
   geoms_of_body(m_, kSmplNames[kRightAnkle], &right_foot_geoms_);
+  for (const PdJoint& p : pd_) {
+    for (int k = 0; k < 3; k++) {
+      lower_.push_back(p.lower[k]);
+      upper_.push_back(p.upper[k]);
+    }
+  }
 }
 
 Sampler::~Sampler() {
@@ -132,10 +139,13 @@ double Sampler::Rollout(uint64_t seed, int frame, int sample, double* offset) {
   const double* mu = mean_.data() + (size_t)start * dof;
   const double* sd = std_.data() + (size_t)start * dof;
   for (int i = 0; i < dof; i++) {
-    const PdJoint& p = pd_[i / 3];
     const double x = mu[i] + sd[i] * counter_normal(seed, (uint64_t)frame, (uint64_t)sample, (uint64_t)i);
-    offset[i] = std::min(std::max(x, p.lower[i % 3]), p.upper[i % 3]);
+    offset[i] = std::min(std::max(x, lower_[i]), upper_[i]);
   }
+  return Simulate(start, offset);
+}
+
+double Sampler::Simulate(int start, const double* offset) {
   // offset rotation of each joint, composed on the right of the reference
   double off_quat[4 * kMovableJoints];
   pd_targets_from_axis_angle(offset, off_quat);
@@ -153,9 +163,9 @@ double Sampler::Rollout(uint64_t seed, int frame, int sample, double* offset) {
   return cost_.Score(m_, d_, ref_, weights, terms_.data());
 }
 
-void Sampler::WriteRecord(int sample, double cost, const double* offset, double* rec) {
+void Sampler::WriteRecord(int sample, int start, double cost, const double* offset, double* rec) {
   rec[0] = sample;
-  rec[1] = sample % starts_;
+  rec[1] = start;
   rec[2] = cost;
   int left = 0, right = 0, other = 0;
   for (int c = 0; c < d_->ncon; c++) {
@@ -192,10 +202,37 @@ int Sampler::Run(uint64_t seed, int frame, int first, int count, int keep, doubl
     for (int r = last; r > pos; r--) {
       std::copy(records + (size_t)(r - 1) * rs, records + (size_t)r * rs, records + (size_t)r * rs);
     }
-    WriteRecord(sample, cost, offset_.data(), records + (size_t)pos * rs);
+    WriteRecord(sample, sample % starts_, cost, offset_.data(), records + (size_t)pos * rs);
     kept = std::min(kept + 1, keep);
   }
   return kept;
+}
+
+}  // namespace mocon
+
+namespace mocon {
+
+long Sampler::Optimize(int start, uint64_t seed, int frame, int generations, int population, double sigma0,
+                       double* mean, double* std, double* record) {
+  const int dof = 3 * kMovableJoints;
+  CmaesOptions o;
+  o.dim = dof;
+  o.population = population;
+  o.seed = mix64(seed ^ ((uint64_t)frame << 20) ^ (uint64_t)start);
+  const std::vector<double> zero(dof, 0.0);
+  Cmaes es(o, zero.data(), sigma0, lower_.data(), upper_.data());
+  std::vector<double> xs((size_t)es.population() * dof), fit(es.population());
+  for (int g = 0; g < generations; g++) {
+    es.Ask(xs.data());
+    for (int k = 0; k < es.population(); k++) fit[k] = Simulate(start, xs.data() + (size_t)k * dof);
+    es.Tell(fit.data());
+  }
+  std::copy(es.mean(), es.mean() + dof, mean);
+  es.StdDev(std);
+  // re-simulate the best so the record holds its end state, torques, contacts
+  const double cost = Simulate(start, es.best());
+  WriteRecord(-1, start, cost, es.best(), record);
+  return es.evaluations() + 1;
 }
 
 }  // namespace mocon

@@ -40,6 +40,7 @@ class Sampler {
 
   int state_size() const { return state_size_; }
   int record_size() const { return kRecordHeader + state_size_; }
+  int starts() const { return starts_; }
   const mjModel* model() const { return m_; }
 
   // The frame to reach: reference qpos at the previous and the target frame
@@ -60,11 +61,21 @@ class Sampler {
   // written to `records` (keep x record_size), best first; returns how many.
   int Run(uint64_t seed, int frame, int first, int count, int keep, double* costs, double* records);
 
+  // CMA-ES on this frame's cost from start state `start` (seed Sec. 1.2): the
+  // search runs over the 51-D offset inside the Table 3 bounds, from mean 0
+  // with step size sigma0. Writes the final mean and per-coordinate standard
+  // deviation (51 each) and the best sample as a record; returns the number
+  // of rollouts it took.
+  long Optimize(int start, uint64_t seed, int frame, int generations, int population, double sigma0, double* mean,
+                double* std, double* record);
+
   CostWeights weights;
 
  private:
   double Rollout(uint64_t seed, int frame, int sample, double* offset);
-  void WriteRecord(int sample, double cost, const double* offset, double* rec);
+  // Simulates one frame from start state `start` with a given (in-bounds) offset.
+  double Simulate(int start, const double* offset);
+  void WriteRecord(int sample, int start, double cost, const double* offset, double* rec);
 
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
@@ -84,6 +95,7 @@ class Sampler {
   // per sample scratch
   std::vector<double> offset_, targets_, torques_, terms_;
   std::vector<int> left_foot_geoms_, right_foot_geoms_;
+  std::vector<double> lower_, upper_;  // Table 3 bounds, 51 each
 };
 
 // Copies a flat state (mc_sim layout) into d / out of d.

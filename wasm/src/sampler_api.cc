@@ -55,4 +55,19 @@ int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int
   });
 }
 
+int mc_sampler_optimize(mc_sampler* s, int start, int seed, int frame, int generations, int population, double sigma0,
+                        double* mean, double* std, double* record) {
+  return mocon::guarded<int>(-1, [&]() {
+    if (generations < 1 || generations > 10000 || population < 2 || population > 4096 || !(sigma0 > 0)) {
+      return mocon::fail(-1, "mc_sampler_optimize: generations 1..10000, population 2..4096 and sigma0 > 0 expected");
+    }
+    if (start < 0 || start >= s->s->starts()) {
+      return mocon::fail(-1, "mc_sampler_optimize: start " + std::to_string(start) + " is not a set start state");
+    }
+    const long evals = s->s->Optimize(start, (uint64_t)(uint32_t)seed, frame, generations, population, sigma0, mean, std, record);
+    mocon::clear_error();
+    return (int)evals;
+  });
+}
+
 }  // extern "C"

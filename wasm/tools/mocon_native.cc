@@ -7,6 +7,10 @@
 //   mocon_native sampler-costs SEED COUNT   costs of samples 0..COUNT-1 from the
 //                                           rest pose towards the rest pose, std 0.1
 //                                           (the same inputs tests give the wasm build)
+//   mocon_native sampler-bench COUNT        sampler throughput on that reference
+//   mocon_native cmaes FUNC DIM SEED TARGET [POP]
+//                                           evaluations of our CMA-ES to reach TARGET on
+//                                           sphere | ellipsoid | rosenbrock (tests against pycma)
 //   mocon_native character-study            standing under PD, per integration
 //                                           scheme and gain scale (docs/character.md)
 #include <algorithm>
@@ -21,6 +25,7 @@
 #include <vector>
 
 #include "mocon.h"
+#include "../src/cmaes.h"
 
 namespace {
 
@@ -184,7 +189,71 @@ int sampler_costs(int seed, int count) {
   return 0;
 }
 
+// Samples per second of the sampler on the rest reference (same inputs as
+// sampler-costs), COUNT samples in one run.
+int sampler_bench(int count) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  mc_sim* sim = mc_sim_from_character(ch);
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(sim, dims);
+  std::vector<double> state(dims[MC_DIM_STATE]);
+  mc_sim_get_state(sim, state.data());
+  std::vector<double> qpos(state.begin() + 1, state.begin() + 1 + dims[MC_DIM_NQ]);
+  std::vector<double> qvel(dims[MC_DIM_NV], 0.0), quats(8 * 17 * 4, 0.0), mean(51, 0.0), sd(51, 0.1);
+  for (size_t q = 0; q < quats.size(); q += 4) quats[q] = 1;
+  mc_sampler* s = mc_sampler_create(ch, 1, 20);
+  std::vector<double> costs(count), rec(20 * mc_sampler_record_size(s));
+  mc_sampler_set_reference(s, qpos.data(), qpos.data(), qvel.data(), quats.data());
+  mc_sampler_set_starts(s, 1, state.data(), mean.data(), sd.data());
+  mc_sampler_run(s, 1, 1, 0, std::min(count, 50), 20, costs.data(), rec.data());  // warm up
+  const auto t0 = std::chrono::steady_clock::now();
+  mc_sampler_run(s, 1, 1, 0, count, 20, costs.data(), rec.data());
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("{\"samples\":%d,\"seconds\":%.6f,\"samples_per_second\":%.1f}\n", count, sec, count / sec);
+  mc_sampler_free(s);
+  mc_sim_free(sim);
+  mc_character_free(ch);
+  return 0;
+}
+
+double test_function(const std::string& f, const double* x, int n) {
+  double s = 0;
+  if (f == "sphere") {
+    for (int i = 0; i < n; i++) s += x[i] * x[i];
+  } else if (f == "ellipsoid") {
+    for (int i = 0; i < n; i++) s += std::pow(1e6, n > 1 ? (double)i / (n - 1) : 0) * x[i] * x[i];
+  } else {  // rosenbrock
+    for (int i = 0; i + 1 < n; i++) s += 100 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1 - x[i], 2);
+  }
+  return s;
+}
+
+// x0 = 1 (sphere, ellipsoid) or 0 (rosenbrock), sigma0 = 0.5, until f < target
+// or 2e6 evaluations; prints the evaluations used.
+int cmaes_run(const std::string& f, int n, int seed, double target, int pop) {
+  if (f != "sphere" && f != "ellipsoid" && f != "rosenbrock") return usage();
+  std::vector<double> x0(n, f == "rosenbrock" ? 0.0 : 1.0);
+  mocon::CmaesOptions o;
+  o.dim = n;
+  o.population = pop;
+  o.seed = (uint64_t)seed;
+  mocon::Cmaes es(o, x0.data(), 0.5, nullptr, nullptr);
+  std::vector<double> xs((size_t)es.population() * n), fit(es.population());
+  while (es.best_fitness() >= target && es.evaluations() < 2000000) {
+    es.Ask(xs.data());
+    for (int k = 0; k < es.population(); k++) fit[k] = test_function(f, xs.data() + (size_t)k * n, n);
+    es.Tell(fit.data());
+  }
+  std::printf("{\"evaluations\":%ld,\"best\":%.6g,\"population\":%d}\n", es.evaluations(), es.best_fitness(),
+              es.population());
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if ((argc == 6 || argc == 7) && std::strcmp(argv[1], "cmaes") == 0) {
+    return cmaes_run(argv[2], std::atoi(argv[3]), std::atoi(argv[4]), std::atof(argv[5]), argc == 7 ? std::atoi(argv[6]) : 0);
+  }
+  if (argc == 3 && std::strcmp(argv[1], "sampler-bench") == 0) return sampler_bench(std::atoi(argv[2]));
   if (argc == 4 && std::strcmp(argv[1], "sampler-costs") == 0) return sampler_costs(std::atoi(argv[2]), std::atoi(argv[3]));
   if (argc == 3 && std::strcmp(argv[1], "character-bench") == 0) return character_bench(std::atoi(argv[2]));
   if (argc == 2 && std::strcmp(argv[1], "character-study") == 0) return character_study();

@@ -43,6 +43,7 @@ export interface CoreModule {
   _mc_sampler_set_reference(s: number, qposPrev: number, qpos: number, qvel: number, stepQuats: number): number;
   _mc_sampler_set_starts(s: number, k: number, states: number, mean: number, std: number): number;
   _mc_sampler_run(s: number, seed: number, frame: number, first: number, count: number, keep: number, costs: number, records: number): number;
+  _mc_sampler_optimize(s: number, start: number, seed: number, frame: number, generations: number, population: number, sigma0: number, mean: number, std: number, record: number): number;
 }
 
 export type CoreFactory = (opts: { wasmBinary: ArrayBuffer | Uint8Array }) => Promise<CoreModule>;
@@ -421,6 +422,32 @@ export class Sampler {
       costs: m.HEAPF64.slice(this.costsBuf >> 3, (this.costsBuf >> 3) + count),
       records: m.HEAPF64.slice(this.recordsBuf >> 3, (this.recordsBuf >> 3) + kept * this.recordSize),
     };
+  }
+
+  /**
+   * CMA-ES on this frame's cost from start state `start` (seed Sec. 1.2:
+   * population 6, 30 generations by default): the final mean and std of the
+   * 51-D offset, the best sample's record, and the rollouts it took.
+   */
+  optimize(start: number, seed: number, frame: number, generations = 30, population = 6, sigma0 = 0.1): { mean: Float64Array; std: Float64Array; record: Float64Array; evaluations: number } {
+    const m = this.core.mod;
+    const mean = m._malloc(8 * TARGET_DOF);
+    const std = m._malloc(8 * TARGET_DOF);
+    const rec = m._malloc(8 * this.recordSize);
+    try {
+      const evals = m._mc_sampler_optimize(this.live, start, seed | 0, frame, generations, population, sigma0, mean, std, rec);
+      if (evals < 0) throw new EngineError(this.core.lastError());
+      return {
+        mean: m.HEAPF64.slice(mean >> 3, (mean >> 3) + TARGET_DOF),
+        std: m.HEAPF64.slice(std >> 3, (std >> 3) + TARGET_DOF),
+        record: m.HEAPF64.slice(rec >> 3, (rec >> 3) + this.recordSize),
+        evaluations: evals,
+      };
+    } finally {
+      m._free(mean);
+      m._free(std);
+      m._free(rec);
+    }
   }
 
   free(): void {

@@ -21,7 +21,7 @@ export const DEFAULT_STD: Record<string, [number, number, number]> = {
   left_elbow: [0.1, 0.1, 0.1], right_elbow: [0.1, 0.1, 0.1],
 };
 
-export const DEFAULT_WEIGHTS: CostWeights = { pose: 2, root: 5, effector: 20, balance: 50, com: 20 };
+export const DEFAULT_WEIGHTS: CostWeights = { pose: 2, root: 30, effector: 20, balance: 50, com: 20 };
 
 export interface TrackSettings {
   /** samples per frame, N (default 1000) */
