@@ -8,6 +8,11 @@ import { resolve } from 'node:path';
 
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
 import type { Core } from '../web/src/engine/core';
+import { demoMotion } from '../web/src/motion/demo';
+import { SamplerPool } from '../web/src/tracking/pool';
+import { spawnNodeWorker } from '../web/src/tracking/pool-node';
+import { makeReference } from '../web/src/tracking/reference';
+import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
 const STEPS = 20_000;
@@ -89,6 +94,53 @@ function fmt(n: number): string {
   return Math.round(n).toLocaleString('en-US');
 }
 
+const SAMPLER_COUNT = 2000;
+
+function nativeSamplerRate(): number {
+  const tool = resolve(repoRoot, '.cache/build/native/mocon_native');
+  return JSON.parse(execFileSync(tool, ['sampler-bench', String(SAMPLER_COUNT)], { encoding: 'utf8' })).samples_per_second;
+}
+
+// The same run as mocon_native sampler-bench, through the wasm build.
+function wasmSamplerRate(core: Core): { rate: number } {
+  const ch = core.buildCharacter();
+  const sim = ch.simulate();
+  const state = sim.getState();
+  sim.free();
+  const s = ch.sampler(1, 20);
+  const nq = ch.description.nq;
+  const quats = new Float64Array(8 * 17 * 4);
+  for (let q = 0; q < quats.length; q += 4) quats[q] = 1;
+  const qpos = state.subarray(1, 1 + nq);
+  s.setReference(qpos, qpos, new Float64Array(ch.description.nv), quats);
+  s.setStarts(1, state, new Float64Array(51), new Float64Array(51).fill(0.1));
+  s.run(1, 1, 0, 50, 20);
+  const t0 = performance.now();
+  s.run(1, 1, 0, SAMPLER_COUNT, 20);
+  const rate = SAMPLER_COUNT / ((performance.now() - t0) / 1000);
+  s.free();
+  ch.free();
+  return { rate };
+}
+
+async function poolRate(workers: number, core: Core, frames: number, samples: number): Promise<{ samplesPerSecond: number; framesPerSecond: number }> {
+  const ch = core.buildCharacter();
+  const sim = ch.simulate();
+  const ref = makeReference(demoMotion(readFileSync(resolve(repoRoot, '.cache/motion/Boxing_Toes.bvh'), 'utf8')), ch, sim);
+  sim.free();
+  ch.free();
+  const pool = await SamplerPool.create(workers, spawnNodeWorker, {
+    type: 'init', joints: null, options: {}, maxStarts: 20, maxKeep: 20, weights: DEFAULT_WEIGHTS,
+  });
+  try {
+    // retries off: every frame evaluates exactly `samples`
+    const r = await track(ref, pool, { samples, saved: 20, seed: 1, first: 0, last: frames, retries: 0 });
+    return { samplesPerSecond: r.stats.samplesEvaluated / r.stats.seconds, framesPerSecond: (r.frames - 1) / r.stats.seconds };
+  } finally {
+    pool.close();
+  }
+}
+
 async function main(): Promise<void> {
   const core = await loadCoreNode();
   const humanoid = resolve(repoRoot, '.cache/third_party/mujoco/model/humanoid/humanoid.xml');
@@ -96,6 +148,24 @@ async function main(): Promise<void> {
     await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid),
     characterStepping(core),
   ];
+
+  let nativeSampler = 0;
+  let wasmSampler = 0;
+  let memoryBytes = 0;
+  for (let r = 0; r < ROUNDS; r++) {
+    nativeSampler = Math.max(nativeSampler, nativeSamplerRate());
+    const w = wasmSamplerRate(core);
+    wasmSampler = Math.max(wasmSampler, w.rate);
+  }
+  // what one worker holds: a fresh module instance with one character and one sampler after a frame
+  {
+    const fresh = await loadCoreNode();
+    wasmSamplerRate(fresh);
+    memoryBytes = fresh.mod.HEAPU8.byteLength;
+  }
+  const wasmStepsPerSample = rows[1].wasm / 8;
+  const one = await poolRate(1, core, 10, 1000);
+  const two = await poolRate(2, core, 10, 1000);
 
   const lines = [
     '# Benchmarks',
@@ -113,6 +183,27 @@ async function main(): Promise<void> {
     '| what | native steps/s | wasm steps/s (Node) | wasm / native |',
     '|---|---:|---:|---:|',
     ...rows.map((r) => `| ${r.what} | ${fmt(r.native)} | ${fmt(r.wasm)} | ${(r.wasm / r.native).toFixed(2)} |`),
+    '',
+    '## Sampler (one 30 Hz frame per sample: 8 PD control steps + cost)',
+    '',
+    `Rest pose towards the rest pose, ${fmt(SAMPLER_COUNT)} samples per run, one thread (\`mocon_native sampler-bench\` and the same calls through the wasm build).`,
+    '',
+    '| what | value |',
+    '|---|---:|',
+    `| native sampler, samples/s | ${fmt(nativeSampler)} |`,
+    `| wasm sampler, samples/s | ${fmt(wasmSampler)} |`,
+    `| wasm sampler / native sampler | ${(wasmSampler / nativeSampler).toFixed(2)} |`,
+    `| wasm bare character control steps/s ÷ 8 (the stepping limit) | ${fmt(wasmStepsPerSample)} |`,
+    `| wasm sampler / stepping limit (1 − overhead) | ${(wasmSampler / wasmStepsPerSample).toFixed(2)} |`,
+    `| wasm linear memory of one worker (module + character + sampler, after ${fmt(SAMPLER_COUNT)} samples) | ${(memoryBytes / 2 ** 20).toFixed(1)} MB |`,
+    '',
+    '## Workers (Node worker_threads, the demo clip, N = 1000, K = 20, 10 frames, no retries)',
+    '',
+    '| workers | samples/s | frames/s |',
+    '|---:|---:|---:|',
+    `| 1 | ${fmt(one.samplesPerSecond)} | ${one.framesPerSecond.toFixed(2)} |`,
+    `| 2 | ${fmt(two.samplesPerSecond)} | ${two.framesPerSecond.toFixed(2)} |`,
+    `| 2 workers / 1 worker | ${(two.samplesPerSecond / one.samplesPerSecond).toFixed(2)} | |`,
     '',
   ];
   const path = resolve(repoRoot, 'docs/benchmarks.md');
