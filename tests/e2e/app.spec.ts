@@ -2,32 +2,14 @@
 // track gives the CLI's hash, its shared link reproduces it in a fresh page,
 // dropped files load (or fail readably without replacing the motion), and
 // the result view renders.
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 
 import { expect, test, type Page } from '@playwright/test';
 
+import { cliDemoHash, pngStats, watchProblems } from './helpers';
+
 const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
-
-function cliHash(): string {
-  const out = join(mkdtempSync(join(tmpdir(), 'mocon-e2e-')), 'cli.npz');
-  const r = spawnSync('node', [resolve('bin/mocon.js'), 'track', 'demo', '--out', out, '--quiet',
-    '--samples', settings.samples, '--saved', settings.saved, '--seed', settings.seed, '--frames', settings.frames], { encoding: 'utf8' });
-  const m = /result hash ([0-9a-f]{64})/.exec(r.stderr);
-  if (!m) throw new Error(`the CLI printed no hash (exit ${r.status}): ${r.stderr}`);
-  return m[1];
-}
-
-function watchProblems(page: Page): string[] {
-  const problems: string[] = [];
-  page.on('console', (m) => {
-    if (m.type() === 'error') problems.push(m.text());
-  });
-  page.on('pageerror', (e) => problems.push(e.message));
-  return problems;
-}
 
 /** Records main-thread long tasks from page start (durations in ms). */
 async function recordLongTasks(page: Page): Promise<void> {
@@ -40,33 +22,9 @@ async function recordLongTasks(page: Page): Promise<void> {
   });
 }
 
-async function canvasVariance(page: Page, png: Buffer): Promise<number> {
-  return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight);
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const px = ctx.getImageData(0, 0, c.width, c.height).data;
-    let variance = 0;
-    for (let ch = 0; ch < 3; ch++) {
-      let s = 0;
-      let s2 = 0;
-      for (let i = ch; i < px.length; i += 4) {
-        s += px[i];
-        s2 += px[i] * px[i];
-      }
-      const n = px.length / 4;
-      variance += s2 / n - (s / n) ** 2;
-    }
-    return variance / 3;
-  }, png.toString('base64'));
-}
-
 test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fresh page', async ({ page, context }, testInfo) => {
   test.setTimeout(240_000);
-  const expected = cliHash();
+  const expected = cliDemoHash(settings);
   const problems = watchProblems(page);
   await recordLongTasks(page);
   await page.setViewportSize({ width: 1200, height: 800 });
@@ -132,7 +90,7 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   const shot = await canvas.screenshot({ path: testInfo.outputPath('result-view.png') });
   await page.screenshot({ path: testInfo.outputPath('result-page.png') });
   await testInfo.attach('result-view', { body: shot, contentType: 'image/png' });
-  expect(await canvasVariance(page, shot)).toBeGreaterThan(100);
+  expect((await pngStats(page, shot)).variance).toBeGreaterThan(100);
   const lost = await canvas.evaluate((c: HTMLCanvasElement) => (c.getContext('webgl2') ?? c.getContext('webgl'))?.isContextLost() ?? true);
   expect(lost).toBe(false);
 

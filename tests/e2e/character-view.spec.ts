@@ -1,37 +1,9 @@
 // The start page draws the default character, simulated live in a Worker,
 // standing on the ground grid: the canvas renders real content, the pelvis
 // stays at standing height, and nothing fails on the way.
-import { expect, test, type Page } from '@playwright/test';
+import { expect, test } from '@playwright/test';
 
-/**
- * Decodes a PNG with the page's own image decoder: mean per-channel variance
- * of its RGB values, and the fraction of clearly blue (character) pixels.
- */
-async function pngStats(page: Page, png: Buffer): Promise<{ variance: number; characterFraction: number; width: number; height: number }> {
-  return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight);
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const px = ctx.getImageData(0, 0, c.width, c.height).data;
-    let blue = 0;
-    for (let i = 0; i < px.length; i += 4) if (px[i + 2] - px[i] > 50) blue++;
-    let variance = 0;
-    for (let ch = 0; ch < 3; ch++) {
-      let s = 0;
-      let s2 = 0;
-      for (let i = ch; i < px.length; i += 4) {
-        s += px[i];
-        s2 += px[i] * px[i];
-      }
-      const n = px.length / 4;
-      variance += s2 / n - (s / n) ** 2;
-    }
-    return { variance: variance / 3, characterFraction: blue / (px.length / 4), width: c.width, height: c.height };
-  }, png.toString('base64'));
-}
+import { pngStats } from './helpers';
 
 test('the character stands on the grid, simulated live, and the canvas renders', async ({ page }, testInfo) => {
   const problems: string[] = [];

@@ -162,57 +162,53 @@ int character_study() {
   return 0;
 }
 
-int sampler_costs(int seed, int count) {
+// The default character's sampler set up on the rest frame: from the rest
+// state towards the rest pose, zero velocity, offsets N(0, 0.1) on every axis.
+// The same inputs the wasm tests and benchmarks give the wasm build.
+struct RestFrameSampler {
   mc_character* ch = mc_character_build(nullptr, 0, nullptr);
-  mc_sim* sim = mc_sim_from_character(ch);
-  int dims[MC_DIMS_COUNT];
-  mc_sim_dims(sim, dims);
-  std::vector<double> state(dims[MC_DIM_STATE]);
-  mc_sim_get_state(sim, state.data());
-  std::vector<double> qpos(state.begin() + 1, state.begin() + 1 + dims[MC_DIM_NQ]);
-  std::vector<double> qvel(dims[MC_DIM_NV], 0.0), quats(8 * 17 * 4, 0.0), mean(51, 0.0), sd(51, 0.1);
-  for (size_t q = 0; q < quats.size(); q += 4) quats[q] = 1;
-  mc_sampler* s = mc_sampler_create(ch, 1, 0);
+  mc_sampler* s = mc_sampler_create(ch, 1, 20);
+  RestFrameSampler() {
+    mc_sim* sim = mc_sim_from_character(ch);
+    int dims[MC_DIMS_COUNT];
+    mc_sim_dims(sim, dims);
+    std::vector<double> state(dims[MC_DIM_STATE]);
+    mc_sim_get_state(sim, state.data());
+    mc_sim_free(sim);
+    std::vector<double> qpos(state.begin() + 1, state.begin() + 1 + dims[MC_DIM_NQ]);
+    std::vector<double> qvel(dims[MC_DIM_NV], 0.0), quats(8 * 17 * 4, 0.0), mean(51, 0.0), sd(51, 0.1);
+    for (size_t q = 0; q < quats.size(); q += 4) quats[q] = 1;
+    mc_sampler_set_reference(s, qpos.data(), qpos.data(), qvel.data(), quats.data());
+    mc_sampler_set_starts(s, 1, state.data(), mean.data(), sd.data());
+  }
+  ~RestFrameSampler() {
+    mc_sampler_free(s);
+    mc_character_free(ch);
+  }
+};
+
+int sampler_costs(int seed, int count) {
+  RestFrameSampler r;
   std::vector<double> costs(count);
-  if (mc_sampler_set_reference(s, qpos.data(), qpos.data(), qvel.data(), quats.data()) != 0 ||
-      mc_sampler_set_starts(s, 1, state.data(), mean.data(), sd.data()) != 0 ||
-      mc_sampler_run(s, seed, 1, 0, count, 0, costs.data(), nullptr) < 0) {
+  if (mc_sampler_run(r.s, seed, 1, 0, count, 0, costs.data(), nullptr) < 0) {
     std::fprintf(stderr, "%s\n", mc_last_error());
     return 1;
   }
   std::printf("[");
   for (int i = 0; i < count; i++) std::printf("%s%.17g", i ? "," : "", costs[i]);
   std::printf("]\n");
-  mc_sampler_free(s);
-  mc_sim_free(sim);
-  mc_character_free(ch);
   return 0;
 }
 
-// Samples per second of the sampler on the rest reference (same inputs as
-// sampler-costs), COUNT samples in one run.
+// Samples per second of the sampler on the rest frame, COUNT samples in one run.
 int sampler_bench(int count) {
-  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
-  mc_sim* sim = mc_sim_from_character(ch);
-  int dims[MC_DIMS_COUNT];
-  mc_sim_dims(sim, dims);
-  std::vector<double> state(dims[MC_DIM_STATE]);
-  mc_sim_get_state(sim, state.data());
-  std::vector<double> qpos(state.begin() + 1, state.begin() + 1 + dims[MC_DIM_NQ]);
-  std::vector<double> qvel(dims[MC_DIM_NV], 0.0), quats(8 * 17 * 4, 0.0), mean(51, 0.0), sd(51, 0.1);
-  for (size_t q = 0; q < quats.size(); q += 4) quats[q] = 1;
-  mc_sampler* s = mc_sampler_create(ch, 1, 20);
-  std::vector<double> costs(count), rec(20 * mc_sampler_record_size(s));
-  mc_sampler_set_reference(s, qpos.data(), qpos.data(), qvel.data(), quats.data());
-  mc_sampler_set_starts(s, 1, state.data(), mean.data(), sd.data());
-  mc_sampler_run(s, 1, 1, 0, std::min(count, 50), 20, costs.data(), rec.data());  // warm up
+  RestFrameSampler r;
+  std::vector<double> costs(count), rec(20 * mc_sampler_record_size(r.s));
+  mc_sampler_run(r.s, 1, 1, 0, std::min(count, 50), 20, costs.data(), rec.data());  // warm up
   const auto t0 = std::chrono::steady_clock::now();
-  mc_sampler_run(s, 1, 1, 0, count, 20, costs.data(), rec.data());
+  mc_sampler_run(r.s, 1, 1, 0, count, 20, costs.data(), rec.data());
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("{\"samples\":%d,\"seconds\":%.6f,\"samples_per_second\":%.1f}\n", count, sec, count / sec);
-  mc_sampler_free(s);
-  mc_sim_free(sim);
-  mc_character_free(ch);
   return 0;
 }
 
