@@ -4,6 +4,7 @@ import { Command } from 'commander';
 import { registerBatch } from './batch';
 import { registerBatchReport } from './batch-report';
 import { registerConvert } from './convert';
+import { registerPseudoGt } from './pseudo-gt';
 import { registerTrack } from './track';
 
 export function buildProgram(): Command {
@@ -15,6 +16,7 @@ export function buildProgram(): Command {
   registerTrack(program);
   registerBatch(program);
   registerBatchReport(program);
+  registerPseudoGt(program);
   return program;
 }
 

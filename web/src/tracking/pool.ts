@@ -2,10 +2,10 @@
 // a `spawn` that returns a WorkerPort (pool-node.ts, pool-browser.ts).
 // Batches go to idle workers first-come; a worker that dies or errors is
 // replaced and its batch rerun on the replacement, a bounded number of times.
-import type { FromWorker, InitMessage, RunMessage } from './protocol';
+import type { FromWorker, InitMessage, OptimizeMessage, RunMessage } from './protocol';
 
 export interface WorkerPort {
-  post(msg: InitMessage | RunMessage): void;
+  post(msg: InitMessage | RunMessage | OptimizeMessage): void;
   /** every message from the worker */
   onMessage(cb: (msg: FromWorker) => void): void;
   /** the worker died (uncaught error, exit, out of memory) */
@@ -21,6 +21,15 @@ export interface RunResult {
   seconds: number;
 }
 
+/** What a worker's CMA-ES returns (Sampler.optimize). */
+export interface OptimizeResult {
+  mean: Float64Array;
+  std: Float64Array;
+  record: Float64Array;
+  evaluations: number;
+  seconds: number;
+}
+
 const MAX_RESTARTS_PER_BATCH = 3;
 
 interface Slot {
@@ -32,9 +41,10 @@ interface Slot {
 }
 
 interface Job {
-  msg: RunMessage;
+  msg: RunMessage | OptimizeMessage;
   restarts: number;
-  resolve: (r: RunResult) => void;
+  // resolved with a RunResult for 'run', an OptimizeResult for 'optimize'
+  resolve: (r: RunResult | OptimizeResult) => void;
   reject: (e: Error) => void;
 }
 
@@ -89,6 +99,8 @@ export class SamplerPool {
         this.pump();
       } else if (msg.type === 'result') {
         this.finish(msg.id, { costs: msg.costs, records: msg.records, seconds: msg.seconds });
+      } else if (msg.type === 'optimized') {
+        this.finish(msg.id, { mean: msg.mean, std: msg.std, record: msg.record, evaluations: msg.evaluations, seconds: msg.seconds });
       } else if (msg.id === null) {
         rejectReady(new Error(`sampler worker failed to start: ${msg.message}`));
       } else {
@@ -128,7 +140,7 @@ export class SamplerPool {
     this.slots[index] = this.startWorker(index, old.generation + 1);
   }
 
-  private finish(id: number, result: RunResult): void {
+  private finish(id: number, result: RunResult | OptimizeResult): void {
     const entry = this.running.get(id);
     if (!entry) return;
     this.running.delete(id);
@@ -151,9 +163,18 @@ export class SamplerPool {
 
   /** Runs one batch on the next free worker. */
   run(msg: Omit<RunMessage, 'id' | 'type'>): Promise<RunResult> {
+    return this.submit({ ...msg, type: 'run', id: 0 }) as Promise<RunResult>;
+  }
+
+  /** CMA-ES from one start state on the next free worker (Sampler.optimize). */
+  optimize(msg: Omit<OptimizeMessage, 'id' | 'type'>): Promise<OptimizeResult> {
+    return this.submit({ ...msg, type: 'optimize', id: 0 }) as Promise<OptimizeResult>;
+  }
+
+  private submit(msg: RunMessage | OptimizeMessage): Promise<RunResult | OptimizeResult> {
     if (this.closed) return Promise.reject(new Error('sampler pool is closed'));
     return new Promise((resolve, reject) => {
-      this.queue.push({ msg: { ...msg, type: 'run', id: 0 }, restarts: 0, resolve, reject });
+      this.queue.push({ msg, restarts: 0, resolve, reject });
       this.pump();
     });
   }

@@ -32,9 +32,27 @@ export interface RunMessage {
   keep: number;
 }
 
-export type ToWorker = InitMessage | RunMessage;
+/** CMA-ES (seed Sec. 1.2) from one start state on one frame: Sampler.optimize. */
+export interface OptimizeMessage {
+  type: 'optimize';
+  id: number;
+  seed: number;
+  frame: number;
+  qposPrev: Float64Array;
+  qpos: Float64Array;
+  qvel: Float64Array;
+  stepQuats: Float64Array;
+  /** one start state */
+  state: Float64Array;
+  generations: number;
+  population: number;
+  sigma0: number;
+}
+
+export type ToWorker = InitMessage | RunMessage | OptimizeMessage;
 
 export type FromWorker =
   | { type: 'ready'; version: string; recordSize: number; stateSize: number }
   | { type: 'result'; id: number; costs: Float64Array; records: Float64Array; seconds: number }
+  | { type: 'optimized'; id: number; mean: Float64Array; std: Float64Array; record: Float64Array; evaluations: number; seconds: number }
   | { type: 'error'; id: number | null; message: string };

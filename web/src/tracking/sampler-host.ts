@@ -1,6 +1,6 @@
 // The worker side of the sampler protocol, shared by the browser Worker and
 // the Node worker thread: one core, one character, one sampler per worker.
-import type { Core, Sampler } from '../engine/core';
+import { TARGET_DOF, type Core, type Sampler } from '../engine/core';
 import type { FromWorker, ToWorker } from './protocol';
 
 export function createSamplerHost(
@@ -21,15 +21,23 @@ export function createSamplerHost(
         post({ type: 'ready', version: core.version(), recordSize: sampler.recordSize, stateSize: sampler.stateSize }, []);
         return;
       }
-      if (!sampler) throw new Error('sampler worker: run before init');
+      if (!sampler) throw new Error(`sampler worker: ${msg.type} before init`);
       const t0 = performance.now();
       sampler.setReference(msg.qposPrev, msg.qpos, msg.qvel, msg.stepQuats);
+      if (msg.type === 'optimize') {
+        // the distribution of setStarts is not used by CMA-ES (it starts at mean 0, sigma0)
+        sampler.setStarts(1, msg.state, new Float64Array(TARGET_DOF), new Float64Array(TARGET_DOF));
+        const r = sampler.optimize(0, msg.seed, msg.frame, msg.generations, msg.population, msg.sigma0);
+        const seconds = (performance.now() - t0) / 1000;
+        post({ type: 'optimized', id: msg.id, ...r, seconds }, [r.mean.buffer as ArrayBuffer, r.std.buffer as ArrayBuffer, r.record.buffer as ArrayBuffer]);
+        return;
+      }
       sampler.setStarts(msg.starts, msg.states, msg.mean, msg.std);
       const { costs, records } = sampler.run(msg.seed, msg.frame, msg.first, msg.count, msg.keep);
       const seconds = (performance.now() - t0) / 1000;
       post({ type: 'result', id: msg.id, costs, records, seconds }, [costs.buffer as ArrayBuffer, records.buffer as ArrayBuffer]);
     } catch (e) {
-      post({ type: 'error', id: msg.type === 'run' ? msg.id : null, message: e instanceof Error ? e.message : String(e) }, []);
+      post({ type: 'error', id: msg.type === 'init' ? null : msg.id, message: e instanceof Error ? e.message : String(e) }, []);
     }
   };
 }
