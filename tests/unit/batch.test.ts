@@ -117,7 +117,7 @@ describe('sidecars and completeness', () => {
   const sidecar = (over: Record<string, unknown> = {}) => ({
     format: SIDECAR_FORMAT, input: 'c.json', inputSha256: 'i'.repeat(64), status: 'tracked', error: null, output: 'c.json.npz',
     outputSha256: sha256Hex('OUTPUT'), success: true, resultHash: 'r', referenceHash: 'q', frames: 6, failedFrames: [], seconds: 1,
-    wallSeconds: 1.2, samplesEvaluated: 160, retries: 0, workers: 1, metrics: null, metricsError: null, shard: '0/1',
+    wallSeconds: 1.2, cpuSeconds: 1.1, samplesEvaluated: 160, retries: 0, workers: 1, metrics: null, metricsError: null, shard: '0/1',
     host: 'h', pid: 1, startedAt: '2025-01-01T00:00:00Z', finishedAt: '2025-01-01T00:00:01Z', ...key, ...over,
   });
 
@@ -276,6 +276,7 @@ describe('mocon batch (CLI)', () => {
     expect(rep.stdout).toMatch(/errors 1/);
     expect(rep.stdout).toMatch(/\| b\/corrupt\.json \| error: corrupt\.json: json: expected valid JSON/);
     expect(rep.stdout).toMatch(/throughput per process: \d+\.\d\d frames\/s, \d+ samples\/s/);
+    expect(rep.stdout).toMatch(/per core: \d+\.\d\d frames per CPU-second/);
     expect(rep.stdout).toMatch(/not done yet \(no sidecar\): 0/);
     expect(rep.stdout.split('\n').filter((l) => /^\| [ab]\//.test(l))).toHaveLength(CLIPS + 1);
     const json = JSON.parse(spawnSync(process.execPath, [cli, 'batch-report', shared, '--json'], { encoding: 'utf8' }).stdout);
@@ -297,6 +298,21 @@ describe('mocon batch (CLI)', () => {
     // a stray sidecar of other settings shows up in the report
     writeFileSync(join(out, 'x.meta.json'), JSON.stringify({ ...first, input: 'x' }));
     expect(formatReport(batchReport(out))).toMatch(/WARNING: 2 different settings/);
+  });
+
+  it('stops on SIGTERM (a Kubernetes pod being deleted) without writing the clip in progress', async () => {
+    const out = join(d, 'term');
+    const r = start(['batch', manifest, '--out', out, ...TRACK]);
+    for (let t = 0; t < 1200 && !(existsSync(out) && sidecars(out).length >= 1); t++) await new Promise((res) => setTimeout(res, 25));
+    r.child.kill('SIGTERM');
+    expect(await r.done).toBe(143);
+    expect(r.err()).toMatch(/SIGTERM: stopping; the clip in progress is dropped/);
+    expect(r.err()).toMatch(/stopped by SIGTERM after \d+ of 10/);
+    const names = readdirSync(out);
+    expect(names.filter((f) => /\.tmp-/.test(f))).toEqual([]);
+    // every output has its sidecar: the clip in progress left nothing behind
+    for (const f of names.filter((f) => f.endsWith('.npz'))) expect(names).toContain(f.replace(/\.npz$/, '.meta.json'));
+    expect(sidecars(out).length).toBeLessThan(rels.length);
   });
 
   it('fails clearly on bad arguments, before doing any work', () => {

@@ -32,6 +32,10 @@ export interface BatchReport {
   trackerSeconds: number;
   itemSeconds: number;
   samplesEvaluated: number;
+  /** CPU seconds of the processes over the tracked items (all threads) */
+  cpuSeconds: number;
+  /** frames per CPU-second: the per-core figure, whatever the load and the worker count */
+  framesPerCpuSecond: number | null;
   /** per process: frames per tracker second, samples per tracker second */
   framesPerSecond: number | null;
   samplesPerSecond: number | null;
@@ -82,6 +86,7 @@ export function batchReport(dir: string, manifest: Manifest | null = null): Batc
   const frames = tracked.reduce((a, s) => a + s.frames, 0);
   const trackerSeconds = tracked.reduce((a, s) => a + s.seconds, 0);
   const samplesEvaluated = tracked.reduce((a, s) => a + s.samplesEvaluated, 0);
+  const cpuSeconds = tracked.reduce((a, s) => a + s.cpuSeconds, 0);
   const starts = tracked.map((s) => Date.parse(s.startedAt)).filter(Number.isFinite);
   const ends = tracked.map((s) => Date.parse(s.finishedAt)).filter(Number.isFinite);
   const wall = starts.length ? (Math.max(...ends) - Math.min(...starts)) / 1000 : 0;
@@ -108,6 +113,8 @@ export function batchReport(dir: string, manifest: Manifest | null = null): Batc
     trackerSeconds,
     itemSeconds: items.reduce((a, s) => a + s.wallSeconds, 0),
     samplesEvaluated,
+    cpuSeconds,
+    framesPerCpuSecond: cpuSeconds > 0 ? frames / cpuSeconds : null,
     framesPerSecond: trackerSeconds > 0 ? frames / trackerSeconds : null,
     samplesPerSecond: trackerSeconds > 0 ? samplesEvaluated / trackerSeconds : null,
     wallFramesPerSecond: wall > 0 ? frames / wall : null,
@@ -138,6 +145,7 @@ export function formatReport(r: BatchReport): string {
   L.push(`- run success (shared metrics, fall = mean joint distance > 0.5 m): ${pct(r.runSuccess)}`);
   L.push(`- motion: ${r.frames} frames = ${(r.motionSeconds / 60).toFixed(1)} min at 30 Hz`);
   L.push(`- throughput per process: ${f1(r.framesPerSecond, 2)} frames/s, ${f1(r.samplesPerSecond, 0)} samples/s (tracker time ${r.trackerSeconds.toFixed(1)} s; per item incl. reading, start-up, metrics and writing ${r.itemSeconds.toFixed(1)} s)`);
+  L.push(`- per core: ${f1(r.framesPerCpuSecond, 2)} frames per CPU-second (${r.cpuSeconds.toFixed(1)} CPU-s, all threads of the processes, over the tracked items)`);
   L.push(`- throughput, all ${r.processes} process${r.processes === 1 ? '' : 'es'} on ${r.hosts} host${r.hosts === 1 ? '' : 's'} together: ${f1(r.wallFramesPerSecond, 2)} frames/s (first start to last finish)`);
   if (r.mean) {
     L.push(`- mean over frames: MPJPE ${f1(r.mean.mpjpeMm)} mm, PA-MPJPE ${f1(r.mean.paMpjpeMm)} mm, global MPJPE ${f1(r.mean.globalMpjpeMm)} mm; ` +

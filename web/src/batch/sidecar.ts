@@ -55,6 +55,8 @@ export interface Sidecar extends RunKey {
   /** tracker time; wallSeconds covers reading, pool start, metrics and writing too */
   seconds: number;
   wallSeconds: number;
+  /** CPU time of the whole process (all threads) over the item: frames per CPU-second is the per-core figure */
+  cpuSeconds: number;
   samplesEvaluated: number;
   retries: number;
   workers: number;
@@ -145,7 +147,7 @@ export function parseSidecar(text: string, file: string): Sidecar {
   if (o.format !== SIDECAR_FORMAT) throw new Error(`${file}: format: expected '${SIDECAR_FORMAT}', got ${JSON.stringify(o.format)}`);
   const want: [string, string][] = [
     ['input', 'string'], ['inputSha256', 'string'], ['status', 'string'], ['success', 'boolean'], ['frames', 'number'],
-    ['seconds', 'number'], ['wallSeconds', 'number'], ['samplesEvaluated', 'number'], ['settings', 'object'], ['engine', 'object'],
+    ['seconds', 'number'], ['wallSeconds', 'number'], ['cpuSeconds', 'number'], ['samplesEvaluated', 'number'], ['settings', 'object'], ['engine', 'object'],
   ];
   for (const [k, t] of want) {
     if (typeof o[k] !== t || o[k] === null) throw new Error(`${file}: ${k}: expected a ${t}, got ${JSON.stringify(o[k]) ?? 'nothing'}`);

@@ -22,7 +22,7 @@ import type { PlausibilityReport } from '../metrics/index';
 import { readMotion } from '../motion/index';
 import { evaluateTracking } from '../tracking/evaluate';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
-import { encodeResult, trackSettings, trackWithProgress } from './track';
+import { encodeResult, trackerOptions, trackSettings, trackWithProgress } from './track';
 
 export interface BatchOptions {
   out: string; shard?: string; samples: string; saved: string; seed: string; workers?: string; frames?: string;
@@ -40,6 +40,19 @@ export interface BatchSummary {
 }
 
 /** What the results depend on besides the input bytes (the sidecar's key). */
+const wasmSha256 = (): string => sha256Hex(readFileSync(resolve(wasmDir(), 'mocon_core.wasm')));
+
+/**
+ * The sampler workers load the wasm file when each clip's pool starts: if it
+ * was rebuilt since the batch began, the results are not the engine the
+ * sidecars name, so the batch stops (nothing of the clip is written).
+ */
+function checkEngine(key: RunKey): void {
+  if (wasmSha256() !== key.engine.wasmSha256) {
+    throw new Error(`${resolve(wasmDir(), 'mocon_core.wasm')} changed while the batch ran (rebuilt?): stopping; rerun to redo the rest with the new engine`);
+  }
+}
+
 export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf: string): Promise<RunKey> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
   return {
@@ -49,7 +62,7 @@ export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf:
     },
     engine: {
       version: core.version(),
-      wasmSha256: sha256Hex(readFileSync(resolve(wasmDir(), 'mocon_core.wasm'))),
+      wasmSha256: wasmSha256(),
       characterSha256: sha256Hex(mjcf),
       prior: null,
     },
@@ -141,6 +154,11 @@ type ItemResult = { kind: 'skipped' | 'tracked' | 'failed'; line: string } | { k
 
 async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContext): Promise<ItemResult> {
   const t0 = performance.now();
+  const cpu0 = process.cpuUsage();
+  const cpuSeconds = (): number => {
+    const c = process.cpuUsage(cpu0);
+    return (c.user + c.system) / 1e6;
+  };
   const startedAt = new Date().toISOString();
   const stem = outputStem(e.rel);
   const outPath = join(dir, stem + OUTPUT_SUFFIX);
@@ -153,9 +171,10 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
     seconds: 0, samplesEvaluated: 0, retries: 0, workers: c.workers, metrics: null, metricsError: null,
   };
   const fail = (inputSha256: string, err: unknown): ItemResult => {
+    checkEngine(key);
     // No output may stand beside an error record (e.g. an input that became corrupt).
     unlinkIfPresent(outPath);
-    const sc: Sidecar = { ...base, ...empty, inputSha256, status: 'error', error: message(err), wallSeconds: (performance.now() - t0) / 1000, finishedAt: new Date().toISOString() };
+    const sc: Sidecar = { ...base, ...empty, inputSha256, status: 'error', error: message(err), wallSeconds: (performance.now() - t0) / 1000, cpuSeconds: cpuSeconds(), finishedAt: new Date().toISOString() };
     writeFileAtomic(scPath, sidecarJson(sc));
     return { kind: 'failed', line: `FAILED: ${sc.error}` };
   };
@@ -183,6 +202,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   const { result, reference } = session;
   if (result.cancelled) return { kind: 'stopped' };
 
+  checkEngine(key);
   const data = encodeResult(session, 'npz');
   writeFileAtomic(outPath, data);
   let metrics: ItemMetrics | null = null;
@@ -202,7 +222,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
     ...base, inputSha256, status: 'tracked', error: null, output: basename(outPath), outputSha256: sha256Hex(data),
     success: result.success, resultHash: await resultHash(result), referenceHash: await floatsHash(reference.qpos),
     frames: result.frames, failedFrames: result.failedFrames, seconds: s.seconds, wallSeconds: (performance.now() - t0) / 1000,
-    samplesEvaluated: s.samplesEvaluated, retries: s.retries, workers: s.workers, metrics, metricsError,
+    samplesEvaluated: s.samplesEvaluated, retries: s.retries, workers: s.workers, metrics, metricsError, cpuSeconds: cpuSeconds(),
     finishedAt: new Date().toISOString(),
   };
   writeFileAtomic(scPath, sidecarJson(sc));
@@ -229,15 +249,12 @@ function unlinkIfPresent(path: string): void {
 }
 
 export function registerBatch(program: Command): void {
-  program
+  trackerOptions(program
     .command('batch')
     .description('track every motion of a manifest (or of one shard of it) into DIR; reruns skip what is complete')
     .argument('<manifest>', "a file listing inputs (one path or glob per line, relative to the file), or a glob such as 'data/**/*.bvh'")
     .requiredOption('--out <dir>', 'output directory: NAME.npz and NAME.meta.json per input')
-    .option('--shard <i/n>', 'take shard i of n (by sha256 of the relative path); auto/n reads i from JOB_COMPLETION_INDEX')
-    .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
-    .option('--saved <k>', 'saved start states per frame', String(DEFAULT_SETTINGS.saved))
-    .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))
+    .option('--shard <i/n>', 'take shard i of n (by sha256 of the relative path); auto/n reads i from JOB_COMPLETION_INDEX'))
     .option('--workers <n>', 'worker threads per process (default 1: run one process per core, see docs/batch.md)')
     .option('--frames <A:B>', 'frame range at 30 Hz of every input, inclusive (default: all)')
     .option('--list', 'list the inputs of this shard and whether each is complete; track nothing')

@@ -125,15 +125,20 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   return { result, hash };
 }
 
+/** The tracker options `track` and `batch` share (checked by trackSettings). */
+export function trackerOptions(cmd: Command): Command {
+  return cmd
+    .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
+    .option('--saved <k>', 'saved start states per frame', String(DEFAULT_SETTINGS.saved))
+    .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed));
+}
+
 export function registerTrack(program: Command): void {
-  program
+  trackerOptions(program
     .command('track')
     .description('track a motion (.npz, .json, .bvh) with the physical character; writes the simulated motion')
     .argument('<input>', "motion file, or 'demo' for the app's built-in demo motion")
-    .requiredOption('--out <file>', 'output (.npz, .json or .bvh; .npz also holds qpos, costs, contacts, torques)')
-    .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
-    .option('--saved <k>', 'saved start states per frame', String(DEFAULT_SETTINGS.saved))
-    .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))
+    .requiredOption('--out <file>', 'output (.npz, .json or .bvh; .npz also holds qpos, costs, contacts, torques)'))
     .option('--workers <n>', 'worker threads (default: one per core)')
     .option('--frames <A:B>', 'frame range at 30 Hz, inclusive (default: all)')
     .option('--quiet', 'no progress bar')
