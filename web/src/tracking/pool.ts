@@ -75,7 +75,13 @@ export class SamplerPool {
     if (!(size >= 1 && size <= 64)) throw new Error(`workers: expected 1..64, got ${size}`);
     const pool = new SamplerPool(size, spawn, init);
     for (let i = 0; i < size; i++) pool.slots.push(pool.startWorker(i, 0));
-    const ready = await Promise.all(pool.slots.map((s) => s.ready));
+    let ready: (FromWorker & { type: 'ready' })[];
+    try {
+      ready = await Promise.all(pool.slots.map((s) => s.ready));
+    } catch (e) {
+      pool.close(); // the other workers would keep the process alive
+      throw e;
+    }
     pool.recordSize = ready[0].recordSize;
     pool.stateSize = ready[0].stateSize;
     pool.version = ready[0].version;

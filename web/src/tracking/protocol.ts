@@ -14,8 +14,8 @@ export interface InitMessage {
   weights: CostWeights;
 }
 
-export interface RunMessage {
-  type: 'run';
+/** What every request on one frame carries: the reference of frame t → t + 1. */
+export interface FrameRequest {
   id: number;
   seed: number;
   frame: number;
@@ -23,6 +23,10 @@ export interface RunMessage {
   qpos: Float64Array;
   qvel: Float64Array;
   stepQuats: Float64Array;
+}
+
+export interface RunMessage extends FrameRequest {
+  type: 'run';
   starts: number;
   states: Float64Array;
   mean: Float64Array;
@@ -33,15 +37,8 @@ export interface RunMessage {
 }
 
 /** CMA-ES (seed Sec. 1.2) from one start state on one frame: Sampler.optimize. */
-export interface OptimizeMessage {
+export interface OptimizeMessage extends FrameRequest {
   type: 'optimize';
-  id: number;
-  seed: number;
-  frame: number;
-  qposPrev: Float64Array;
-  qpos: Float64Array;
-  qvel: Float64Array;
-  stepQuats: Float64Array;
   /** one start state */
   state: Float64Array;
   generations: number;
