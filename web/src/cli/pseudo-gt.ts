@@ -9,6 +9,8 @@ import { extname, resolve } from 'node:path';
 import { SingleBar } from 'cli-progress';
 import type { Command } from 'commander';
 
+import { withGracefulStop } from './interrupt';
+
 import { parseShard, readManifest, relativeKey, sha256Hex } from '../batch/manifest';
 import { removeStaleTemporaries } from '../batch/sidecar';
 import { loadCoreNode, wasmDir } from '../engine/load-node';
@@ -102,34 +104,27 @@ export async function runPseudoGt(
     format: 'pseudo-gt [{bar}] {value}/{total} pairs | {pps} pairs/s | ETA {eta_formatted} | {files} files written',
     stream: process.stderr, hideCursor: true,
   });
-  const abort = new AbortController();
-  const onSigint = (): void => {
-    log('\nstopping: finishing the files in progress (Ctrl-C again to quit at once; a rerun redoes what is missing)…');
-    abort.abort();
-    process.once('SIGINT', () => process.exit(130));
-  };
-  process.once('SIGINT', onSigint);
   let started = false;
   let summary: PseudoGtSummary;
+  let stopped = false;
   try {
-    summary = await runUnits(units, {
-      out: o.out, settings, shard, character, pool, weights: DEFAULT_WEIGHTS, signal: abort.signal,
+    summary = await withGracefulStop('stopping: finishing the files in progress; a rerun redoes what is missing', log, (signal) => { signal.addEventListener('abort', () => (stopped = true)); return runUnits(units, {
+      out: o.out, settings, shard, character, pool, weights: DEFAULT_WEIGHTS, signal,
       engine: { version: core.version(), wasmSha256: sha256Hex(readFileSync(resolve(wasmDir(), 'mocon_core.wasm'))), characterSha256: sha256Hex(character.mjcf) },
       onProgress: (p) => {
         if (!started) bar?.start(p.total, 0, { pps: '0.00', files: 0 });
         started = true;
         bar?.update(p.done, { pps: p.pairsPerSecond.toFixed(2), files: p.unitsWritten });
       },
-    });
+    }); });
   } finally {
     bar?.stop();
-    process.removeListener('SIGINT', onSigint);
     pool.close();
     character.free();
   }
   const s = summary;
   log(
-    `${abort.signal.aborted ? 'stopped' : 'done'}: shard ${shard.index}/${shard.count}: ${s.units} files (${s.unitsSkipped} already complete, ${s.unitsWritten} written)` +
+    `${stopped ? 'stopped' : 'done'}: shard ${shard.index}/${shard.count}: ${s.units} files (${s.unitsSkipped} already complete, ${s.unitsWritten} written)` +
       ` | ${s.pairs} pairs in ${s.seconds.toFixed(1)} s = ${s.pairsPerSecond.toFixed(2)} pairs/s on ${s.workers} workers (${(s.pairsPerSecond / s.workers).toFixed(2)} per worker)` +
       (s.pairs ? ` | mean cost ${s.meanCost.toFixed(3)} vs ${s.meanCostZero.toFixed(3)} at offset 0, ${(100 * s.improved).toFixed(0)}% of pairs at or below it` : '') +
       ` | ${o.out}`,

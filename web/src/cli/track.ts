@@ -7,6 +7,7 @@ import { basename, resolve } from 'node:path';
 import { SingleBar } from 'cli-progress';
 import type { Command } from 'commander';
 
+import { withGracefulStop } from './interrupt';
 import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion, writeMotion } from '../motion/index';
@@ -98,19 +99,8 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const motion = input === DEMO ? demoMotion(readFileSync(demoBvhPath(), 'utf8')) : readMotion(bytes, basename(input));
 
   const core = await loadCoreNode();
-  const abort = new AbortController();
-  const onSigint = (): void => {
-    log('\nstopping after this frame (Ctrl-C again to quit at once)…');
-    abort.abort();
-    process.once('SIGINT', () => process.exit(130));
-  };
-  process.once('SIGINT', onSigint);
-  let session;
-  try {
-    session = await trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal: abort.signal });
-  } finally {
-    process.removeListener('SIGINT', onSigint);
-  }
+  const session = await withGracefulStop('stopping after this frame', log, (signal) =>
+    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal }));
   const { result, reference: ref } = session;
   writeFileSync(o.out, encodeResult(session, outFormat));
   const hash = await resultHash(result);
