@@ -69,16 +69,6 @@ function wasmCharacterRate(core: Core): number {
   return STEPS / seconds;
 }
 
-function characterStepping(core: Core): Row {
-  let native = 0;
-  let wasm = 0;
-  for (let r = 0; r < ROUNDS; r++) {
-    native = Math.max(native, nativeCharacterRate());
-    wasm = Math.max(wasm, wasmCharacterRate(core));
-  }
-  return { what: 'default character, PD control step (1/240 s = 2 MuJoCo steps)', native, wasm };
-}
-
 async function bareStepping(core: Core, what: string, modelPath: string): Promise<Row> {
   const xml = readFileSync(modelPath, 'utf8');
   let native = 0;
@@ -144,19 +134,20 @@ async function poolRate(workers: number, core: Core, frames: number, samples: nu
 async function main(): Promise<void> {
   const core = await loadCoreNode();
   const humanoid = resolve(repoRoot, '.cache/third_party/mujoco/model/humanoid/humanoid.xml');
-  const rows: Row[] = [
-    await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid),
-    characterStepping(core),
-  ];
-
+  const bare = await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid);
+  // character stepping and the sampler in the same rounds, so their ratios
+  // compare like with like on a machine whose speed drifts
+  const character: Row = { what: 'default character, PD control step (1/240 s = 2 MuJoCo steps)', native: 0, wasm: 0 };
   let nativeSampler = 0;
   let wasmSampler = 0;
   let memoryBytes = 0;
   for (let r = 0; r < ROUNDS; r++) {
+    character.native = Math.max(character.native, nativeCharacterRate());
+    character.wasm = Math.max(character.wasm, wasmCharacterRate(core));
     nativeSampler = Math.max(nativeSampler, nativeSamplerRate());
-    const w = wasmSamplerRate(core);
-    wasmSampler = Math.max(wasmSampler, w.rate);
+    wasmSampler = Math.max(wasmSampler, wasmSamplerRate(core).rate);
   }
+  const rows: Row[] = [bare, character];
   // what one worker holds: a fresh module instance with one character and one sampler after a frame
   {
     const fresh = await loadCoreNode();
@@ -164,8 +155,15 @@ async function main(): Promise<void> {
     memoryBytes = fresh.mod.HEAPU8.byteLength;
   }
   const wasmStepsPerSample = rows[1].wasm / 8;
-  const one = await poolRate(1, core, 10, 1000);
-  const two = await poolRate(2, core, 10, 1000);
+  // alternating rounds, best of each: this machine is shared and noisy
+  let one = { samplesPerSecond: 0, framesPerSecond: 0 };
+  let two = { samplesPerSecond: 0, framesPerSecond: 0 };
+  for (let r = 0; r < 3; r++) {
+    const a = await poolRate(1, core, 10, 1000);
+    if (a.samplesPerSecond > one.samplesPerSecond) one = a;
+    const b = await poolRate(2, core, 10, 1000);
+    if (b.samplesPerSecond > two.samplesPerSecond) two = b;
+  }
 
   const lines = [
     '# Benchmarks',
@@ -197,7 +195,7 @@ async function main(): Promise<void> {
     `| wasm sampler / stepping limit (1 − overhead) | ${(wasmSampler / wasmStepsPerSample).toFixed(2)} |`,
     `| wasm linear memory of one worker (module + character + sampler, after ${fmt(SAMPLER_COUNT)} samples) | ${(memoryBytes / 2 ** 20).toFixed(1)} MB |`,
     '',
-    '## Workers (Node worker_threads, the demo clip, N = 1000, K = 20, 10 frames, no retries)',
+    '## Workers (Node worker_threads, the demo clip, N = 1000, K = 20, 10 frames, no retries; best of 3 alternating rounds)',
     '',
     '| workers | samples/s | frames/s |',
     '|---:|---:|---:|',

@@ -154,7 +154,8 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
       qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
       stepQuats, starts: k, states, mean, std, keep: settings.saved,
     };
-    const chunks = Math.min(samples, pool.size * 2);
+    // several batches per worker so uneven rollouts (contacts cost more) even out
+    const chunks = Math.min(samples, pool.size * 8);
     const ranges = Array.from({ length: chunks }, (_, c) => {
       const a = Math.floor((c * samples) / chunks);
       return [a, Math.floor(((c + 1) * samples) / chunks) - a] as const;
