@@ -22,7 +22,8 @@ import type { PlausibilityReport } from '../metrics/index';
 import { readMotion } from '../motion/index';
 import { evaluateTracking } from '../tracking/evaluate';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
-import { encodeResult, trackerOptions, trackSettings, trackWithProgress } from './track';
+import { encodeResult } from '../tracking/export';
+import { trackerOptions, trackSettings, trackWithProgress } from './track';
 
 export interface BatchOptions {
   out: string; shard?: string; samples: string; saved: string; seed: string; workers?: string; frames?: string;
@@ -203,7 +204,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   if (result.cancelled) return { kind: 'stopped' };
 
   checkEngine(key);
-  const data = encodeResult(session, 'npz');
+  const data = encodeResult(session.result, session.reference, 'npz');
   writeFileAtomic(outPath, data);
   let metrics: ItemMetrics | null = null;
   let metricsError: string | null = null;

@@ -10,18 +10,16 @@ import type { Command } from 'commander';
 import { withGracefulStop } from './interrupt';
 import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
-import { formatOf, readMotion, writeMotion } from '../motion/index';
-import { physicalToReference } from '../tracking/export';
-import { physicalExtras } from './physical-extras';
+import { formatOf, readMotion } from '../motion/index';
+import { encodeResult } from '../tracking/export';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import type { Core } from '../engine/core';
-import type { MotionFormat, ReferenceMotion } from '../motion/types';
+import type { ReferenceMotion } from '../motion/types';
 
 /** `mocon track demo …` tracks the app's built-in demo motion. */
 export const DEMO = 'demo';
-export { physicalExtras };
 export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
 export interface TrackOptions {
@@ -82,11 +80,6 @@ export async function trackWithProgress(
   }
 }
 
-/** The file of a tracking result: the simulated motion; an .npz also holds the simulation arrays. */
-export function encodeResult({ result, reference }: SessionResult, format: MotionFormat): Uint8Array {
-  return writeMotion(physicalToReference(result, reference), format, { npz: { extra: physicalExtras(result) } });
-}
-
 export async function runTrack(input: string, o: TrackOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<{ result: PhysicalMotion; hash: string }> {
   const outFormat = formatOf(o.out);
   const { settings, workers } = trackSettings(o);
@@ -102,7 +95,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const session = await withGracefulStop('stopping after this frame', log, (signal) =>
     trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal }));
   const { result, reference: ref } = session;
-  writeFileSync(o.out, encodeResult(session, outFormat));
+  writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat));
   const hash = await resultHash(result);
   const referenceHash = await floatsHash(ref.qpos);
   const s = result.stats;

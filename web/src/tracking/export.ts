@@ -2,8 +2,9 @@
 // the root translation and 24 local rotations (the character's body frames
 // are SMPL's, so qpos quaternions are SMPL rotations; the feet, wrists and
 // hands the character does not move stay at rest).
+import { writeMotion } from '../motion/index';
 import { axisAngleFromQuat } from '../motion/rotation';
-import type { ReferenceMotion } from '../motion/types';
+import type { MotionFormat, ReferenceMotion } from '../motion/types';
 import type { TrackingReference } from './reference';
 import type { PhysicalMotion } from './tracker';
 
@@ -36,4 +37,23 @@ export function physicalToReference(m: PhysicalMotion, ref: TrackingReference): 
       warnings: [...(src.warnings ?? []), ...(m.success ? [] : [`physics tracking failed at frames ${m.failedFrames.join(', ') || '(cancelled)'}`])],
     },
   };
+}
+
+/** The simulated arrays an exported .npz carries beside the AMASS fields. */
+export function physicalExtras(m: PhysicalMotion): Record<string, { shape: number[]; data: ArrayLike<number> }> {
+  return {
+    sim_qpos: { shape: [m.frames, m.nq], data: m.qpos },
+    sim_cost: { shape: [m.frames], data: m.cost },
+    sim_contacts: { shape: [m.frames, 3], data: m.contacts },
+    sim_torques: { shape: [m.frames, 51], data: m.torques },
+    sim_failed_frames: { shape: [m.failedFrames.length], data: m.failedFrames },
+  };
+}
+
+/**
+ * The file of a tracking result, the same from the CLI, the batch command and
+ * the browser: the simulated motion; an .npz also holds the simulation arrays.
+ */
+export function encodeResult(result: PhysicalMotion, ref: TrackingReference, format: MotionFormat): Uint8Array {
+  return writeMotion(physicalToReference(result, ref), format, { npz: { extra: physicalExtras(result) } });
 }

@@ -9,15 +9,14 @@
 // In: TrackerRequest; out: TrackerMessage. Arrays travel as transferables.
 import demoBvhUrl from '@motion-data/Boxing_Toes.bvh?url';
 
-import { physicalExtras } from '../cli/physical-extras';
 import type { CharacterDescription, Core, Sim } from '../engine/core';
 import { loadCoreBrowser } from '../engine/load-browser';
 import { globalMpjpePerFrame, type TrackingReport } from '../metrics/index';
 import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
-import { readMotion, writeMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
+import { readMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
 import { evaluateTracking, referenceOnFloor } from '../tracking/evaluate';
-import { physicalToReference } from '../tracking/export';
+import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
 import { makeReference, type TrackingReference } from '../tracking/reference';
 import { trackMotion } from '../tracking/session';
@@ -187,7 +186,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
 function exportResult(format: MotionFormat): void {
   if (last === null) throw new Error('export: there is no tracking result yet; press Track first');
   const { result, reference, name } = last;
-  const bytes = writeMotion(physicalToReference(result, reference), format, { npz: { extra: physicalExtras(result) } });
+  const bytes = encodeResult(result, reference, format);
   post({ type: 'file', format, name: `${name}-physical.${format}`, bytes }, [bytes.buffer]);
 }
 
