@@ -12,12 +12,18 @@ export interface SessionResult {
   reference: TrackingReference;
 }
 
+export interface SessionHooks extends TrackHooks {
+  /** 72 SMPL T-pose joints of a shape-specific character (SMPL-format model + betas); default the neutral one */
+  joints?: readonly number[] | null;
+}
+
 export async function trackMotion(
   core: Core, motion: ReferenceMotion, spawn: Spawn, workers: number,
-  settings: Partial<TrackSettings>, hooks: TrackHooks = {},
+  settings: Partial<TrackSettings>, hooks: SessionHooks = {},
 ): Promise<SessionResult> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
-  const character = core.buildCharacter();
+  const joints = hooks.joints ? Array.from(hooks.joints) : null;
+  const character = core.buildCharacter(joints ?? undefined);
   try {
     const sim = character.simulate();
     const reference = makeReference(motion, character, sim);
@@ -26,7 +32,7 @@ export async function trackMotion(
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);
     }
     const pool = await SamplerPool.create(workers, spawn, {
-      type: 'init', joints: null, options: {}, maxStarts: s.saved, maxKeep: s.saved, weights: hooks.weights ?? DEFAULT_WEIGHTS,
+      type: 'init', joints, options: {}, maxStarts: s.saved, maxKeep: s.saved, weights: hooks.weights ?? DEFAULT_WEIGHTS,
     });
     try {
       return { result: await track(reference, pool, s, hooks), reference };
