@@ -7,7 +7,7 @@ import { resolve } from 'node:path';
 
 import { expect, test, type Page } from '@playwright/test';
 
-import { cliDemoHash, pngStats, watchProblems } from './helpers';
+import { cliDemoHash, dropFile, pngStats, watchProblems } from './helpers';
 
 const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
 
@@ -113,17 +113,6 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   expect(await fresh.locator('#track-hash').textContent()).toBe(expected);
   expect(freshProblems).toEqual([]);
 });
-
-/** Drops one file on the page the way a browser does: a DragEvent carrying a DataTransfer. */
-async function dropFile(page: Page, name: string, text: string): Promise<void> {
-  await page.evaluate(([n, t]) => {
-    const dt = new DataTransfer();
-    dt.items.add(new File([t], n, { type: 'application/octet-stream' }));
-    for (const type of ['dragenter', 'dragover', 'drop']) {
-      document.body.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }
-  }, [name, text]);
-}
 
 test('a dropped BVH loads and shows its frame count; a corrupt one shows an error and keeps it', async ({ page }) => {
   const problems = watchProblems(page);

@@ -34,19 +34,27 @@ export function watchProblems(page: Page): string[] {
   return problems;
 }
 
+interface PngStats { variance: number; characterFraction: number; width: number; height: number }
+
 /**
- * Decodes a PNG with the page's own image decoder: mean per-channel variance
- * of its RGB values, and the fraction of clearly blue (character) pixels.
+ * Decodes PNGs with the page's own image decoder and measures them: for one,
+ * the mean per-channel variance of its RGB values and the fraction of
+ * clearly blue (character) pixels; for two of the same size, the fraction of
+ * pixels whose colour differs by more than `threshold` in some channel.
  */
-export async function pngStats(page: Page, png: Buffer): Promise<{ variance: number; characterFraction: number; width: number; height: number }> {
-  return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight);
-    const ctx = c.getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const px = ctx.getImageData(0, 0, c.width, c.height).data;
+async function measurePngs(page: Page, pngs: Buffer[], threshold: number): Promise<{ stats: PngStats; diff: number }> {
+  return page.evaluate(async ([encoded, t]) => {
+    const decoded = await Promise.all((encoded as string[]).map(async (b64) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${b64}`;
+      await img.decode();
+      const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight);
+      const ctx = c.getContext('2d')!;
+      ctx.drawImage(img, 0, 0);
+      return { px: ctx.getImageData(0, 0, c.width, c.height).data, width: c.width, height: c.height };
+    }));
+    const { px, width, height } = decoded[0];
+    const n = px.length / 4;
     let blue = 0;
     for (let i = 0; i < px.length; i += 4) if (px[i + 2] - px[i] > 50) blue++;
     let variance = 0;
@@ -57,9 +65,38 @@ export async function pngStats(page: Page, png: Buffer): Promise<{ variance: num
         s += px[i];
         s2 += px[i] * px[i];
       }
-      const n = px.length / 4;
       variance += s2 / n - (s / n) ** 2;
     }
-    return { variance: variance / 3, characterFraction: blue / (px.length / 4), width: c.width, height: c.height };
-  }, png.toString('base64'));
+    let diff = 0;
+    const other = decoded[1]?.px;
+    if (other) {
+      if (other.length !== px.length) throw new Error(`pngDiff: sizes differ (${n} vs ${other.length / 4} pixels)`);
+      for (let i = 0; i < px.length; i += 4) {
+        if (Math.max(Math.abs(px[i] - other[i]), Math.abs(px[i + 1] - other[i + 1]), Math.abs(px[i + 2] - other[i + 2])) > (t as number)) diff++;
+      }
+    }
+    return { stats: { variance: variance / 3, characterFraction: blue / n, width, height }, diff: diff / n };
+  }, [pngs.map((b) => b.toString('base64')), threshold] as const);
+}
+
+export async function pngStats(page: Page, png: Buffer): Promise<PngStats> {
+  return (await measurePngs(page, [png], 0)).stats;
+}
+
+/** Fraction of pixels whose colour differs by more than `threshold` (0–255, max over RGB) between two same-size PNGs. */
+export async function pngDiff(page: Page, a: Buffer, b: Buffer, threshold = 24): Promise<number> {
+  return (await measurePngs(page, [a, b], threshold)).diff;
+}
+
+/** Drops one file on the page the way a browser does: a DragEvent carrying a DataTransfer. */
+export async function dropFile(page: Page, name: string, content: string | Uint8Array): Promise<void> {
+  const b64 = Buffer.from(content).toString('base64');
+  await page.evaluate(([n, data]) => {
+    const bytes = Uint8Array.from(atob(data), (c) => c.charCodeAt(0));
+    const dt = new DataTransfer();
+    dt.items.add(new File([bytes], n, { type: 'application/octet-stream' }));
+    for (const type of ['dragenter', 'dragover', 'drop']) {
+      document.body.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, [name, b64]);
 }

@@ -9,7 +9,7 @@ import { loadCoreNode } from '../../web/src/engine/load-node';
 import { MotionFormatError } from '../../web/src/motion/errors';
 import { writeNpy } from '../../web/src/motion/npy';
 import { SMPL_PARENTS, SMPL_REST } from '../../web/src/motion/skeleton';
-import { readSmplModel, smplJoints } from '../../web/src/motion/smpl-model';
+import { isSmplModelFile, readSmplModel, skinWeights, smplJoints } from '../../web/src/motion/smpl-model';
 
 const OFFSETS = [[0.01, 0, 0], [-0.01, 0, 0], [0, 0, 0.01], [0, 0, -0.01]];
 
@@ -102,5 +102,26 @@ describe('SMPL model file → character', () => {
     expect(() => readSmplModel(whole.subarray(0, whole.length >> 1), 'cut.npz')).toThrow(/cut\.npz: /);
     expect(() => smplJoints(readSmplModel(whole, 'model.npz'), [1, 2, 3])).toThrow(/betas: expected at most 2/);
     expect(() => smplJoints(readSmplModel(whole, 'model.npz'), [Number.NaN])).toThrow(/betas: expected finite/);
+  });
+
+  it('folds skinning weights of joints without a body into their ancestors, 4 per vertex, rows summing to 1', () => {
+    const V = 96;
+    const w = new Float64Array(V * 24);
+    // vertex 0: spread over 6 joints, the toe (10) among them; vertex 1: all on the left hand (22)
+    [[10, 0.3], [7, 0.1], [4, 0.25], [1, 0.2], [0, 0.1], [3, 0.05]].forEach(([j, x]) => (w[j] = x));
+    w[24 + 22] = 1;
+    for (let v = 2; v < V; v++) w[v * 24] = 1;
+    const model = readSmplModel(syntheticModel({ 'weights.npy': writeNpy([V, 24], w), 'f.npy': writeNpy([1, 3], [0, 1, 2]) }), 'm.npz');
+    const bound = new Set([0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21]);
+    const skin = skinWeights(model, bound);
+    expect(Array.from(skin.joints.subarray(0, 4))).toEqual([7, 4, 1, 0]); // toe 0.3 + ankle 0.1 = 0.4 first
+    const kept = Array.from(skin.weights.subarray(0, 4));
+    kept.forEach((x, i) => expect(x).toBeCloseTo([0.4, 0.25, 0.2, 0.1][i] / 0.95, 6));
+    expect(skin.joints[4]).toBe(20); // hand → wrist
+    expect(skin.weights[4]).toBeCloseTo(1, 6);
+    expect(isSmplModelFile(syntheticModel())).toBe(true);
+    expect(isSmplModelFile(zipSync({ 'poses.npy': writeNpy([1, 72], new Float64Array(72)) }))).toBe(false);
+    expect(isSmplModelFile(new Uint8Array([1, 2, 3]))).toBe(false);
+    expect(() => skinWeights(readSmplModel(syntheticModel(), 'plain.npz'), bound)).toThrow(/plain\.npz: weights: expected skinning weights/);
   });
 });

@@ -5,7 +5,9 @@
 // Everything heavy (parsing, posing, tracking, metrics, writing files) runs
 // in Workers; this thread only wires the panels (web/src/ui) and the scene
 // (web/src/view).
+import { isSmplModelFile } from './motion/smpl-model';
 import type { MotionFormat } from './motion/types';
+import { BodyPanel } from './ui/body-model';
 import { $, button, errorText, fmt, input, MessageList } from './ui/dom';
 import { ExportPanel } from './ui/export-panel';
 import { renderMetrics } from './ui/metrics-summary';
@@ -16,6 +18,7 @@ import { decodeShare, encodeShare, type ShareState } from './ui/share-link';
 import { Timeline } from './ui/timeline';
 import { CharacterMesh } from './view/character-mesh';
 import { SceneView } from './view/scene';
+import { SkinnedBody } from './view/skinned-body';
 import { MAX_CANDIDATES, MotionStage } from './view/stage';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
@@ -88,7 +91,7 @@ demoWorker.onmessage = (ev: MessageEvent<DemoMessage>) => {
       if (view) {
         try {
           idle = new CharacterMesh(msg.description);
-          idle.group.visible = !stage.hasResult;
+          updateIdleVisible();
           view.world.add(idle.group);
         } catch (e) {
           showEngineError(`Cannot draw the character: ${errorText(e)}`);
@@ -124,6 +127,12 @@ let afterLoad: (() => void) | null = null;
 let tracking = false;
 let trackerWorker: Worker | null = null;
 
+// The idle default character stands in only while nothing else shows the
+// physical character (no result, no candidates, no shape-specific body).
+function updateIdleVisible(): void {
+  if (idle) idle.group.visible = !stage.hasResult && !tracking && body.active === null;
+}
+
 function tracker(): Worker {
   if (trackerWorker) return trackerWorker;
   const w = new Worker(new URL('./workers/tracker.worker.ts', import.meta.url), { type: 'module' });
@@ -155,10 +164,29 @@ function loadMotion(source: MotionSource, then: (() => void) | null = null): voi
   $('motion-status').textContent = `reading ${source.kind === 'file' ? source.name : 'the demo motion'}…`;
   // The worker gets a copy: `current` keeps the bytes for tracking and links.
   const copy: MotionSource = source.kind === 'file' ? { kind: 'file', name: source.name, bytes: source.bytes.slice() } : source;
-  send({ type: 'load', id: ++loadId, source: copy }, copy.kind === 'file' ? [copy.bytes.buffer] : []);
+  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null }, copy.kind === 'file' ? [copy.bytes.buffer] : []);
   pendingSource = source;
 }
 let pendingSource: MotionSource | null = null;
+
+let modelId = 0;
+/** bytes null: new betas for the model the worker holds. */
+function loadBodyModel(name: string, bytes: Uint8Array | null): void {
+  if (tracking) {
+    messages.show(`${name}: body model not loaded, a tracking run is in progress (cancel it first)`);
+    return;
+  }
+  let betas: number[];
+  try {
+    betas = body.readBetas();
+  } catch (e) {
+    messages.show(`${name}: body model not loaded: ${errorText(e)}`);
+    return;
+  }
+  $('motion-status').textContent = `reading the body model ${name}…`;
+  const copy = bytes?.slice() ?? null;
+  send({ type: 'model', id: ++modelId, name, bytes: copy, betas }, copy ? [copy.buffer] : []);
+}
 
 function onTrackerMessage(m: TrackerMessage): void {
   switch (m.type) {
@@ -210,7 +238,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('track-hash').textContent = m.hash;
       $('track-hash').title = `reference hash ${m.referenceHash}`;
       stage.setResult(m.poses, m.first);
-      if (idle) idle.group.visible = false;
+      updateIdleVisible();
       timeline.setLength(m.frames, m.failedFrames);
       $('results').hidden = false;
       plots.show(m.series, m.frames, m.failedFrames);
@@ -222,6 +250,26 @@ function onTrackerMessage(m: TrackerMessage): void {
     case 'file':
       exportPanel.save(m.name, m.bytes);
       return;
+    case 'model-loaded': {
+      if (m.id !== modelId) return;
+      $('motion-status').textContent = '';
+      body.show({ name: m.name, betas: m.betas, joints: Array.from(m.joints) }, m.vertices, m.mesh !== null);
+      try {
+        stage.setSkin(m.mesh && view ? new SkinnedBody(m.description, m.mesh) : null);
+      } catch (e) {
+        stage.setSkin(null);
+        messages.show(`${m.name}: the skinned mesh cannot be drawn: ${errorText(e)}`);
+      }
+      stage.setSkinVisible(body.meshOn);
+      updateIdleVisible();
+      loadMotion(current.source); // the reference and ghost of the new body; the motion stays
+      return;
+    }
+    case 'model-error':
+      if (m.id !== modelId) return;
+      $('motion-status').textContent = '';
+      messages.show(`Body model not loaded, the current body (${body.active?.name ?? 'default'}) stays: ${m.message}`);
+      return;
     case 'error':
       if (tracking) endTracking(`Tracking failed: ${m.message}`);
       messages.show(tracking ? `Tracking failed: ${m.message}` : m.message);
@@ -231,7 +279,7 @@ function onTrackerMessage(m: TrackerMessage): void {
 
 function clearResult(): void {
   stage.clearResult();
-  if (idle) idle.group.visible = true;
+  updateIdleVisible();
   plots.clear();
   $('results').hidden = true;
   exportPanel.setAvailable(false);
@@ -240,6 +288,8 @@ function clearResult(): void {
 
 function endTracking(status: string): void {
   tracking = false;
+  body.setEnabled(true);
+  updateIdleVisible();
   stage.clearCandidates();
   $('track-status').textContent = status;
   button('track-start').disabled = false;
@@ -258,6 +308,8 @@ function startTracking(): void {
   }
   clearResult();
   tracking = true;
+  body.setEnabled(false);
+  updateIdleVisible();
   button('track-start').disabled = true;
   button('track-cancel').disabled = false;
   settingsForm.setEnabled(false);
@@ -267,7 +319,7 @@ function startTracking(): void {
     ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
     : current.source;
   send({
-    type: 'track', source, settings, candidates: MAX_CANDIDATES,
+    type: 'track', source, settings, candidates: MAX_CANDIDATES, joints: body.active?.joints ?? null,
     workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)),
   }, source.kind === 'file' ? [source.bytes.buffer] : []);
   updateShareLink();
@@ -293,7 +345,24 @@ stage.setGhostBeside(ghostBeside.checked);
 
 // ---- motion input ----
 
-installMotionInput(document.body, input('file-picker'), (f) => loadMotion({ kind: 'file', name: f.name, bytes: f.bytes }), (msg) => messages.show(msg));
+const body = new BodyPanel({
+  onBetas: () => body.active && loadBodyModel(body.active.name, null),
+  onMesh: (on) => stage.setSkinVisible(on),
+  onDefault: () => {
+    if (tracking) return;
+    body.show(null, 0, false);
+    stage.setSkin(null);
+    updateIdleVisible();
+    loadMotion(current.source);
+  },
+  onError: (msg) => messages.show(msg),
+});
+// A dropped .npz that holds a body model changes the body, never the motion.
+installMotionInput(document.body, input('file-picker'), (f) => {
+  if (/\.npz$/i.test(f.name) && isSmplModelFile(f.bytes)) loadBodyModel(f.name, f.bytes);
+  else loadMotion({ kind: 'file', name: f.name, bytes: f.bytes });
+}, (msg) => messages.show(msg));
+installMotionInput(null, body.picker, (f) => loadBodyModel(f.name, f.bytes), (msg) => messages.show(msg), ['.npz']);
 button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' }));
 
 // ---- shareable link ----
@@ -308,7 +377,7 @@ function updateShareLink(): void {
   const out = input('share-url');
   try {
     out.value = `${location.origin}${location.pathname}${location.search}#${encodeShare(shareState(true))}`;
-    $('share-status').textContent = '';
+    $('share-status').textContent = body.active ? 'the link runs the default body: the body model file stays on this machine' : '';
   } catch (e) {
     out.value = '';
     $('share-status').textContent = errorText(e);

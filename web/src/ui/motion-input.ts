@@ -1,4 +1,4 @@
-// Motion files in: drag-and-drop anywhere on the page, or the file picker.
+// Files in (motions, body models): drag-and-drop anywhere on the page, or a file picker.
 // Only hands the bytes on; parsing happens in the tracker worker, and the
 // caller replaces the current motion only once that succeeded.
 
@@ -9,8 +9,12 @@ export interface DroppedFile {
 
 export const MOTION_EXTENSIONS = ['.npz', '.json', '.bvh'];
 
-export function installMotionInput(target: HTMLElement, picker: HTMLInputElement, onFile: (f: DroppedFile) => void, onError: (message: string) => void): void {
-  picker.accept = MOTION_EXTENSIONS.join(',');
+/** target null: the picker only (drops are handled by another call). */
+export function installMotionInput(
+  target: HTMLElement | null, picker: HTMLInputElement, onFile: (f: DroppedFile) => void, onError: (message: string) => void,
+  accept: readonly string[] = MOTION_EXTENSIONS,
+): void {
+  picker.accept = accept.join(',');
   const take = async (files: FileList | null | undefined): Promise<void> => {
     const file = files?.[0];
     if (!file) return;
@@ -26,6 +30,7 @@ export function installMotionInput(target: HTMLElement, picker: HTMLInputElement
     void take(picker.files);
     picker.value = ''; // the same file can be picked again
   });
+  if (target === null) return;
 
   let depth = 0; // dragenter/dragleave fire for every child crossed
   const hasFiles = (ev: DragEvent): boolean => ev.dataTransfer?.types.includes('Files') ?? false;

@@ -115,6 +115,6 @@ function geomGeometry(g: GeomDesc): THREE.BufferGeometry | null {
 }
 
 /** MuJoCo (w, x, y, z) at q[offset] into a three.js quaternion (x, y, z, w). */
-function setQuatWxyz(out: THREE.Quaternion, q: ArrayLike<number>, offset: number): void {
+export function setQuatWxyz(out: THREE.Quaternion, q: ArrayLike<number>, offset: number): void {
   out.set(q[offset + 1], q[offset + 2], q[offset + 3], q[offset]);
 }

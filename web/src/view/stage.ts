@@ -7,6 +7,7 @@ import * as THREE from 'three';
 
 import type { CharacterDescription } from '../engine/core';
 import { CharacterMesh } from './character-mesh';
+import type { SkinnedBody } from './skinned-body';
 
 /** Offset of the ghost in "beside" mode (m, simulation x). */
 const BESIDE = 1.0;
@@ -24,6 +25,7 @@ export class MotionStage {
   private referencePoses: Float64Array | null = null;
   private resultPoses: Float64Array | null = null;
   private resultFirst = 0;
+  private skin: SkinnedBody | null = null;
 
   constructor() {
     this.group.name = 'motion stage';
@@ -76,6 +78,21 @@ export class MotionStage {
   setGhostBeside(beside: boolean): void {
     this.ghostOffset = beside ? BESIDE : 0;
     if (this.ghost) this.ghost.group.position.x = this.ghostOffset;
+    if (this.skin && !this.resultPoses) this.skin.group.position.x = this.ghostOffset;
+  }
+
+  /**
+   * The skinned body mesh (owned by the stage from now on; null removes it).
+   * It covers the result when there is one, else the reference ghost.
+   */
+  setSkin(skin: SkinnedBody | null): void {
+    this.skin?.dispose();
+    this.skin = skin;
+    if (skin) this.group.add(skin.group);
+  }
+
+  setSkinVisible(on: boolean): void {
+    if (this.skin) this.skin.group.visible = on;
   }
 
   private ghostOffset = 0;
@@ -88,7 +105,12 @@ export class MotionStage {
     if (this.resultPoses && this.result) {
       const frames = this.resultPoses.length / this.nb;
       const i = Math.min(frames - 1, Math.max(0, f));
-      this.result.setPoses(this.resultPoses.subarray(i * this.nb, (i + 1) * this.nb));
+      const pose = this.resultPoses.subarray(i * this.nb, (i + 1) * this.nb);
+      this.result.setPoses(pose);
+      if (this.skin) {
+        this.skin.group.position.x = 0;
+        this.skin.setPoses(pose);
+      }
     }
   }
 
@@ -114,6 +136,7 @@ export class MotionStage {
   }
 
   dispose(): void {
+    this.setSkin(null);
     this.disposeCandidates();
     this.result?.dispose();
     this.result = null;
@@ -131,6 +154,11 @@ export class MotionStage {
     if (!this.ghost || !this.referencePoses) return;
     const frames = this.referencePoses.length / this.nb;
     const i = Math.min(frames - 1, Math.max(0, frame));
-    this.ghost.setPoses(this.referencePoses.subarray(i * this.nb, (i + 1) * this.nb));
+    const pose = this.referencePoses.subarray(i * this.nb, (i + 1) * this.nb);
+    this.ghost.setPoses(pose);
+    if (this.skin && !this.resultPoses) {
+      this.skin.group.position.x = this.ghostOffset;
+      this.skin.setPoses(pose);
+    }
   }
 }

@@ -6,6 +6,8 @@
 //            states (the candidates) and their costs; at the end the result,
 //            its body poses, per-frame series and the metrics report
 //  - export: the last result as .npz / .json / .bvh bytes
+//  - model:  an SMPL-format body model + betas → the shape's joints (for
+//            load and track), its character and its skinned mesh data
 // In: TrackerRequest; out: TrackerMessage. Arrays travel as transferables.
 import demoBvhUrl from '@motion-data/Boxing_Toes.bvh?url';
 
@@ -15,19 +17,24 @@ import { globalMpjpePerFrame, type TrackingReport } from '../metrics/index';
 import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
 import { readMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
+import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
 import { evaluateTracking, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
 import { makeReference, type TrackingReference } from '../tracking/reference';
 import { trackMotion } from '../tracking/session';
 import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import type { BodyMeshData } from '../view/skinned-body';
 
 export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; bytes: Uint8Array };
 
+/** joints: 72 SMPL T-pose joints of a shape-specific character; null or absent for the default one */
 export type TrackerRequest =
-  | { type: 'load'; id: number; source: MotionSource }
+  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null }
   /** candidates: how many of the best saved states to pose and send per frame (default 0) */
-  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number }
+  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null }
+  /** bytes null: new betas for the model loaded last */
+  | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
   | { type: 'cancel' }
   | { type: 'export'; format: MotionFormat };
 
@@ -66,11 +73,21 @@ export type TrackerMessage =
     report: TrackingReport | null;
   }
   | { type: 'file'; format: MotionFormat; name: string; bytes: Uint8Array }
+  | {
+    type: 'model-loaded'; id: number; name: string; betas: number[]; numBetas: number; vertices: number;
+    /** the shape's 24 SMPL T-pose joints (72), what load and track take */
+    joints: Float64Array;
+    description: CharacterDescription;
+    /** null when the file has no weights and triangles (a shape, no mesh) */
+    mesh: BodyMeshData | null;
+  }
+  | { type: 'model-error'; id: number; message: string }
   | { type: 'error'; message: string };
 
 let abort: AbortController | null = null;
 let corePromise: Promise<Core> | null = null;
 let last: { result: PhysicalMotion; reference: TrackingReference; name: string } | null = null;
+let bodyModel: SmplModel | null = null;
 const post = (m: TrackerMessage, transfer: Transferable[] = []): void => postMessage(m, { transfer });
 const message = (e: unknown): string => (e instanceof Error ? e.message : String(e));
 
@@ -99,10 +116,10 @@ function posesOf(sim: Sim, qpos: Float64Array, nq: number, frames: number): Floa
   return out;
 }
 
-async function load(id: number, source: MotionSource): Promise<void> {
+async function load(id: number, source: MotionSource, joints: number[] | null | undefined): Promise<void> {
   const c = await core();
   const motion = await loadSource(source);
-  const character = c.buildCharacter();
+  const character = c.buildCharacter(joints ?? undefined);
   try {
     const sim = character.simulate();
     try {
@@ -127,13 +144,14 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
   last = null;
   const c = await core();
   const motion = await loadSource(msg.source);
-  const character = c.buildCharacter();
+  const character = c.buildCharacter(msg.joints ?? undefined);
   const sim = character.simulate();
   try {
     const wanted = Math.max(0, Math.floor(msg.candidates ?? 0));
     const S = sim.dims.state;
     const { result, reference } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, msg.settings, {
       signal: abort.signal,
+      joints: msg.joints,
       onProgress: (p) => {
         post({
           type: 'progress', done: p.done, total: p.total, framesPerSecond: p.framesPerSecond, etaSeconds: p.etaSeconds,
@@ -183,6 +201,33 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
   }
 }
 
+async function loadModel(msg: Extract<TrackerRequest, { type: 'model' }>): Promise<void> {
+  const c = await core();
+  const model = msg.bytes ? readSmplModel(msg.bytes, msg.name) : bodyModel;
+  if (model === null) throw new Error('body model: no model file is loaded; drop one first');
+  const joints = smplJoints(model, msg.betas);
+  // Building it checks the skeleton (degenerate bones, not metres) with the core's own message.
+  const character = c.buildCharacter(joints);
+  try {
+    let mesh: BodyMeshData | null = null;
+    if (model.mesh) {
+      const bound = new Set(character.description.bodies.map((b) => b.smpl).filter((s) => s >= 0));
+      const skin = skinWeights(model, bound);
+      mesh = {
+        positions: Float32Array.from(shapedVertices(model, msg.betas)), faces: model.mesh.faces.slice(),
+        skinJoints: skin.joints, skinWeights: skin.weights, joints,
+      };
+    }
+    bodyModel = model; // only a model that worked replaces the previous one
+    post({
+      type: 'model-loaded', id: msg.id, name: model.file, betas: msg.betas, numBetas: model.numBetas, vertices: model.vertices,
+      joints, description: character.description, mesh,
+    }, mesh ? [mesh.positions.buffer, mesh.faces.buffer, mesh.skinJoints.buffer, mesh.skinWeights.buffer] : []);
+  } finally {
+    character.free();
+  }
+}
+
 function exportResult(format: MotionFormat): void {
   if (last === null) throw new Error('export: there is no tracking result yet; press Track first');
   const { result, reference, name } = last;
@@ -198,7 +243,7 @@ self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
       return;
     case 'load':
       try {
-        await load(msg.id, msg.source);
+        await load(msg.id, msg.source, msg.joints);
       } catch (e) {
         post({ type: 'load-error', id: msg.id, message: message(e) });
       }
@@ -208,6 +253,13 @@ self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
         await run(msg);
       } catch (e) {
         post({ type: 'error', message: message(e) });
+      }
+      return;
+    case 'model':
+      try {
+        await loadModel(msg);
+      } catch (e) {
+        post({ type: 'model-error', id: msg.id, message: message(e) });
       }
       return;
     case 'export':
