@@ -13,7 +13,8 @@ if [ ! -x "$venv/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; 
   echo "setup-python: creating $venv from $(basename "$req")" >&2
   rm -rf "$venv"
   python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check -r "$req" >&2
+  # no pip cache: it would keep a second copy of torch's ~2.8 GB of wheels
+  "$venv/bin/pip" install --quiet --disable-pip-version-check --no-cache-dir -r "$req" >&2
   echo "$want" > "$stamp"
 fi
 echo "$venv/bin/python"
