@@ -13,6 +13,7 @@ import { SamplerPool } from '../web/src/tracking/pool';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { makeReference } from '../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
+import { benchSdf, sdfLines } from './bench-sdf';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
 const STEPS = 20_000;
@@ -204,6 +205,7 @@ async function main(): Promise<void> {
     `| 2 workers / 1 worker | ${(two.samplesPerSecond / one.samplesPerSecond).toFixed(2)} | |`,
     '',
   ];
+  lines.push(...sdfLines(await benchSdf(core)));
   const path = resolve(repoRoot, 'docs/benchmarks.md');
   writeFileSync(path, lines.join('\n'));
   console.log(lines.join('\n'));

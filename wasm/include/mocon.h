@@ -177,6 +177,43 @@ int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int
 int mc_sampler_optimize(mc_sampler* s, int start, int seed, int frame, int generations, int population, double sigma0,
                         double* mean, double* std, double* record);
 
+// ---- scene signed distance field (seed Sec. 1.6) -------------------------------
+
+typedef struct mc_sdf mc_sdf;
+
+// Builds the SDF of a triangle mesh: n_vertices x (x y z) doubles and
+// n_triangles x 3 vertex indices, world frame, metres. A uniform grid of cubic
+// voxels over the mesh's bounds grown by margin metres on every side, with
+// `resolution` samples (at most 512) along the longest axis; negative inside
+// (ray winding number along +z is non-zero: an open terrain sheet makes what
+// lies below it inside). NULL, creating nothing, on an empty mesh, a
+// non-finite vertex, an index out of range or a bad resolution or margin.
+mc_sdf* mc_sdf_build(const double* vertices, int n_vertices, const int* triangles, int n_triangles, int resolution,
+                     double margin);
+
+void mc_sdf_free(mc_sdf* sdf);
+
+// The grid, written to out[0..MC_SDF_INFO_COUNT).
+enum {
+  MC_SDF_NX = 0,      // samples along x, y, z
+  MC_SDF_NY,
+  MC_SDF_NZ,
+  MC_SDF_ORIGIN_X,    // world position of sample (0, 0, 0)
+  MC_SDF_ORIGIN_Y,
+  MC_SDF_ORIGIN_Z,
+  MC_SDF_SPACING,     // metres between samples (the voxel size)
+  MC_SDF_PEAK_BYTES,  // the most memory the build held at once
+  MC_SDF_SEEDS,       // samples of the exact narrow band
+  MC_SDF_INFO_COUNT
+};
+void mc_sdf_info(const mc_sdf* sdf, double* out);
+
+// Trilinearly interpolated signed distance at n points (3n doubles) into
+// distances[n], and its gradient into gradients[3n] unless that is NULL.
+// Outside the grid: the value at the nearest grid point plus the distance to
+// it. -1 if a point is not finite.
+int mc_sdf_query(const mc_sdf* sdf, const double* points, int n, double* distances, double* gradients);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif

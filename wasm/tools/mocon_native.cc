@@ -13,6 +13,9 @@
 //                                           sphere | ellipsoid | rosenbrock (tests against pycma)
 //   mocon_native character-study            standing under PD, per integration
 //                                           scheme and gain scale (docs/character.md)
+//   mocon_native sdf-bench MESH.bin RES MARGIN
+//                                           scene SDF build time and memory (MESH.bin as
+//                                           written by scripts/bench-sdf.ts)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -245,7 +248,34 @@ int cmaes_run(const std::string& f, int n, int seed, double target, int pop) {
   return 0;
 }
 
+// Build time of the scene SDF for a mesh file: int32 nv, nt; nv x 3 float64;
+// nt x 3 int32, little-endian (what scripts/bench-sdf.ts writes).
+int sdf_bench(const char* path, int resolution, double margin) {
+  std::string bytes;
+  int32_t counts[2];
+  if (!read_file(path, &bytes) || bytes.size() < 8) return std::fprintf(stderr, "cannot read %s\n", path), 1;
+  std::memcpy(counts, bytes.data(), 8);
+  if (counts[0] < 0 || counts[1] < 0 || bytes.size() != 8 + 24 * (size_t)counts[0] + 12 * (size_t)counts[1]) {
+    return std::fprintf(stderr, "%s: size does not match its vertex and triangle counts\n", path), 1;
+  }
+  std::vector<double> v(3 * (size_t)counts[0]);
+  std::vector<int> t(3 * (size_t)counts[1]);
+  std::memcpy(v.data(), bytes.data() + 8, 8 * v.size());
+  std::memcpy(t.data(), bytes.data() + 8 + 8 * v.size(), 4 * t.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  mc_sdf* sdf = mc_sdf_build(v.data(), counts[0], t.data(), counts[1], resolution, margin);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!sdf) return std::fprintf(stderr, "%s\n", mc_last_error()), 1;
+  double info[MC_SDF_INFO_COUNT];
+  mc_sdf_info(sdf, info);
+  mc_sdf_free(sdf);
+  std::printf("{\"seconds\":%.6f,\"peak_bytes\":%.0f,\"size\":[%.0f,%.0f,%.0f]}\n", sec, info[MC_SDF_PEAK_BYTES],
+              info[MC_SDF_NX], info[MC_SDF_NY], info[MC_SDF_NZ]);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 5 && std::strcmp(argv[1], "sdf-bench") == 0) return sdf_bench(argv[2], std::atoi(argv[3]), std::atof(argv[4]));
   if ((argc == 6 || argc == 7) && std::strcmp(argv[1], "cmaes") == 0) {
     return cmaes_run(argv[2], std::atoi(argv[3]), std::atoi(argv[4]), std::atof(argv[5]), argc == 7 ? std::atoi(argv[6]) : 0);
   }

@@ -44,6 +44,10 @@ export interface CoreModule {
   _mc_sampler_set_starts(s: number, k: number, states: number, mean: number, std: number): number;
   _mc_sampler_run(s: number, seed: number, frame: number, first: number, count: number, keep: number, costs: number, records: number): number;
   _mc_sampler_optimize(s: number, start: number, seed: number, frame: number, generations: number, population: number, sigma0: number, mean: number, std: number, record: number): number;
+  _mc_sdf_build(vertices: number, nVertices: number, triangles: number, nTriangles: number, resolution: number, margin: number): number;
+  _mc_sdf_free(sdf: number): void;
+  _mc_sdf_info(sdf: number, out: number): void;
+  _mc_sdf_query(sdf: number, points: number, n: number, distances: number, gradients: number): number;
 }
 
 export type CoreFactory = (opts: { wasmBinary: ArrayBuffer | Uint8Array }) => Promise<CoreModule>;
@@ -457,6 +461,91 @@ export class Sampler {
     for (const p of Object.values(this.buf)) m._free(p);
     m._free(this.recordsBuf);
     if (this.costsBuf) m._free(this.costsBuf);
+    this.ptr = 0;
+  }
+}
+
+/** The grid of a scene SDF (mc_sdf_info). */
+export interface SdfInfo {
+  /** samples along x, y, z */
+  size: [number, number, number];
+  /** world position of sample (0, 0, 0), metres */
+  origin: [number, number, number];
+  /** voxel size, metres */
+  spacing: number;
+  /** the most memory the build held at once */
+  peakBytes: number;
+  /** samples of the exact narrow band */
+  seeds: number;
+}
+
+const SDF_INFO_COUNT = 9; // MC_SDF_INFO_COUNT
+
+/** Builds a scene SDF (seed Sec. 1.6) from a triangle mesh; throws EngineError naming the bad vertex or triangle. */
+export function buildSdf(core: Core, vertices: Float64Array, triangles: Int32Array, resolution = 256, margin = 0.1): SceneSdf {
+  const m = core.mod;
+  const v = m._malloc(8 * Math.max(1, vertices.length));
+  const t = m._malloc(4 * Math.max(1, triangles.length));
+  try {
+    m.HEAPF64.set(vertices, v >> 3);
+    m.HEAP32.set(triangles, t >> 2);
+    const ptr = m._mc_sdf_build(v, Math.floor(vertices.length / 3), t, Math.floor(triangles.length / 3), resolution, margin);
+    if (ptr === 0) throw new EngineError(core.lastError());
+    return new SceneSdf(core, ptr);
+  } finally {
+    m._free(v);
+    m._free(t);
+  }
+}
+
+/** A built scene SDF: trilinear signed distances and gradients at points. */
+export class SceneSdf {
+  readonly info: SdfInfo;
+  private ptr: number;
+
+  constructor(
+    private readonly core: Core,
+    ptr: number,
+  ) {
+    this.ptr = ptr;
+    const m = core.mod;
+    const out = m._malloc(8 * SDF_INFO_COUNT);
+    m._mc_sdf_info(ptr, out);
+    const i = Array.from(m.HEAPF64.subarray(out >> 3, (out >> 3) + SDF_INFO_COUNT));
+    m._free(out);
+    this.info = { size: [i[0], i[1], i[2]], origin: [i[3], i[4], i[5]], spacing: i[6], peakBytes: i[7], seeds: i[8] };
+  }
+
+  /** Signed distances at points (3n, world frame), and their gradients (3n) when asked. */
+  query(points: ArrayLike<number>, withGradients = false): { distances: Float64Array; gradients: Float64Array | null } {
+    if (this.ptr === 0) throw new EngineError('SceneSdf used after free()');
+    const m = this.core.mod;
+    const n = Math.floor(points.length / 3);
+    const p = m._malloc(8 * Math.max(1, 3 * n));
+    const d = m._malloc(8 * Math.max(1, n));
+    const g = withGradients ? m._malloc(8 * Math.max(1, 3 * n)) : 0;
+    try {
+      m.HEAPF64.set(points, p >> 3);
+      if (m._mc_sdf_query(this.ptr, p, n, d, g) !== 0) throw new EngineError(this.core.lastError());
+      return {
+        distances: m.HEAPF64.slice(d >> 3, (d >> 3) + n),
+        gradients: g ? m.HEAPF64.slice(g >> 3, (g >> 3) + 3 * n) : null,
+      };
+    } finally {
+      m._free(p);
+      m._free(d);
+      if (g) m._free(g);
+    }
+  }
+
+  /** The raw pointer, for other core calls that take an mc_sdf. */
+  get handle(): number {
+    if (this.ptr === 0) throw new EngineError('SceneSdf used after free()');
+    return this.ptr;
+  }
+
+  free(): void {
+    if (this.ptr !== 0) this.core.mod._mc_sdf_free(this.ptr);
     this.ptr = 0;
   }
 }
