@@ -46,6 +46,11 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   const trackStart = await page.evaluate(() => performance.now());
   await page.click('#track-start');
   await expect(page.locator('#track-status')).toHaveText(/frames\/s · ETA/, { timeout: 30_000 });
+  // The candidates of the frame and their legend (saved = 6 < 8 bodies asked for).
+  await expect(page.locator('#cost-legend')).toBeVisible();
+  await expect(page.locator('#cost-legend-text')).toHaveText(
+    /^frame \d+: 48 rollouts.*Bodies: the 6 lowest-cost end states \(ticks\); lines: 6 of the 6 saved states/);
+  await page.screenshot({ path: testInfo.outputPath('tracking-candidates.png') });
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
   const trackEnd = await page.evaluate(() => performance.now());
   await expect(page.locator('#track-status')).toHaveText(/: 30 frames in/);

@@ -9,6 +9,7 @@ import { isSmplModelFile } from './motion/smpl-model';
 import type { MotionFormat } from './motion/types';
 import { BodyPanel } from './ui/body-model';
 import { $, button, errorText, fmt, input, MessageList } from './ui/dom';
+import { CostLegend } from './ui/cost-legend';
 import { ExportPanel } from './ui/export-panel';
 import { renderMetrics } from './ui/metrics-summary';
 import { installMotionInput } from './ui/motion-input';
@@ -19,7 +20,8 @@ import { Timeline } from './ui/timeline';
 import { CharacterMesh } from './view/character-mesh';
 import { SceneView } from './view/scene';
 import { SkinnedBody } from './view/skinned-body';
-import { MAX_CANDIDATES, MotionStage } from './view/stage';
+import { MAX_CANDIDATES, MAX_SAVED_DRAWN, MotionStage } from './view/stage';
+import { DEFAULT_SETTINGS } from './tracking/tracker';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
 
@@ -53,6 +55,10 @@ view?.world.add(stage.group);
 const timeline = new Timeline();
 const plots = new Plots($('plots'));
 const settingsForm = new SettingsForm();
+const legend = new CostLegend(DEFAULT_SETTINGS.costBound);
+const candidatesInput = input('view-candidates');
+candidatesInput.max = String(MAX_CANDIDATES);
+const candidatesShown = (): number => Math.min(MAX_CANDIDATES, Math.max(0, Math.floor(Number(candidatesInput.value) || 0)));
 
 // ---- the idle character (character-demo worker) ----
 
@@ -228,7 +234,8 @@ function onTrackerMessage(m: TrackerMessage): void {
     case 'candidates':
       timeline.pause();
       timeline.seek(m.frame);
-      stage.showCandidates(m.frame, m.poses, m.costs);
+      stage.showCandidates(m.frame, m.poses, m.costs, candidatesShown());
+      legend.show(m, candidatesShown());
       return;
     case 'done': {
       endTracking(
@@ -291,6 +298,7 @@ function endTracking(status: string): void {
   body.setEnabled(true);
   updateIdleVisible();
   stage.clearCandidates();
+  legend.hide();
   $('track-status').textContent = status;
   button('track-start').disabled = false;
   button('track-cancel').disabled = true;
@@ -319,7 +327,7 @@ function startTracking(): void {
     ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
     : current.source;
   send({
-    type: 'track', source, settings, candidates: MAX_CANDIDATES, joints: body.active?.joints ?? null,
+    type: 'track', source, settings, candidates: MAX_SAVED_DRAWN, joints: body.active?.joints ?? null,
     workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)),
   }, source.kind === 'file' ? [source.bytes.buffer] : []);
   updateShareLink();

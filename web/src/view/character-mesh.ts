@@ -20,7 +20,7 @@ export interface CharacterMeshOptions {
   castShadow?: boolean;
 }
 
-type GeomDesc = CharacterDescription['geoms'][number];
+export type GeomDesc = CharacterDescription['geoms'][number];
 
 export class CharacterMesh {
   /** parent of the body groups; its own transform stays identity */
@@ -95,7 +95,7 @@ export class CharacterMesh {
 }
 
 // MuJoCo geom sizes: sphere [r]; capsule [r, half-length along local z]; box half-extents.
-function geomGeometry(g: GeomDesc): THREE.BufferGeometry | null {
+export function geomGeometry(g: GeomDesc): THREE.BufferGeometry | null {
   switch (g.type) {
     case 'sphere':
       return new THREE.SphereGeometry(g.size[0], 24, 16);
@@ -115,6 +115,6 @@ function geomGeometry(g: GeomDesc): THREE.BufferGeometry | null {
 }
 
 /** MuJoCo (w, x, y, z) at q[offset] into a three.js quaternion (x, y, z, w). */
-export function setQuatWxyz(out: THREE.Quaternion, q: ArrayLike<number>, offset: number): void {
-  out.set(q[offset + 1], q[offset + 2], q[offset + 3], q[offset]);
+export function setQuatWxyz(out: THREE.Quaternion, q: ArrayLike<number>, offset: number): THREE.Quaternion {
+  return out.set(q[offset + 1], q[offset + 2], q[offset + 3], q[offset]);
 }

@@ -6,20 +6,23 @@
 import * as THREE from 'three';
 
 import type { CharacterDescription } from '../engine/core';
+import { CandidateView } from './candidates';
 import { CharacterMesh } from './character-mesh';
 import type { SkinnedBody } from './skinned-body';
 
 /** Offset of the ghost in "beside" mode (m, simulation x). */
 const BESIDE = 1.0;
 const GHOST_COLOR = 0xf0a030;
-/** Candidate meshes built with each reference (building them during tracking would stall the page). */
-export const MAX_CANDIDATES = 8;
+/** Most lowest-cost rollouts drawn as bodies (the "top N" setting's maximum). */
+export const MAX_CANDIDATES = 20;
+/** Most saved states the tracker worker poses and sends per frame (drawn as stick figures). */
+export const MAX_SAVED_DRAWN = 64;
 
 export class MotionStage {
   readonly group = new THREE.Group();
   private ghost: CharacterMesh | null = null;
   private result: CharacterMesh | null = null;
-  private candidates: CharacterMesh[] = [];
+  private candidates: CandidateView | null = null;
   private nb = 0;
   private description: CharacterDescription | null = null;
   private referencePoses: Float64Array | null = null;
@@ -46,14 +49,10 @@ export class MotionStage {
     this.ghost.group.name = 'reference ghost';
     this.group.add(this.ghost.group);
     this.ghost.group.position.x = this.ghostOffset;
-    this.disposeCandidates();
-    for (let i = 0; i < MAX_CANDIDATES; i++) {
-      const c = new CharacterMesh(desc, { opacity: 0.22 });
-      c.group.name = `candidate ${i}`;
-      c.group.visible = false;
-      this.candidates.push(c);
-      this.group.add(c.group);
-    }
+    this.candidates?.dispose();
+    this.candidates = new CandidateView(desc, MAX_CANDIDATES, MAX_SAVED_DRAWN);
+    this.candidates.clear();
+    this.group.add(this.candidates.group);
     this.result?.dispose();
     this.result = new CharacterMesh(desc, { color: 0x4f7cac });
     this.result.group.name = 'tracked result';
@@ -114,40 +113,29 @@ export class MotionStage {
     }
   }
 
-  /** The reference frame the candidates reached, the candidates' poses and costs (best first). */
-  showCandidates(frame: number, poses: Float64Array, costs: Float64Array): void {
-    if (this.description === null) return;
+  /**
+   * The reference frame the candidates reached; the body poses and costs of
+   * the saved states sent (best first); how many of them to draw as bodies.
+   */
+  showCandidates(frame: number, poses: Float64Array, costs: Float64Array, bodies: number): void {
+    if (this.description === null || this.candidates === null) return;
     this.ghostAt(frame);
-    const n = Math.min(costs.length, this.candidates.length);
-    const lo = costs[0];
-    const hi = costs[n - 1];
-    const color = new THREE.Color();
-    this.candidates.forEach((c, i) => {
-      c.group.visible = i < n;
-      if (i >= n) return;
-      c.setPoses(poses.subarray(i * this.nb, (i + 1) * this.nb));
-      const t = hi > lo ? (costs[i] - lo) / (hi - lo) : 0;
-      c.setColor(color.setHSL((1 - t) / 3, 0.85, 0.45)); // green (best) → red (worst)
-    });
+    this.candidates.show(poses, costs, bodies);
   }
 
   clearCandidates(): void {
-    for (const c of this.candidates) c.group.visible = false;
+    this.candidates?.clear();
   }
 
   dispose(): void {
     this.setSkin(null);
-    this.disposeCandidates();
+    this.candidates?.dispose();
+    this.candidates = null;
     this.result?.dispose();
     this.result = null;
     this.ghost?.dispose();
     this.ghost = null;
     this.group.removeFromParent();
-  }
-
-  private disposeCandidates(): void {
-    for (const c of this.candidates) c.dispose();
-    this.candidates = [];
   }
 
   private ghostAt(frame: number): void {

@@ -24,6 +24,7 @@ import { spawnBrowserWorker } from '../tracking/pool-browser';
 import { makeReference, type TrackingReference } from '../tracking/reference';
 import { trackMotion } from '../tracking/session';
 import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { costHistogram } from '../view/cost-scale';
 import type { BodyMeshData } from '../view/skinned-body';
 
 export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; bytes: Uint8Array };
@@ -31,7 +32,7 @@ export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; byte
 /** joints: 72 SMPL T-pose joints of a shape-specific character; null or absent for the default one */
 export type TrackerRequest =
   | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null }
-  /** candidates: how many of the best saved states to pose and send per frame (default 0) */
+  /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
   | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null }
   /** bytes null: new betas for the model loaded last */
   | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
@@ -59,8 +60,17 @@ export type TrackerMessage =
   }
   | { type: 'load-error'; id: number; message: string }
   | { type: 'progress'; done: number; total: number; framesPerSecond: number; etaSeconds: number; bestCost: number; retries: number; samplesPerSecond: number }
-  /** frame: reference frame the candidates reached; poses: count × nbody × 7; costs best first */
-  | { type: 'candidates'; frame: number; count: number; poses: Float64Array; costs: Float64Array }
+  /**
+   * The frame just tracked. frame: the reference frame its rollouts reached;
+   * samples: rollouts evaluated, their costs as a histogram (cost-scale.ts)
+   * and the count of unstable ones; saved: the K states kept, of which the
+   * `count` lowest-cost ones are sent as body poses (count × nbody × 7) with
+   * their costs, best first.
+   */
+  | {
+    type: 'candidates'; frame: number; samples: number; histogram: Uint32Array; unstable: number;
+    saved: number; count: number; poses: Float64Array; costs: Float64Array;
+  }
   | {
     type: 'done'; hash: string; referenceHash: string; success: boolean; cancelled: boolean; frames: number; failedFrames: number[];
     seconds: number; samplesPerSecond: number; qpos: Float64Array; nq: number;
@@ -157,17 +167,20 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
           type: 'progress', done: p.done, total: p.total, framesPerSecond: p.framesPerSecond, etaSeconds: p.etaSeconds,
           bestCost: p.bestCost, retries: p.retries, samplesPerSecond: p.samplesPerSecond,
         });
-        const count = Math.min(wanted, Math.floor(p.elites.length / S));
-        if (count === 0) return;
+        if (wanted === 0) return;
+        const saved = Math.floor(p.elites.length / S);
+        const count = Math.min(wanted, saved);
         const nb = 7 * sim.dims.nbody;
         const poses = new Float64Array(count * nb);
         for (let i = 0; i < count; i++) {
           sim.setState(p.elites.subarray(i * S, (i + 1) * S));
           poses.set(sim.bodyPoses(), i * nb);
         }
-        // The elites are the K lowest costs of the frame, best first.
+        // The saved states are the K lowest costs of the frame, best first.
         const costs = Float64Array.from(p.costs).sort().slice(0, count);
-        post({ type: 'candidates', frame: p.frame, count, poses, costs }, [poses.buffer, costs.buffer]);
+        const { bins: histogram, unstable } = costHistogram(p.costs);
+        post({ type: 'candidates', frame: p.frame, samples: p.costs.length, histogram, unstable, saved, count, poses, costs },
+          [poses.buffer, costs.buffer, histogram.buffer]);
       },
     });
     const hash = await resultHash(result);
