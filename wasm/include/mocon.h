@@ -214,6 +214,51 @@ void mc_sdf_info(const mc_sdf* sdf, double* out);
 // it. -1 if a point is not finite.
 int mc_sdf_query(const mc_sdf* sdf, const double* points, int n, double* distances, double* gradients);
 
+// ---- scenes: ground plane, boxes, height field (docs/scenes.md) -----------------
+
+typedef struct mc_scene mc_scene;
+
+// A scene from its flat description:
+//   [floor_z, B, B x (cx cy cz hx hy hz yaw), T, T ? (cx cy hx hy nrow ncol, nrow*ncol heights) : ()]
+// floor_z: height of the ground plane; boxes by centre, half sizes and yaw
+// (radians about +z); T = 1 adds a height field over the x-y rectangle
+// centre +- half sizes, nrow rows along y by ncol columns along x of absolute
+// heights (row-major). NULL, creating nothing, naming the bad field.
+mc_scene* mc_scene_create(const double* desc, int n);
+
+// A terrain mesh (world frame, z up, metres) sampled into a height field with
+// `spacing` metres between samples: the highest surface on each vertical
+// line, the ground plane under the mesh's lowest point. MuJoCo collides a
+// mesh geom as its convex hull, so terrain goes in as a height field.
+mc_scene* mc_scene_from_terrain(const double* vertices, int n_vertices, const int* triangles, int n_triangles,
+                                double spacing);
+
+void mc_scene_free(mc_scene* scene);
+
+// The scene's flat description (for a terrain scene: the sampled height
+// field), mc_scene_description_size doubles.
+int mc_scene_description_size(const mc_scene* scene);
+void mc_scene_description(const mc_scene* scene, double* out);
+
+// The scene as triangles facing out of the solid (for the SDF and the
+// viewer): the ground plane as a square of half-size floor_half around
+// floor_center (x, y), the boxes, the height field with walls down to the
+// ground, with a hole under the height field. mc_scene_mesh_size writes the
+// counts for the same floor (out[0] vertices, out[1] triangles), then
+// mc_scene_mesh fills 3 x as many doubles and ints.
+void mc_scene_mesh_size(const mc_scene* scene, const double* floor_center, double floor_half, int* out);
+void mc_scene_mesh(const mc_scene* scene, const double* floor_center, double floor_half, double* vertices,
+                   int* triangles);
+
+// mc_character_build with the scene's geoms in place of the flat ground.
+mc_character* mc_character_build_in_scene(const double* joints, int n_values, const double* options,
+                                          const mc_scene* scene);
+
+// How far the character's collision shapes are above the scene for the
+// current qpos: min over points on the shapes of sdf - radius (negative: the
+// depth of the deepest penetration).
+double mc_sim_scene_clearance(mc_sim* sim, const mc_sdf* sdf);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif

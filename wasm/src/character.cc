@@ -232,8 +232,9 @@ std::string make_mjcf(const BuildInput& in, double root_height) {
        "\" gravity=\"0 0 -9.81\" iterations=\"10\" integrator=\"Euler\"/>\n";
   x += "  <default><geom condim=\"" + std::string(rolling ? "6" : "3") + "\" friction=\"" + num(o.friction) +
        " 0.005 " + num(rolling ? o.rolling_friction : 0.0001) + "\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.6 0.4 1\"/></default>\n";
+  if (o.scene) x += scene_assets_xml(*o.scene);
   x += "  <worldbody>\n";
-  x += "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" rgba=\"0.9 0.9 0.9 1\"/>\n";
+  x += o.scene ? scene_geoms_xml(*o.scene) : "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" rgba=\"0.9 0.9 0.9 1\"/>\n";
   std::string bodies;
   body_xml(in, kPelvis, 2, &bodies);
   const std::string token = "@ROOT_POS@";
@@ -397,6 +398,7 @@ std::unique_ptr<Character> build_character(const Skeleton& skeleton, const Chara
   ch->mjcf = make_mjcf(in, -sole);
   ch->model = compile(ch->mjcf, error);
   if (!ch->model) return nullptr;
+  if (options.scene) scene_fill_model(*options.scene, ch->model);
 
   for (int i = 0; i < kMovableJoints; i++) {
     const LinkSpec* l = link_of(kMovableSmpl[i]);

@@ -11,6 +11,7 @@
 #include <mujoco/mujoco.h>
 
 #include "skeleton.h"
+#include "scene.h"
 
 namespace mocon {
 
@@ -27,6 +28,7 @@ struct CharacterOptions {
   int substeps = 2;               // MuJoCo steps per 1/240 s control step (Table 2 NumSubSteps)
   bool implicit_damping = true;   // Kd as joint damping, integrated implicitly
   double gain_scale = 1.0;        // multiplies Table 1's Kp and Kd (not the force limits)
+  std::shared_ptr<const Scene> scene;  // world geoms; none: the flat ground plane at z = 0
 };
 
 // One row per movable joint: where it sits in qpos/qvel, its Table 1 gains

@@ -37,7 +37,11 @@ void mc_character_default_options(double* out) {
   out[MC_OPT_GAIN_SCALE] = d.gain_scale;
 }
 
-mc_character* mc_character_build(const double* joints, int n_values, const double* options) {
+}  // extern "C"
+
+namespace mocon {
+mc_character* build_character_handle(const double* joints, int n_values, const double* options,
+                                     std::shared_ptr<const Scene> scene) {
   return mocon::guarded<mc_character*>(nullptr, [&]() -> mc_character* {
     mocon::Skeleton sk = mocon::neutral_skeleton();
     if (joints) {
@@ -50,11 +54,20 @@ mc_character* mc_character_build(const double* joints, int n_values, const doubl
       }
     }
     std::string error;
-    auto ch = mocon::build_character(sk, options_from(options), &error);
+    mocon::CharacterOptions opt = options_from(options);
+    opt.scene = std::move(scene);
+    auto ch = mocon::build_character(sk, opt, &error);
     if (!ch) return mocon::fail<mc_character*>(nullptr, error);
     mocon::clear_error();
     return new mc_character{std::move(ch)};
   });
+}
+}  // namespace mocon
+
+extern "C" {
+
+mc_character* mc_character_build(const double* joints, int n_values, const double* options) {
+  return mocon::build_character_handle(joints, n_values, options, nullptr);
 }
 
 void mc_character_free(mc_character* ch) { delete ch; }

@@ -13,6 +13,8 @@
 // build holds little more than the float32 grid itself.
 #include "sdf.h"
 
+#include "vertical_rays.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -272,72 +274,23 @@ void feature_transform(Sdf& g, const Grid& grid) {
   }
 }
 
-// Sign of orient2d(a, b, p) with p moved by (eps, eps^2), so that no sample
-// lies on an edge. The edge is evaluated with its end points in one canonical
-// order, so two triangles that share it get exactly opposite values: a ray
-// through a shared edge or vertex crosses exactly one of the triangles.
-int edge_sign(const double* a, const double* b, double px, double py, double* value) {
-  const bool swap = a[0] > b[0] || (a[0] == b[0] && a[1] > b[1]);
-  const double* s = swap ? b : a;
-  const double* e = swap ? a : b;
-  double v = (e[0] - s[0]) * (py - s[1]) - (e[1] - s[1]) * (px - s[0]);
-  int sg = (v > 0) - (v < 0);
-  if (sg == 0) {
-    const double dy = -(e[1] - s[1]), dx = e[0] - s[0];
-    sg = dy != 0 ? (dy > 0) - (dy < 0) : (dx > 0) - (dx < 0);
-  }
-  if (swap) {
-    sg = -sg;
-    v = -v;
-  }
-  *value = v;
-  return sg;
-}
-
 // Crossings of the vertical sample lines with the mesh: per (i, j) column,
 // sign * (1 + height in samples), the sign +1 where the triangle faces up.
 struct Crossings {
   std::vector<uint32_t> start;  // n0 * n1 + 1 offsets
   std::vector<float> value;
 
-  template <typename F>
-  static void for_columns(const MeshView& m, const Sdf& g, int t, F&& fn) {
-    const double *a = corner(m, t, 0), *b = corner(m, t, 1), *c = corner(m, t, 2);
-    const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-    if (area == 0) return;  // seen edge-on from above: no ray crosses it
-    const int orient = area > 0 ? 1 : -1;
-    int lo[2], hi[2];
-    for (int ax = 0; ax < 2; ax++) {
-      lo[ax] = std::max(0, (int)std::ceil((std::fmin(a[ax], std::fmin(b[ax], c[ax])) - g.origin[ax]) / g.h));
-      hi[ax] = std::min(g.n[ax] - 1, (int)std::floor((std::fmax(a[ax], std::fmax(b[ax], c[ax])) - g.origin[ax]) / g.h));
-    }
-    const double zlo = std::fmin(a[2], std::fmin(b[2], c[2])), zhi = std::fmax(a[2], std::fmax(b[2], c[2]));
-    for (int i = lo[0]; i <= hi[0]; i++) {
-      const double x = g.origin[0] + i * g.h;
-      for (int j = lo[1]; j <= hi[1]; j++) {
-        const double y = g.origin[1] + j * g.h;
-        double wa, wb, wc;
-        if (edge_sign(b, c, x, y, &wa) != orient || edge_sign(c, a, x, y, &wb) != orient ||
-            edge_sign(a, b, x, y, &wc) != orient) {
-          continue;
-        }
-        const double sum = wa + wb + wc;
-        double z = sum != 0 ? (wa * a[2] + wb * b[2] + wc * c[2]) / sum : a[2];
-        z = std::fmin(zhi, std::fmax(zlo, z));
-        fn((size_t)i * g.n[1] + j, orient, (z - g.origin[2]) / g.h);
-      }
-    }
-  }
-
   void build(const MeshView& m, const Sdf& g) {
     const size_t columns = (size_t)g.n[0] * g.n[1];
     start.assign(columns + 1, 0);
-    for (int t = 0; t < m.nt; t++) for_columns(m, g, t, [&](size_t col, int, double) { start[col + 1]++; });
+    for (int t = 0; t < m.nt; t++) for_vertical_rays(m, t, g.origin, g.h, g.n, [&](size_t col, int, double) { start[col + 1]++; });
     for (size_t c = 0; c < columns; c++) start[c + 1] += start[c];
     value.assign(start[columns], 0.0f);
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (int t = 0; t < m.nt; t++) {
-      for_columns(m, g, t, [&](size_t col, int orient, double z) { value[fill[col]++] = (float)(orient * (1.0 + z)); });
+      for_vertical_rays(m, t, g.origin, g.h, g.n, [&](size_t col, int orient, double z) {
+        value[fill[col]++] = (float)(orient * (1.0 + (z - g.origin[2]) / g.h));
+      });
     }
   }
 
@@ -396,17 +349,19 @@ void resolve_distances(const MeshView& m, Sdf& g, const Grid& grid, const Crossi
   }
 }
 
-std::string validate(const MeshView& m, int resolution, double margin) {
-  if (m.nt <= 0 || !m.triangles) return "sdf: the mesh has no triangles";
-  if (m.nv <= 0 || !m.vertices) return "sdf: the mesh has no vertices";
-  if (m.nt > kMaxTriangles) return "sdf: at most " + std::to_string(kMaxTriangles) + " triangles, got " + std::to_string(m.nt);
+}  // namespace
+
+std::string validate_mesh(const MeshView& m) {
+  if (m.nt <= 0 || !m.triangles) return "the mesh has no triangles";
+  if (m.nv <= 0 || !m.vertices) return "the mesh has no vertices";
+  if (m.nt > kMaxTriangles) return "at most " + std::to_string(kMaxTriangles) + " triangles, got " + std::to_string(m.nt);
   static const char* kAxis[] = {"x", "y", "z"};
   for (int v = 0; v < m.nv; v++) {
     for (int a = 0; a < 3; a++) {
       const double x = m.vertices[3 * v + a];
-      if (!std::isfinite(x)) return "sdf: vertex " + std::to_string(v) + " has a non-finite " + kAxis[a];
+      if (!std::isfinite(x)) return "vertex " + std::to_string(v) + " has a non-finite " + kAxis[a];
       if (std::fabs(x) > kMaxCoordinate) {
-        return "sdf: vertex " + std::to_string(v) + " " + kAxis[a] + " = " + std::to_string(x) +
+        return "vertex " + std::to_string(v) + " " + kAxis[a] + " = " + std::to_string(x) +
                " is beyond 10 km (coordinates must be metres)";
       }
     }
@@ -415,11 +370,18 @@ std::string validate(const MeshView& m, int resolution, double margin) {
     for (int c = 0; c < 3; c++) {
       const int v = m.triangles[3 * t + c];
       if (v < 0 || v >= m.nv) {
-        return "sdf: triangle " + std::to_string(t) + " refers to vertex " + std::to_string(v) + ", but the mesh has " +
+        return "triangle " + std::to_string(t) + " refers to vertex " + std::to_string(v) + ", but the mesh has " +
                std::to_string(m.nv) + " vertices";
       }
     }
   }
+  return "";
+}
+
+namespace {
+
+std::string validate(const MeshView& m, int resolution, double margin) {
+  if (std::string why = validate_mesh(m); !why.empty()) return "sdf: " + why;
   if (resolution < 4 || resolution > kSdfMaxResolution) {
     return "sdf: resolution must be 4.." + std::to_string(kSdfMaxResolution) + ", got " + std::to_string(resolution);
   }

@@ -48,9 +48,18 @@ constexpr int kSdfMaxResolution = 512;
 // resolution or margin.
 std::unique_ptr<Sdf> build_sdf(const MeshView& mesh, int resolution, double margin, std::string* error);
 
+// "" for a usable mesh, else what is wrong: no triangles, a non-finite or
+// far-off (> 10 km) vertex, an index out of range.
+std::string validate_mesh(const MeshView& mesh);
+
 // Distance from p to triangle (a, b, c), degenerate triangles included.
 double point_triangle_distance(const double* p, const double* a, const double* b, const double* c);
 
 }  // namespace mocon
+
+// What an mc_sdf handle is (mocon.h keeps it opaque).
+struct mc_sdf {
+  std::unique_ptr<mocon::Sdf> sdf;
+};
 
 #endif  // MOCON_SDF_H_

@@ -7,10 +7,6 @@
 #include "mocon_error.h"
 #include "sdf.h"
 
-struct mc_sdf {
-  std::unique_ptr<mocon::Sdf> sdf;
-};
-
 extern "C" {
 
 mc_sdf* mc_sdf_build(const double* vertices, int n_vertices, const int* triangles, int n_triangles, int resolution,

@@ -40,6 +40,11 @@ mjModel* compile_mjcf(const std::string& xml, std::string* error);
 // Counts the warnings that mean the simulation blew up (MuJoCo then resets
 // the data itself, so callers must be told).
 int instability_count(const mjData* d);
+
+// mc_character_build with the character standing in a scene (null: the flat
+// ground plane).
+mc_character* build_character_handle(const double* joints, int n_values, const double* options,
+                                     std::shared_ptr<const Scene> scene);
 }  // namespace mocon
 
 #endif  // MOCON_SIM_H_
