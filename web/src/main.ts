@@ -67,12 +67,32 @@ let pendingIdle: Float64Array | null = null; // latest poses, applied at the nex
 let firstFrameShown = false;
 let pelvis = 1; // body index of the root link, from the description
 
+// During tracking the latest frame's candidates are drawn at most every
+// CANDIDATES_INTERVAL_MS: each draw is a render, the page's costliest work.
+const CANDIDATES_INTERVAL_MS = 200;
+let pendingCandidates: Extract<TrackerMessage, { type: 'candidates' }> | null = null;
+let candidatesShownAt = -Infinity;
+
+function drawCandidates(now: number): void {
+  if (pendingCandidates === null || now - candidatesShownAt < CANDIDATES_INTERVAL_MS) return;
+  const m = pendingCandidates;
+  pendingCandidates = null;
+  candidatesShownAt = now;
+  timeline.seek(m.frame);
+  stage.showCandidates(m.frame, m.poses, m.costs, candidatesShown());
+  legend.show(m, candidatesShown());
+  view?.invalidate();
+}
+
 view?.addFrameCallback((_t, dt) => {
   const t0 = performance.now();
   timeline.tick(dt);
+  drawCandidates(t0);
   performance.measure('mocon:frame-update', { start: t0, end: performance.now() });
   if (idle === null || pendingIdle === null) return;
+  if (!idle.group.visible) return; // hidden: its poses wait, no render needed
   idle.setPoses(pendingIdle);
+  view?.invalidate();
   pendingIdle = null;
   if (!firstFrameShown) {
     firstFrameShown = true;
@@ -81,8 +101,21 @@ view?.addFrameCallback((_t, dt) => {
   }
 });
 
-const demoWorker = new Worker(new URL('./workers/character-demo.worker.ts', import.meta.url), { type: 'module' });
-demoWorker.onmessage = (ev: MessageEvent<DemoMessage>) => {
+// The idle simulation runs only while its character is on show: during
+// tracking it would take a core from the sampler workers (2 here).
+let demoWorker: Worker | null = null;
+function startIdleDemo(): void {
+  if (demoWorker) return;
+  demoWorker = new Worker(new URL('./workers/character-demo.worker.ts', import.meta.url), { type: 'module' });
+  demoWorker.onmessage = onDemoMessage;
+  demoWorker.onerror = (ev) => showEngineError(`Engine worker failed: ${ev.message || 'could not start (see the browser console)'}`);
+}
+function stopIdleDemo(): void {
+  demoWorker?.terminate();
+  demoWorker = null;
+}
+
+function onDemoMessage(ev: MessageEvent<DemoMessage>): void {
   const msg = ev.data;
   switch (msg.type) {
     case 'ready': {
@@ -96,6 +129,7 @@ demoWorker.onmessage = (ev: MessageEvent<DemoMessage>) => {
       pelvis = Math.max(0, msg.description.bodies.findIndex((b) => b.parent === 0));
       if (view) {
         try {
+          idle?.dispose();
           idle = new CharacterMesh(msg.description);
           updateIdleVisible();
           view.world.add(idle.group);
@@ -117,8 +151,8 @@ demoWorker.onmessage = (ev: MessageEvent<DemoMessage>) => {
       showEngineError(msg.fatal ? `Engine failed: ${msg.message}` : `Engine: ${msg.message}`);
       break;
   }
-};
-demoWorker.onerror = (ev) => showEngineError(`Engine worker failed: ${ev.message || 'could not start (see the browser console)'}`);
+}
+startIdleDemo();
 
 // ---- the current motion and the tracker worker ----
 
@@ -136,7 +170,10 @@ let trackerWorker: Worker | null = null;
 // The idle default character stands in only while nothing else shows the
 // physical character (no result, no candidates, no shape-specific body).
 function updateIdleVisible(): void {
-  if (idle) idle.group.visible = !stage.hasResult && !tracking && body.active === null;
+  const on = !stage.hasResult && !tracking && body.active === null;
+  if (idle) idle.group.visible = on;
+  if (on) startIdleDemo();
+  else stopIdleDemo();
 }
 
 function tracker(): Worker {
@@ -147,6 +184,7 @@ function tracker(): Worker {
     // the page's own work per message must stay far below a long task.
     const t0 = performance.now();
     onTrackerMessage(e.data);
+    if (e.data.type !== 'progress' && e.data.type !== 'candidates' && e.data.type !== 'file') view?.invalidate();
     performance.measure(`mocon:${e.data.type}`, { start: t0, end: performance.now() });
   };
   w.onerror = (e) => {
@@ -208,6 +246,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('reference-hash').textContent = m.referenceHash;
       clearResult();
       stage.setReference(m.description, m.poses);
+      view?.precompile(stage.group);
       timeline.setLength(m.frames);
       timeline.start();
       updateShareLink();
@@ -233,9 +272,7 @@ function onTrackerMessage(m: TrackerMessage): void {
     }
     case 'candidates':
       timeline.pause();
-      timeline.seek(m.frame);
-      stage.showCandidates(m.frame, m.poses, m.costs, candidatesShown());
-      legend.show(m, candidatesShown());
+      pendingCandidates = m; // drawn by the next animation frame (drawCandidates)
       return;
     case 'done': {
       endTracking(
@@ -268,6 +305,7 @@ function onTrackerMessage(m: TrackerMessage): void {
         messages.show(`${m.name}: the skinned mesh cannot be drawn: ${errorText(e)}`);
       }
       stage.setSkinVisible(body.meshOn);
+      view?.precompile(stage.group);
       updateIdleVisible();
       loadMotion(current.source); // the reference and ghost of the new body; the motion stays
       return;
@@ -295,6 +333,7 @@ function clearResult(): void {
 
 function endTracking(status: string): void {
   tracking = false;
+  pendingCandidates = null;
   body.setEnabled(true);
   updateIdleVisible();
   stage.clearCandidates();
@@ -346,16 +385,23 @@ const exportPanel = new ExportPanel((format: MotionFormat) => send({ type: 'expo
 timeline.onFrame((f) => {
   stage.showFrame(f);
   plots.setFrame(f);
+  view?.invalidate();
 });
 const ghostBeside = input('ghost-beside');
-ghostBeside.addEventListener('change', () => stage.setGhostBeside(ghostBeside.checked));
+ghostBeside.addEventListener('change', () => {
+  stage.setGhostBeside(ghostBeside.checked);
+  view?.invalidate();
+});
 stage.setGhostBeside(ghostBeside.checked);
 
 // ---- motion input ----
 
 const body = new BodyPanel({
   onBetas: () => body.active && loadBodyModel(body.active.name, null),
-  onMesh: (on) => stage.setSkinVisible(on),
+  onMesh: (on) => {
+    stage.setSkinVisible(on);
+    view?.invalidate();
+  },
   onDefault: () => {
     if (tracking) return;
     body.show(null, 0, false);
@@ -425,7 +471,7 @@ function openFromLink(): void {
 openFromLink();
 
 window.addEventListener('pagehide', () => {
-  demoWorker.terminate();
+  stopIdleDemo();
   trackerWorker?.terminate();
   idle?.dispose();
   stage.dispose();

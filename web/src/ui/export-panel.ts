@@ -17,7 +17,7 @@ export class ExportPanel {
     shot.addEventListener('click', () => {
       if (view === null) return;
       // Render now, then read the canvas in the same task (no preserveDrawingBuffer needed).
-      view.update();
+      view.renderNow();
       view.canvas.toBlob((blob) => {
         if (blob) download(blob, `mocon-${new Date().toISOString().replace(/[:.]/g, '-')}.png`, 'image/png');
         else onError('screenshot: the canvas could not be encoded as PNG');

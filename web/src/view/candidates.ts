@@ -32,6 +32,8 @@ export class CandidateView {
       if (geometry === null) continue;
       const mesh = new THREE.InstancedMesh(geometry, this.material, maxBodies);
       mesh.count = 0;
+      // made now, not lazily by setColorAt: its shader variant is compiled with the rest (SceneView.precompile)
+      mesh.instanceColor = new THREE.InstancedBufferAttribute(new Float32Array(3 * maxBodies), 3);
       mesh.frustumCulled = false; // instances move far from the geometry's own bounds
       const local = new THREE.Matrix4().compose(
         new THREE.Vector3().fromArray(g.pos), setQuatWxyz(new THREE.Quaternion(), g.quat, 0), new THREE.Vector3(1, 1, 1));
@@ -78,7 +80,7 @@ export class CandidateView {
     }
     for (const g of this.geoms) {
       g.mesh.instanceMatrix.needsUpdate = true;
-      if (g.mesh.instanceColor) g.mesh.instanceColor.needsUpdate = true;
+      g.mesh.instanceColor!.needsUpdate = true;
     }
     let v = 0;
     for (let i = 0; i < nLines; i++) {

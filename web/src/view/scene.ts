@@ -1,6 +1,8 @@
 // The one three.js scene of the app: renderer, camera + OrbitControls,
 // lights, ground grid, resize handling, an explicit update/render loop and
-// disposal of every GPU resource it holds.
+// disposal of every GPU resource it holds. It renders on demand: only after
+// invalidate() (or a camera move), since a render is the costliest thing the
+// page's thread does (headless Chromium's software WebGL: tens of ms each).
 //
 // Frames: three.js is y-up, the simulation (MuJoCo) is z-up, metres. The
 // conversion happens here and only here: anything built in simulation
@@ -44,6 +46,7 @@ export class SceneView {
   readonly world = createSimulationFrame();
   /** number of frames rendered so far */
   frames = 0;
+  private dirty = true;
 
   private readonly resizeObserver: ResizeObserver;
   private readonly onFrame: FrameCallback[] = [];
@@ -75,6 +78,7 @@ export class SceneView {
     this.controls.minDistance = 0.5;
     this.controls.maxDistance = 15;
     this.controls.update();
+    this.controls.addEventListener('change', () => this.invalidate());
 
     this.addLights();
     this.addGround(options.groundHalfSize ?? 5);
@@ -114,15 +118,49 @@ export class SceneView {
     this.lastTime = -1;
   }
 
-  /** One frame: callbacks, controls, render. Callable without the loop (tests, stills). */
+  /** Something shown changed: render at the next frame. */
+  invalidate(): void {
+    this.dirty = true;
+  }
+
+  /** One frame: callbacks, controls, and a render if something changed. */
   update(t = performance.now() / 1000): void {
     if (this.disposed) return;
     const dt = this.lastTime < 0 ? 0 : t - this.lastTime;
     this.lastTime = t;
     for (const cb of this.onFrame) cb(t, dt);
-    this.controls.update();
+    this.controls.update(); // damping: dispatches 'change' while the camera still moves
+    if (this.dirty) this.renderNow();
+  }
+
+  /** Renders now, changed or not (stills: the canvas is read in the same task). Measured as "mocon:render". */
+  renderNow(): void {
+    if (this.disposed) return;
+    this.dirty = false;
+    const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
+    performance.measure('mocon:render', { start: t0, end: performance.now() });
     this.frames++;
+  }
+
+  /**
+   * Compiles the shaders of everything under `root`, hidden parts included,
+   * so that showing them later (candidates, the result) does not stall a
+   * frame on shader compilation.
+   */
+  precompile(root: THREE.Object3D): void {
+    const hidden: THREE.Object3D[] = [];
+    root.traverse((o) => {
+      if (!o.visible) {
+        hidden.push(o);
+        o.visible = true;
+      }
+    });
+    try {
+      this.renderer.compile(this.scene, this.camera);
+    } finally {
+      for (const o of hidden) o.visible = false;
+    }
   }
 
   resize(): void {
@@ -131,6 +169,7 @@ export class SceneView {
     this.renderer.setSize(w, h, false); // the canvas' CSS size follows the container
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    this.invalidate();
   }
 
   /** Stops the loop and frees the renderer and every geometry, material and texture in the scene. */
