@@ -19,7 +19,9 @@ pgt() { npx mocon pseudo-gt "$@" --mirror --seed 1 --workers "${MOCON_PGT_WORKER
 # Held out: the demo's span of Boxing_Toes (source frames 200-1700 = 30 Hz frames 60-510).
 pgt $m/Boxing_Toes.bvh --out $out/val-boxing-demo --frames 60:510
 pgt $m/01_01.bvh --out $out/train-01_01
-pgt $m/01_03.bvh --out $out/train-01_03
+# 01_03 climbs playground equipment that is not in the scene (its root is far higher at 4-11 s and 21-26 s): only its spans on the ground
+pgt $m/01_03.bvh --out $out/train-01_03-a --frames 0:120
+pgt $m/01_03.bvh --out $out/train-01_03-b --frames 360:630
 pgt $m/Boxing_Toes.bvh --out $out/train-boxing-a --frames 0:60
 pgt $m/Boxing_Toes.bvh --out $out/train-boxing-b --frames 510:920
 

@@ -66,7 +66,6 @@ def describe(model, ckpt, onnx_path, parity):
     buffers = {k: v.tolist() for k, v in model.state_dict().items()
                if k.startswith(("feature_", "mean_", "log_std_"))}
     history = ckpt["history"]
-    last = {s: next(h for h in reversed(history) if h["stage"] == s) for s in ("pretrain", "refine")}
     return {
         "format": FORMAT,
         "onnx": {"file": os.path.basename(onnx_path), "sha256": sha256(onnx_path), "opset": OPSET},
@@ -79,7 +78,7 @@ def describe(model, ckpt, onnx_path, parity):
         "config": ckpt["config"],
         "metrics": {
             "final": ckpt["final"], "val_mean_mse_of_offset_zero": ckpt["baseline_val_mean_mse"],
-            "pretrain_last_epoch": last["pretrain"], "refine_last_epoch": last["refine"],
+            "kept_epochs": ckpt["kept_epochs"],
             "loss_per_epoch": [{"stage": h["stage"], "epoch": h["epoch"], "loss": h["loss"], "val_mean_mse": h["val"]["mean_mse"],
                                 "val_kl": h["val"]["kl"]} for h in history],
             "onnxruntime_max_difference": parity,

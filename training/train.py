@@ -5,11 +5,14 @@
 Two stages (docs/prior.md): 1. pre-train the encoder and the pose decoder on
 the CMA-ES mean (squared error); 2. add the second decoder branch, the log
 std, and refine everything on the KL divergence from the CMA-ES Gaussian to
-the predicted one. Split by clip (config.data.train / .val). Writes a
+the predicted one. Split by clip (config.data.train / .val); each stage
+keeps the weights of its epoch with the best validation score (mean error,
+then KL). Writes a
 checkpoint with the weights, normalisation, data files and metrics; export.py
 turns it into models/prior.onnx + prior.json.
 """
 import argparse
+import copy
 import json
 import math
 import os
@@ -79,7 +82,9 @@ def evaluate(model, t, batch=1024):
     return {"mean_mse": se / n, "kl": kl / n}
 
 
-def run_stage(name, model, params, loss_fn, t_train, t_val, epochs, cfg, gen, history):
+def run_stage(name, model, params, loss_fn, select, t_train, t_val, epochs, cfg, gen, history):
+    """Epochs of one stage; the weights of the epoch with the lowest validation `select` are kept."""
+    best, best_state, kept = math.inf, None, 0
     opt = torch.optim.AdamW(params, lr=cfg["optim"]["lr"], weight_decay=cfg["optim"]["weight_decay"])
     bs = cfg["optim"]["batch_size"]
     n = len(t_train["mean"])
@@ -103,6 +108,10 @@ def run_stage(name, model, params, loss_fn, t_train, t_val, epochs, cfg, gen, hi
               f" | val mse {row['val']['mean_mse']:.4f} kl {row['val']['kl']:.3f} | {row['seconds']:.1f} s", flush=True)
         if not math.isfinite(row["loss"]):
             raise RuntimeError(f"{name}: loss is not finite at epoch {epoch + 1}")
+        if row["val"][select] < best:
+            best, best_state, kept = row["val"][select], copy.deepcopy(model.state_dict()), epoch + 1
+    model.load_state_dict(best_state)
+    return kept
 
 
 def train(cfg, root=ROOT):
@@ -124,14 +133,15 @@ def train(cfg, root=ROOT):
     gen = torch.Generator().manual_seed(cfg["seed"])
     history = []
     s = cfg["schedule"]
-    run_stage("pretrain", model, [*model.encoder.parameters(), *model.pose_decoder.parameters()],
-              pretrain_loss, t_train, t_val, s["pretrain_epochs"], cfg, gen, history)
-    run_stage("refine", model, list(model.parameters()), kl_loss, t_train, t_val, s["refine_epochs"], cfg, gen, history)
+    kept = {}
+    kept["pretrain"] = run_stage("pretrain", model, [*model.encoder.parameters(), *model.pose_decoder.parameters()],
+              pretrain_loss, "mean_mse", t_train, t_val, s["pretrain_epochs"], cfg, gen, history)
+    kept["refine"] = run_stage("refine", model, list(model.parameters()), kl_loss, "kl", t_train, t_val, s["refine_epochs"], cfg, gen, history)
 
     model.eval()
     probe_rows = torch.randperm(len(t_val["mean"]), generator=gen)[:256]
     ckpt = {
-        "config": cfg, "state_dict": model.state_dict(), "history": history,
+        "config": cfg, "state_dict": model.state_dict(), "history": history, "kept_epochs": kept,
         "data": {"train": f_train, "val": f_val, "counts": {"train": n_train, "val": n_val}},
         "final": {"train": evaluate(model, t_train), "val": evaluate(model, t_val)},
         "baseline_val_mean_mse": float((t_val["mean"] ** 2).mean()),

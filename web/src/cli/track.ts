@@ -14,7 +14,8 @@ import { formatOf, readMotion } from '../motion/index';
 import { encodeResult } from '../tracking/export';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
-import { DEFAULT_SETTINGS, floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { nodePrior } from '../prior/load-node';
+import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import type { Core } from '../engine/core';
 import type { ReferenceMotion } from '../motion/types';
 
@@ -24,6 +25,8 @@ export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO
 
 export interface TrackOptions {
   out: string; samples: string; saved: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
+  /** --prior FILE, --no-prior (false), or neither (models/prior.onnx when it exists) */
+  prior?: string | false;
 }
 
 function int(name: string, v: string, min: number, max: number): number {
@@ -59,7 +62,7 @@ export function trackSettings(
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
 export async function trackWithProgress(
   core: Core, motion: ReferenceMotion, settings: Partial<TrackSettings>, workers: number,
-  o: { quiet?: boolean; signal?: AbortSignal; label?: string } = {},
+  o: { quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution } = {},
 ): Promise<SessionResult> {
   const bar = o.quiet ? null : new SingleBar({
     format: `${o.label ?? 'tracking'} [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}`,
@@ -69,6 +72,7 @@ export async function trackWithProgress(
   try {
     return await trackMotion(core, motion, spawnNodeWorker, workers, { ...DEFAULT_SETTINGS, ...settings }, {
       signal: o.signal,
+      distribution: o.distribution,
       onProgress: (p) => {
         if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
         started = true;
@@ -92,8 +96,10 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const motion = input === DEMO ? demoMotion(readFileSync(demoBvhPath(), 'utf8')) : readMotion(bytes, basename(input));
 
   const core = await loadCoreNode();
+  const prior = await nodePrior(o.prior);
   const session = await withGracefulStop('stopping after this frame', log, (signal) =>
-    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal }));
+    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution }))
+    .finally(() => prior.release());
   const { result, reference: ref } = session;
   writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat));
   const hash = await resultHash(result);
@@ -103,7 +109,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nresult hash ${hash}\nreference hash ${referenceHash}`,
+      ` | ${o.out}\nsampling: ${prior.label}\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
   return { result, hash };
 }
@@ -125,6 +131,8 @@ export function registerTrack(program: Command): void {
     .option('--workers <n>', 'worker threads (default: one per core)')
     .option('--frames <A:B>', 'frame range at 30 Hz, inclusive (default: all)')
     .option('--quiet', 'no progress bar')
+    .option('--prior <file>', 'learned sampling prior (.onnx, its .json beside it; default: models/prior.onnx when it exists)')
+    .option('--no-prior', 'sample a Gaussian around the reference instead of the prior')
     .action(async (input: string, o: TrackOptions) => {
       const { result } = await runTrack(input, o);
       if (!result.success && !result.cancelled) process.exitCode = 3;
