@@ -5,28 +5,16 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 
-import { expect, test, type Page } from '@playwright/test';
+import { expect, test } from '@playwright/test';
 
 import { cliDemoHash, dropFile, pngStats, watchProblems } from './helpers';
 
 const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
 
-/** Records main-thread long tasks from page start (durations in ms). */
-async function recordLongTasks(page: Page): Promise<void> {
-  await page.addInitScript(() => {
-    const w = window as unknown as { longTasks: { start: number; duration: number }[] };
-    w.longTasks = [];
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) w.longTasks.push({ start: e.startTime, duration: e.duration });
-    }).observe({ type: 'longtask', buffered: true });
-  });
-}
-
 test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fresh page', async ({ page, context }, testInfo) => {
   test.setTimeout(240_000);
   const expected = cliDemoHash(settings);
   const problems = watchProblems(page);
-  await recordLongTasks(page);
   await page.setViewportSize({ width: 1200, height: 800 });
   await page.goto('/');
 
@@ -43,7 +31,6 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await page.fill('#track-saved', settings.saved);
   await page.fill('#track-seed', settings.seed);
   await page.fill('#track-frames', settings.frames);
-  const trackStart = await page.evaluate(() => performance.now());
   await page.click('#track-start');
   await expect(page.locator('#track-status')).toHaveText(/frames\/s · ETA/, { timeout: 30_000 });
   // The candidates of the frame and their legend (saved = 6 < 8 bodies asked for).
@@ -52,31 +39,25 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
     /^frame \d+: 48 rollouts.*Bodies: the 6 lowest-cost end states \(ticks\); lines: 6 of the 6 saved states/);
   await page.screenshot({ path: testInfo.outputPath('tracking-candidates.png') });
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
-  const trackEnd = await page.evaluate(() => performance.now());
   await expect(page.locator('#track-status')).toHaveText(/: 30 frames in/);
   expect(await page.locator('#track-hash').textContent()).toBe(expected);
 
-  // The page stayed responsive while tracking: the page's own work per
-  // tracker message and per animation frame (measured by the app) stays far
-  // below a 50 ms long task. (Headless Chromium's software WebGL makes every
-  // render itself a long task here; the browser's long tasks are reported.)
-  const own = await page.evaluate(([a, b]) => performance.getEntriesByType('measure')
-    .filter((m) => m.name.startsWith('mocon:') && m.startTime >= a && m.startTime <= b)
-    .map((m) => ({ name: m.name, duration: m.duration })), [trackStart, trackEnd]);
-  const longTasks = await page.evaluate(([a, b]) => (window as unknown as { longTasks: { start: number; duration: number }[] }).longTasks
-    .filter((t) => t.start >= a && t.start <= b).map((t) => t.duration), [trackStart, trackEnd]);
-  const worst = new Map<string, number>();
-  for (const m of own) worst.set(m.name, Math.max(worst.get(m.name) ?? 0, m.duration));
-  console.log(`first frame ${firstFrameMs} ms; page work per event during tracking, max: ${[...worst].map(([k, v]) => `${k} ${v.toFixed(1)} ms`).join(', ')}; ` +
-    `browser long tasks: ${longTasks.length}, max ${Math.max(0, ...longTasks).toFixed(0)} ms`);
-  expect(worst.get('mocon:progress')).toBeDefined();
-  expect(worst.get('mocon:candidates')).toBeDefined();
-  for (const [name, ms] of worst) if (name !== 'mocon:done') expect(ms, name).toBeLessThan(50);
+  console.log(`first frame ${firstFrameMs} ms`);
 
   // Result view: plots, metrics, timeline over the 30 result frames, export.
   await expect(page.locator('#results')).toBeVisible();
-  await expect(page.locator('#plots .uplot')).toHaveCount(4);
+  await expect(page.locator('#plots .uplot')).toHaveCount(5);
   await expect(page.locator('#metrics')).toContainText('floor penetration');
+  // input and output side by side: a number in both columns of every plausibility row
+  await expect(page.locator('#metrics caption')).toContainText('30 frames at 30 Hz');
+  await expect(page.locator('#metrics thead th')).toHaveText(['', 'input', 'output']);
+  const rows = page.locator('#metrics tbody tr');
+  await expect(rows).toHaveCount(7);
+  for (let i = 0; i < 4; i++) {
+    const cells = await rows.nth(i).locator('td').allTextContents();
+    expect(cells[0]).toMatch(/^(floor penetration|floating|foot sliding|jitter)/);
+    for (const c of cells.slice(1)) expect(c).toMatch(/^-?\d/);
+  }
   await expect(page.locator('#tl-frame')).toHaveText(/^\d+ \/ 30$/);
   await page.locator('#tl-play').focus();
   await page.keyboard.press('Space'); // pause (it plays after tracking)

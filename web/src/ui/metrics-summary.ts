@@ -1,43 +1,79 @@
-// Physical plausibility of input vs output (and the accuracy of the output)
-// from the tracker worker's metrics report, as a small table.
+// Physical plausibility of the input (the kinematic reference) and the
+// output (the simulated motion) side by side, from the tracker worker's
+// metrics report (web/src/metrics, docs/metrics.md), then the output's
+// accuracy against the input and the outcome of the run.
 import type { PlausibilityReport, TrackingReport } from '../metrics/index';
 import { fmt } from './dom';
 
 const num = (v: number | null, digits: number): string => (v === null || !Number.isFinite(v) ? '–' : fmt(v, digits));
 
-const ROWS: { label: string; title: string; value: (p: PlausibilityReport) => string }[] = [
-  { label: 'floor penetration (mm)', title: 'mean over all frames / max of the depth of the lowest body point below the floor', value: (p) => `${num(p.penetration.meanMm, 1)} / ${num(p.penetration.maxMm, 1)}` },
-  { label: 'floating (mm)', title: 'mean over contact frames of the height of the lowest point above the floor', value: (p) => num(p.floating.meanMm, 1) },
-  { label: 'foot sliding', title: 'share of frame steps in which a low foot moves faster than the skating speed', value: (p) => (p.footSkating ? `${num(100 * p.footSkating.ratio, 1)} %` : '–') },
-  { label: 'jitter (mm/frame²)', title: 'mean joint acceleration at 30 Hz', value: (p) => num(p.jitterMmPerFrame2, 2) },
+interface Row {
+  label: string;
+  title: string;
+  /** the number compared (lower is more plausible), null when not measurable */
+  key: (p: PlausibilityReport) => number | null;
+  text: (p: PlausibilityReport) => string;
+}
+
+const ROWS: Row[] = [
+  {
+    label: 'floor penetration (mm)', title: 'depth of the lowest body point below the floor: mean over all frames / max',
+    key: (p) => p.penetration.meanMm, text: (p) => `${num(p.penetration.meanMm, 1)} / ${num(p.penetration.maxMm, 1)}`,
+  },
+  {
+    label: 'floating (mm)', title: 'height of the lowest body point above the floor, mean over the frames where a foot should be down (from the input)',
+    key: (p) => p.floating.meanMm, text: (p) => num(p.floating.meanMm, 1),
+  },
+  {
+    label: 'foot sliding (%)', title: 'share of frame steps in which a foot near the floor moves faster than the skating speed',
+    key: (p) => (p.footSkating ? p.footSkating.ratio : null),
+    text: (p) => (p.footSkating ? `${num(100 * p.footSkating.ratio, 1)} (${p.footSkating.skatingSteps}/${p.footSkating.steps})` : '–'),
+  },
+  {
+    label: 'jitter (mm/frame²)', title: 'mean joint acceleration at 30 Hz',
+    key: (p) => p.jitterMmPerFrame2, text: (p) => num(p.jitterMmPerFrame2, 2),
+  },
 ];
 
+function cell(row: HTMLTableRowElement, text: string, title = '', className = ''): HTMLTableCellElement {
+  const c = row.insertCell();
+  c.textContent = text;
+  if (title) c.title = title;
+  if (className) c.className = className;
+  return c;
+}
+
+/** Fills the table, or says why there is nothing to measure (report null: fewer than 3 frames). */
 export function renderMetrics(table: HTMLTableElement, report: TrackingReport | null): void {
   table.replaceChildren();
-  if (report === null) {
-    table.hidden = true;
-    return;
-  }
-  table.hidden = false;
+  table.createCaption().textContent = report === null
+    ? 'The result is too short to measure (fewer than 3 frames).'
+    : `${report.framesCompared} frames at ${report.output.fps} Hz; lower is more plausible (green: the output is, red: it is not).`;
+  if (report === null) return;
   const head = table.createTHead().insertRow();
-  for (const h of ['', 'input', 'output']) head.append(Object.assign(document.createElement('th'), { textContent: h }));
+  for (const [h, t] of [['', ''], ['input', 'the kinematic reference, on the same floor'], ['output', 'the simulated motion']]) {
+    head.append(Object.assign(document.createElement('th'), { textContent: h, title: t }));
+  }
   const body = table.createTBody();
   for (const r of ROWS) {
     const row = body.insertRow();
-    row.insertCell().textContent = r.label;
-    row.cells[0].title = r.title;
-    row.insertCell().textContent = r.value(report.reference);
-    row.insertCell().textContent = r.value(report.output);
+    cell(row, r.label, r.title);
+    const a = r.key(report.reference);
+    const b = r.key(report.output);
+    cell(row, r.text(report.reference));
+    // a difference below the printed precision is no difference
+    const verdict = a === null || b === null || Math.abs(a - b) < 0.05 * Math.max(1e-9, Math.abs(a), Math.abs(b)) ? '' : b < a ? 'better' : 'worse';
+    cell(row, r.text(report.output), verdict ? `output ${verdict} than input` : '', verdict);
   }
-  const a = report.accuracy;
-  const acc = body.insertRow();
-  acc.insertCell().textContent = 'MPJPE / PA / global (mm)';
-  const c = acc.insertCell();
-  c.colSpan = 2;
-  c.textContent = `${num(a.mpjpeMm, 1)} / ${num(a.paMpjpeMm, 1)} / ${num(a.globalMpjpeMm, 1)}`;
-  const run = body.insertRow();
-  run.insertCell().textContent = 'run';
-  const rc = run.insertCell();
-  rc.colSpan = 2;
-  rc.textContent = report.run.success ? 'success' : `failed at frame ${report.run.failedAt} (${report.run.reason})`;
+  const acc = report.accuracy;
+  const span = (label: string, text: string, title: string): void => {
+    const row = body.insertRow();
+    cell(row, label, title);
+    cell(row, text).colSpan = 2;
+  };
+  span('MPJPE / PA / global (mm)', `${num(acc.mpjpeMm, 1)} / ${num(acc.paMpjpeMm, 1)} / ${num(acc.globalMpjpeMm, 1)}`,
+    'output joints against the input: root-relative, after Procrustes alignment, in world coordinates');
+  span('acceleration error (mm/frame²)', num(acc.accelErrorMmPerFrame2, 2), 'mean difference of the joint accelerations, output vs input');
+  const run = report.run;
+  span('run', run.success ? 'success' : `failed at frame ${run.failedAt} (${run.reason})`, 'fall: too far from the input; tracker: a frame failed after retries; incomplete: stopped early');
 }

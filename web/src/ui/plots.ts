@@ -1,5 +1,5 @@
-// Per-frame plots of a result (uPlot): cost, root height, foot contacts and
-// joint error; failed frames shaded, the timeline's frame as a cursor line.
+// Per-frame plots of a result (uPlot): cost, root height, foot contacts, the
+// lowest body point of input and output, and joint error; failed frames shaded, the timeline's frame as a cursor line.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
@@ -19,6 +19,13 @@ const SPECS: PlotSpec[] = [
       { label: 'left foot', stroke: '#d4380d', values: (s, f) => s.contacts[3 * f] },
       { label: 'right foot', stroke: '#389e0d', values: (s, f) => s.contacts[3 * f + 1] },
       { label: 'other', stroke: '#8c8c8c', values: (s, f) => s.contacts[3 * f + 2] },
+    ],
+  },
+  {
+    title: 'lowest body point (mm; below 0: in the floor)',
+    series: [
+      { label: 'input', stroke: '#f0a030', values: (s, f) => s.lowestInput[f] },
+      { label: 'output', stroke: '#4f7cac', values: (s, f) => s.lowestOutput[f] },
     ],
   },
   { title: 'joint error (mm, global MPJPE)', series: [{ label: 'error', stroke: '#cf1322', values: (s, f) => s.jointError[f] }] },

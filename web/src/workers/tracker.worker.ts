@@ -18,7 +18,7 @@ import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
 import { readMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
 import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
-import { evaluateTracking, referenceOnFloor } from '../tracking/evaluate';
+import { evaluateTracking, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
 import { makeReference, type TrackingReference } from '../tracking/reference';
@@ -48,6 +48,9 @@ export interface ResultSeries {
   contacts: Float64Array;
   /** global MPJPE against the reference, mm */
   jointError: Float64Array;
+  /** height of the lowest body point above the floor, mm (negative: below it), of the input and of the output */
+  lowestInput: Float64Array;
+  lowestOutput: Float64Array;
 }
 
 export type TrackerMessage =
@@ -200,13 +203,19 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     if (result.frames >= 3) report = evaluateTracking(result, reference, sim);
     last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, '') };
     const s = result.stats;
-    const series: ResultSeries = { cost: result.cost.slice(), rootHeight, contacts: result.contacts.slice(), jointError };
+    const mm = (a: Float64Array): Float64Array => a.map((x) => x * 1000);
+    const series: ResultSeries = {
+      cost: result.cost.slice(), rootHeight, contacts: result.contacts.slice(), jointError,
+      lowestInput: mm(lowestPoints(sim, reference.qpos.subarray(result.first * reference.nq), reference.nq, result.frames)),
+      lowestOutput: mm(lowestPoints(sim, result.qpos, result.nq, result.frames)),
+    };
     const qpos = result.qpos.slice(); // the worker keeps its own for export
     post({
       type: 'done', hash, referenceHash, success: result.success, cancelled: result.cancelled, frames: result.frames,
       failedFrames: result.failedFrames, seconds: s.seconds, samplesPerSecond: s.samplesEvaluated / s.seconds,
       qpos, nq: result.nq, first: result.first, poses, series, report,
-    }, [qpos.buffer, poses.buffer, series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer]);
+    }, [qpos.buffer, poses.buffer, series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer,
+      series.lowestInput.buffer, series.lowestOutput.buffer]);
   } finally {
     abort = null;
     sim.free();
