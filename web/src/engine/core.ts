@@ -48,6 +48,15 @@ export interface CoreModule {
   _mc_sdf_free(sdf: number): void;
   _mc_sdf_info(sdf: number, out: number): void;
   _mc_sdf_query(sdf: number, points: number, n: number, distances: number, gradients: number): number;
+  _mc_scene_create(desc: number, n: number): number;
+  _mc_scene_from_terrain(vertices: number, nVertices: number, triangles: number, nTriangles: number, spacing: number): number;
+  _mc_scene_free(scene: number): void;
+  _mc_scene_description_size(scene: number): number;
+  _mc_scene_description(scene: number, out: number): void;
+  _mc_scene_mesh_size(scene: number, floorCenter: number, floorHalf: number, out: number): void;
+  _mc_scene_mesh(scene: number, floorCenter: number, floorHalf: number, vertices: number, triangles: number): void;
+  _mc_character_build_in_scene(joints: number, nValues: number, options: number, scene: number): number;
+  _mc_sim_scene_clearance(sim: number, sdf: number): number;
 }
 
 export type CoreFactory = (opts: { wasmBinary: ArrayBuffer | Uint8Array }) => Promise<CoreModule>;
@@ -131,9 +140,10 @@ export class Core {
   /**
    * Builds the physical character from 24 SMPL joints (72 numbers, SMPL
    * T-pose frame, +y up, metres) or, without joints, from the built-in
-   * neutral skeleton. Throws EngineError naming the bad joint, bone or option.
+   * neutral skeleton, standing in `scene` (default: the flat ground at z = 0).
+   * Throws EngineError naming the bad joint, bone or option.
    */
-  buildCharacter(joints?: ArrayLike<number>, options: CharacterOptions = {}): Character {
+  buildCharacter(joints?: ArrayLike<number>, options: CharacterOptions = {}, scene?: Scene): Character {
     const m = this.mod;
     const opts = m._malloc(8 * OPTION_ORDER.length);
     const pts = joints ? m._malloc(8 * Math.max(1, joints.length)) : 0;
@@ -144,7 +154,9 @@ export class Core {
         if (v !== undefined) m.HEAPF64[(opts >> 3) + i] = typeof v === 'boolean' ? Number(v) : v;
       });
       if (joints) m.HEAPF64.set(joints, pts >> 3);
-      const ptr = m._mc_character_build(pts, joints ? joints.length : 0, opts);
+      const ptr = scene
+        ? m._mc_character_build_in_scene(pts, joints ? joints.length : 0, opts, scene.handle)
+        : m._mc_character_build(pts, joints ? joints.length : 0, opts);
       if (ptr === 0) throw new EngineError(this.lastError());
       return new Character(this, ptr);
     } finally {
@@ -296,6 +308,11 @@ export class Sim {
 
   ncon(): number {
     return this.core.mod._mc_sim_ncon(this.live);
+  }
+
+  /** How far the body's shapes are above the scene of `sdf` (negative: deepest penetration). */
+  sceneClearance(sdf: SceneSdf): number {
+    return this.core.mod._mc_sim_scene_clearance(this.live, sdf.handle);
   }
 
   bodyName(i: number): string {
@@ -546,6 +563,100 @@ export class SceneSdf {
 
   free(): void {
     if (this.ptr !== 0) this.core.mod._mc_sdf_free(this.ptr);
+    this.ptr = 0;
+  }
+}
+
+/** A triangle mesh: vertices (x y z, world frame, z up, metres) and vertex-index triples. */
+export interface TriangleMesh {
+  vertices: Float64Array;
+  triangles: Int32Array;
+}
+
+/**
+ * A scene in the core (mc_scene_*): ground plane, boxes, height field. Its
+ * flat description (docs/scenes.md) is what crosses to workers and links.
+ */
+export class Scene {
+  private ptr: number;
+
+  private constructor(
+    private readonly core: Core,
+    ptr: number,
+  ) {
+    this.ptr = ptr;
+  }
+
+  /** From a flat description; throws EngineError naming the bad field. */
+  static create(core: Core, description: ArrayLike<number>): Scene {
+    const m = core.mod;
+    const d = m._malloc(8 * Math.max(1, description.length));
+    try {
+      m.HEAPF64.set(description, d >> 3);
+      const ptr = m._mc_scene_create(d, description.length);
+      if (ptr === 0) throw new EngineError(core.lastError());
+      return new Scene(core, ptr);
+    } finally {
+      m._free(d);
+    }
+  }
+
+  /** A terrain mesh sampled into a height field, `spacing` metres apart. */
+  static fromTerrain(core: Core, mesh: TriangleMesh, spacing: number): Scene {
+    const m = core.mod;
+    const v = m._malloc(8 * Math.max(1, mesh.vertices.length));
+    const t = m._malloc(4 * Math.max(1, mesh.triangles.length));
+    try {
+      m.HEAPF64.set(mesh.vertices, v >> 3);
+      m.HEAP32.set(mesh.triangles, t >> 2);
+      const ptr = m._mc_scene_from_terrain(v, Math.floor(mesh.vertices.length / 3), t, Math.floor(mesh.triangles.length / 3), spacing);
+      if (ptr === 0) throw new EngineError(core.lastError());
+      return new Scene(core, ptr);
+    } finally {
+      m._free(v);
+      m._free(t);
+    }
+  }
+
+  get handle(): number {
+    if (this.ptr === 0) throw new EngineError('Scene used after free()');
+    return this.ptr;
+  }
+
+  description(): Float64Array {
+    const m = this.core.mod;
+    const n = m._mc_scene_description_size(this.handle);
+    const out = m._malloc(8 * Math.max(1, n));
+    m._mc_scene_description(this.handle, out);
+    const d = m.HEAPF64.slice(out >> 3, (out >> 3) + n);
+    m._free(out);
+    return d;
+  }
+
+  /** The scene's triangles, the ground a square of half-size floorHalf around floorCenter (x, y). */
+  mesh(floorCenter: [number, number], floorHalf: number): TriangleMesh {
+    const m = this.core.mod;
+    const c = m._malloc(8 * 2);
+    const size = m._malloc(4 * 2);
+    try {
+      m.HEAPF64.set(floorCenter, c >> 3);
+      m._mc_scene_mesh_size(this.handle, c, floorHalf, size);
+      const [nv, nt] = [m.HEAP32[size >> 2], m.HEAP32[(size >> 2) + 1]];
+      const v = m._malloc(8 * 3 * nv);
+      const t = m._malloc(4 * 3 * nt);
+      m._mc_scene_mesh(this.handle, c, floorHalf, v, t);
+      const mesh = { vertices: m.HEAPF64.slice(v >> 3, (v >> 3) + 3 * nv), triangles: m.HEAP32.slice(t >> 2, (t >> 2) + 3 * nt) };
+      m._free(v);
+      m._free(t);
+      return mesh;
+    } finally {
+      m._free(c);
+      m._free(size);
+    }
+  }
+
+  free(): void {
+    if (this.ptr !== 0) this.core.mod._mc_scene_free(this.ptr);
     this.ptr = 0;
   }
 }

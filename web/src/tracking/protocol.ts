@@ -12,6 +12,8 @@ export interface InitMessage {
   maxStarts: number;
   maxKeep: number;
   weights: CostWeights;
+  /** flat scene description (mc_scene_create, docs/scenes.md); absent or null: the flat ground */
+  scene?: number[] | null;
 }
 
 /** What every request on one frame carries: the reference of frame t → t + 1. */

@@ -58,9 +58,11 @@ export function poseToQpos(
 
 /**
  * Builds the reference. `sim` (a simulation of the same character) is used
- * to find the body's lowest point over the clip for the ground shift.
+ * to find the body's lowest point over the clip for the ground shift; with
+ * `clearance` (the body's height above a scene, docs/scenes.md) the clip is
+ * lifted onto that scene instead of onto z = 0.
  */
-export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim): TrackingReference {
+export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim, clearance?: (sim: Sim) => number): TrackingReference {
   const m30 = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
   const desc = character.description;
   const { nq, nv } = desc;
@@ -75,9 +77,22 @@ export function makeReference(motion: ReferenceMotion, character: Character, sim
   for (let f = 0; f < frames; f++) {
     state.set(qpos.subarray(f * nq, f * nq + nq), 1);
     sim.setState(state);
-    lowest = Math.min(lowest, sim.lowestPoint());
+    lowest = Math.min(lowest, clearance ? clearance(sim) : sim.lowestPoint());
   }
-  const groundShift = -lowest;
+  let groundShift = -lowest;
+  // Over uneven ground a lift changes which point is lowest: repeat until the
+  // lowest clearance over the clip is zero (a few rounds; each is exact on flat parts).
+  for (let round = 0; clearance && round < 8; round++) {
+    let low = Infinity;
+    for (let f = 0; f < frames; f++) {
+      state.set(qpos.subarray(f * nq, f * nq + nq), 1);
+      state[3] += groundShift;
+      sim.setState(state);
+      low = Math.min(low, clearance(sim));
+    }
+    groundShift -= low;
+    if (Math.abs(low) < 1e-4) break;
+  }
   for (let f = 0; f < frames; f++) qpos[f * nq + 2] += groundShift;
 
   const qvel = new Float64Array(frames * nv);

@@ -1,6 +1,6 @@
 // The worker side of the sampler protocol, shared by the browser Worker and
 // the Node worker thread: one core, one character, one sampler per worker.
-import { TARGET_DOF, type Core, type Sampler } from '../engine/core';
+import { Scene, TARGET_DOF, type Core, type Sampler } from '../engine/core';
 import type { FromWorker, ToWorker } from './protocol';
 
 export function createSamplerHost(
@@ -14,7 +14,9 @@ export function createSamplerHost(
       if (msg.type === 'init') {
         core ??= await loadCore();
         sampler?.free();
-        const ch = core.buildCharacter(msg.joints ?? undefined, msg.options);
+        const scene = msg.scene ? Scene.create(core, msg.scene) : undefined;
+        const ch = core.buildCharacter(msg.joints ?? undefined, msg.options, scene);
+        scene?.free();
         sampler = ch.sampler(msg.maxStarts, msg.maxKeep);
         ch.free();
         sampler.setWeights(msg.weights);

@@ -1,7 +1,8 @@
 // One tracking run from a motion to its physical result, the same steps in
 // the Node CLI and the browser's tracker worker (so equal inputs give equal
 // hashes): default character, reference on its ground, pool, tracker.
-import type { Core } from '../engine/core';
+import { Scene, type Core } from '../engine/core';
+import { sceneSdf, type SceneInput } from '../scene/index';
 import type { ReferenceMotion } from '../motion/types';
 import { SamplerPool, type Spawn } from './pool';
 import { makeReference, type TrackingReference } from './reference';
@@ -15,6 +16,21 @@ export interface SessionResult {
 export interface SessionHooks extends TrackHooks {
   /** 72 SMPL T-pose joints of a shape-specific character (SMPL-format model + betas); default the neutral one */
   joints?: readonly number[] | null;
+  /** the scene to track in (docs/scenes.md); default the flat ground at z = 0 */
+  scene?: SceneInput | null;
+}
+
+/** x-y rectangle the pelvis covers over the clip. */
+function footprint(motion: ReferenceMotion, pelvisRest: ArrayLike<number>): [number, number, number, number] {
+  const b: [number, number, number, number] = [Infinity, Infinity, -Infinity, -Infinity];
+  for (let f = 0; f < motion.frames; f++) {
+    for (let a = 0; a < 2; a++) {
+      const x = motion.trans[3 * f + a] + pelvisRest[a];
+      b[a] = Math.min(b[a], x);
+      b[a + 2] = Math.max(b[a + 2], x);
+    }
+  }
+  return b;
 }
 
 export async function trackMotion(
@@ -23,16 +39,20 @@ export async function trackMotion(
 ): Promise<SessionResult> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
   const joints = hooks.joints ? Array.from(hooks.joints) : null;
-  const character = core.buildCharacter(joints ?? undefined);
+  const scene = hooks.scene ? Scene.create(core, hooks.scene.description) : undefined;
+  const character = core.buildCharacter(joints ?? undefined, {}, scene);
   try {
     const sim = character.simulate();
-    const reference = makeReference(motion, character, sim);
+    const sdf = scene ? sceneSdf(core, scene, footprint(motion, character.restJoints)) : null;
+    const reference = makeReference(motion, character, sim, sdf ? (s) => s.sceneClearance(sdf) : undefined);
+    sdf?.free();
     sim.free();
     if (s.first >= reference.frames - 1) {
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);
     }
     const pool = await SamplerPool.create(workers, spawn, {
       type: 'init', joints, options: {}, maxStarts: s.saved, maxKeep: s.saved, weights: hooks.weights ?? DEFAULT_WEIGHTS,
+      scene: hooks.scene ? Array.from(hooks.scene.description) : null,
     });
     try {
       return { result: await track(reference, pool, s, hooks), reference };
@@ -41,5 +61,6 @@ export async function trackMotion(
     }
   } finally {
     character.free();
+    scene?.free();
   }
 }
