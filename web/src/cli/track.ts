@@ -16,6 +16,7 @@ import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { isPresetName, PRESET_NAMES, sceneFromArg, type SceneInput } from '../scene/index';
 import type { Core } from '../engine/core';
 import type { ReferenceMotion } from '../motion/types';
 
@@ -27,6 +28,8 @@ export interface TrackOptions {
   out: string; samples: string; saved: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
   /** --prior FILE, --no-prior (false), or neither (models/prior.onnx when it exists) */
   prior?: string | false;
+  /** --scene stairs|box|slope|FILE.obj|.glb|.gltf; absent: the flat ground */
+  scene?: string;
 }
 
 function int(name: string, v: string, min: number, max: number): number {
@@ -62,7 +65,7 @@ export function trackSettings(
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
 export async function trackWithProgress(
   core: Core, motion: ReferenceMotion, settings: Partial<TrackSettings>, workers: number,
-  o: { quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution } = {},
+  o: { quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution; scene?: SceneInput | null } = {},
 ): Promise<SessionResult> {
   const bar = o.quiet ? null : new SingleBar({
     format: `${o.label ?? 'tracking'} [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}`,
@@ -73,6 +76,7 @@ export async function trackWithProgress(
     return await trackMotion(core, motion, spawnNodeWorker, workers, { ...DEFAULT_SETTINGS, ...settings }, {
       signal: o.signal,
       distribution: o.distribution,
+      scene: o.scene,
       onProgress: (p) => {
         if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
         started = true;
@@ -96,12 +100,14 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const motion = input === DEMO ? demoMotion(readFileSync(demoBvhPath(), 'utf8')) : readMotion(bytes, basename(input));
 
   const core = await loadCoreNode();
+  // Before the prior and the pool start: a bad scene stops the run at once, nothing written.
+  const scene = o.scene === undefined ? null : await sceneFromArg(core, o.scene, (p) => readFileSync(p));
   const prior = await nodePrior(o.prior);
   const session = await withGracefulStop('stopping after this frame', log, (signal) =>
-    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution }))
+    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution, scene }))
     .finally(() => prior.release());
   const { result, reference: ref } = session;
-  writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat));
+  writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat, scene));
   const hash = await resultHash(result);
   const referenceHash = await floatsHash(ref.qpos);
   const s = result.stats;
@@ -109,9 +115,18 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nsampling: ${prior.label}\nresult hash ${hash}\nreference hash ${referenceHash}`,
+      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneLabel(scene)}\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
   return { result, hash };
+}
+
+/** How the summary names a scene: preset name or mesh file, and what the tracker took from it. */
+export function sceneLabel(scene: SceneInput | null): string {
+  if (scene === null) return 'flat ground (z = 0)';
+  if (isPresetName(scene.name)) return `${scene.name} preset (docs/scenes.md)`;
+  // a dropped mesh is a height field: [floor_z, 0 boxes, 1, cx cy hx hy nrow ncol, heights]
+  const [, , , , , hx, , nrow, ncol] = scene.description;
+  return `${scene.name} as a ${nrow} × ${ncol} height field, ${((2 * hx) / (ncol - 1) * 100).toFixed(1)} cm apart`;
 }
 
 /** The tracker options `track` and `batch` share (checked by trackSettings). */
@@ -133,6 +148,7 @@ export function registerTrack(program: Command): void {
     .option('--quiet', 'no progress bar')
     .option('--prior <file>', 'learned sampling prior (.onnx, its .json beside it; default: models/prior.onnx when it exists)')
     .option('--no-prior', 'sample a Gaussian around the reference instead of the prior')
+    .option('--scene <scene>', `scene to track in: ${PRESET_NAMES.join(', ')} (docs/scenes.md) or a terrain mesh (.obj, .glb, .gltf, y-up); default the flat ground`)
     .action(async (input: string, o: TrackOptions) => {
       const { result } = await runTrack(input, o);
       if (!result.success && !result.cancelled) process.exitCode = 3;

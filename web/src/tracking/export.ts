@@ -5,6 +5,7 @@
 import { writeMotion } from '../motion/index';
 import { axisAngleFromQuat } from '../motion/rotation';
 import type { MotionFormat, ReferenceMotion } from '../motion/types';
+import type { SceneInput } from '../scene/index';
 import type { TrackingReference } from './reference';
 import type { PhysicalMotion } from './tracker';
 
@@ -39,9 +40,14 @@ export function physicalToReference(m: PhysicalMotion, ref: TrackingReference): 
   };
 }
 
-/** The simulated arrays an exported .npz carries beside the AMASS fields. */
-export function physicalExtras(m: PhysicalMotion): Record<string, { shape: number[]; data: ArrayLike<number> }> {
+/**
+ * The simulated arrays an exported .npz carries beside the AMASS fields; in a
+ * scene also `sim_scene`, its flat description (docs/scenes.md), so the file
+ * says what ground the motion stands on (a dropped mesh included).
+ */
+export function physicalExtras(m: PhysicalMotion, scene?: SceneInput | null): Record<string, { shape: number[]; data: ArrayLike<number> }> {
   return {
+    ...(scene ? { sim_scene: { shape: [scene.description.length], data: scene.description } } : {}),
     sim_qpos: { shape: [m.frames, m.nq], data: m.qpos },
     sim_cost: { shape: [m.frames], data: m.cost },
     sim_contacts: { shape: [m.frames, 3], data: m.contacts },
@@ -52,8 +58,9 @@ export function physicalExtras(m: PhysicalMotion): Record<string, { shape: numbe
 
 /**
  * The file of a tracking result, the same from the CLI, the batch command and
- * the browser: the simulated motion; an .npz also holds the simulation arrays.
+ * the browser: the simulated motion; an .npz also holds the simulation arrays
+ * (and the scene tracked in).
  */
-export function encodeResult(result: PhysicalMotion, ref: TrackingReference, format: MotionFormat): Uint8Array {
-  return writeMotion(physicalToReference(result, ref), format, { npz: { extra: physicalExtras(result) } });
+export function encodeResult(result: PhysicalMotion, ref: TrackingReference, format: MotionFormat, scene?: SceneInput | null): Uint8Array {
+  return writeMotion(physicalToReference(result, ref), format, { npz: { extra: physicalExtras(result, scene) } });
 }

@@ -1,7 +1,7 @@
 // One tracking run from a motion to its physical result, the same steps in
 // the Node CLI and the browser's tracker worker (so equal inputs give equal
 // hashes): default character, reference on its ground, pool, tracker.
-import { Scene, type Core } from '../engine/core';
+import { Scene, type Character, type Core, type Sim } from '../engine/core';
 import { sceneSdf, type SceneInput } from '../scene/index';
 import type { ReferenceMotion } from '../motion/types';
 import { SamplerPool, type Spawn } from './pool';
@@ -33,6 +33,21 @@ function footprint(motion: ReferenceMotion, pelvisRest: ArrayLike<number>): [num
   return b;
 }
 
+/**
+ * The reference of `motion` for `character`: on its flat ground, or lifted
+ * onto `scene` (SDF clearance). What trackMotion tracks and the app's ghost
+ * shows, so both stand on the same ground.
+ */
+export function sceneReference(core: Core, motion: ReferenceMotion, character: Character, sim: Sim, scene?: Scene): TrackingReference {
+  if (!scene) return makeReference(motion, character, sim);
+  const sdf = sceneSdf(core, scene, footprint(motion, character.restJoints));
+  try {
+    return makeReference(motion, character, sim, (s) => s.sceneClearance(sdf));
+  } finally {
+    sdf.free();
+  }
+}
+
 export async function trackMotion(
   core: Core, motion: ReferenceMotion, spawn: Spawn, workers: number,
   settings: Partial<TrackSettings>, hooks: SessionHooks = {},
@@ -43,9 +58,7 @@ export async function trackMotion(
   const character = core.buildCharacter(joints ?? undefined, {}, scene);
   try {
     const sim = character.simulate();
-    const sdf = scene ? sceneSdf(core, scene, footprint(motion, character.restJoints)) : null;
-    const reference = makeReference(motion, character, sim, sdf ? (s) => s.sceneClearance(sdf) : undefined);
-    sdf?.free();
+    const reference = sceneReference(core, motion, character, sim, scene);
     sim.free();
     if (s.first >= reference.frames - 1) {
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);
