@@ -259,6 +259,50 @@ mc_character* mc_character_build_in_scene(const double* joints, int n_values, co
 // depth of the deepest penetration).
 double mc_sim_scene_clearance(mc_sim* sim, const mc_sdf* sdf);
 
+// ---- kinematic refinement (seed Sec. 1.5, Table 4; docs/scenes.md) --------------
+
+typedef struct mc_refine mc_refine;
+
+// A refiner for one character (its own model copy). Poses are the
+// character's qpos (root position, root quaternion, one quaternion per ball
+// joint); the data term reads the 24 SMPL joints and the bodies' orientations.
+mc_refine* mc_refine_create(const mc_character* ch);
+void mc_refine_free(mc_refine* r);
+
+// Gaussian pose prior over the MC_TARGET_DOF axis-angle values of the movable
+// joints (target-pose order): mean[51] and whitening W[51 x 51] row-major,
+// E = ||W (a - mean)||^2. -1, changing nothing, if a value is not finite.
+int mc_refine_set_pose_prior(mc_refine* r, const double* mean, const double* whitening);
+
+// One stage: MC_REFINE_STAGE_COUNT doubles (weights of Table 4 but the shape
+// prior, which has no variable here: the character's bones are fixed).
+enum {
+  MC_REFINE_W_DATA = 0,
+  MC_REFINE_W_PRIOR,
+  MC_REFINE_W_KINETIC,
+  MC_REFINE_W_INTERACTION,
+  MC_REFINE_SWEEPS,  // at most this many Gauss-Seidel sweeps over the frames
+  MC_REFINE_STAGE_COUNT
+};
+// Per stage after it ran: the unweighted terms, the weighted total, sweeps done.
+enum {
+  MC_REFINE_R_DATA = 0,
+  MC_REFINE_R_PRIOR,
+  MC_REFINE_R_KINETIC,
+  MC_REFINE_R_INTERACTION,
+  MC_REFINE_R_TOTAL,
+  MC_REFINE_R_SWEEPS,
+  MC_REFINE_REPORT_COUNT
+};
+
+// Refines frames x nq qpos sampled at fps through n_stages stages (rows of
+// `stages`), in the scene of sdf (NULL: the flat ground z = 0), into
+// out[frames x nq]; report gets n_stages x MC_REFINE_REPORT_COUNT. -1,
+// writing nothing, on a non-finite or zero-quaternion pose, a bad weight, a
+// prior weight without a prior, or frames / fps / stages out of range.
+int mc_refine_run(mc_refine* r, const double* qpos, int frames, double fps, const double* stages, int n_stages,
+                  const mc_sdf* sdf, double* out, double* report);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif

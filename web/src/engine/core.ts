@@ -208,6 +208,12 @@ export class Character {
     return new Sampler(this.core, ptr, maxStarts, maxKeep, this.description);
   }
 
+  /** The raw pointer, for other core calls that take an mc_character (the refinement). */
+  get handle(): number {
+    if (this.ptr === 0) throw new EngineError('Character used after free()');
+    return this.ptr;
+  }
+
   /** A new simulation standing in the rest pose, PD targets at rest. */
   simulate(): Sim {
     if (this.ptr === 0) throw new EngineError('Character used after free()');

@@ -1,0 +1,127 @@
+// Kinematic refinement through the wasm build (web/src/refine): the demo clip
+// sunk 3 cm into the floor comes out of it with its joints moved little; a
+// real jump onto the box preset, sunk 3 cm, comes out of the floor and the
+// box; bad motions and prior files are errors naming the field; the shipped
+// pose prior is what its script makes from the data it names.
+import { execFileSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+
+import { Scene, type Core } from '../../web/src/engine/core';
+import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
+import { demoMotion } from '../../web/src/motion/demo';
+import { trim } from '../../web/src/motion/process';
+import type { ReferenceMotion } from '../../web/src/motion/types';
+import {
+  clearances, parsePosePrior, PosePriorError, refineMotion, RefineError, shippedPosePrior, TABLE4_STAGES,
+} from '../../web/src/refine/index';
+import { presetDescription, sceneSdf, type SceneInput } from '../../web/src/scene/index';
+import { jumpOntoBox } from '../../web/src/scene/terrain-motions';
+import { poseToQpos } from '../../web/src/tracking/reference';
+
+const motionDir = resolve(repoRoot, '.cache/motion');
+
+let core: Core;
+beforeAll(async () => {
+  core = await loadCoreNode();
+});
+
+/** The motion moved up or down so that its lowest clearance over the clip is -depth. */
+function sunk(motion: ReferenceMotion, depth: number, scene?: SceneInput): ReferenceMotion {
+  const sc = scene ? Scene.create(core, scene.description) : undefined;
+  const ch = core.buildCharacter(undefined, {}, sc);
+  const sim = ch.simulate();
+  const nq = ch.description.nq;
+  const q = new Float64Array(motion.frames * nq);
+  const pelvis = Array.from(ch.restJoints.subarray(0, 3));
+  for (let f = 0; f < motion.frames; f++) poseToQpos(ch.description, pelvis, motion.poses, 72 * f, motion.trans, 3 * f, 0, q, f * nq);
+  const sdf = sc ? sceneSdf(core, sc, [-1, -1, 4, 1]) : null;
+  // over uneven ground the lowest point changes with the height: a few rounds
+  const trans = motion.trans.slice();
+  let shift = 0;
+  for (let round = 0; round < 6; round++) {
+    const low = Math.min(...clearances(sim, q, nq, sdf));
+    shift += -depth - low;
+    for (let f = 0; f < motion.frames; f++) q[f * nq + 2] += -depth - low;
+    if (Math.abs(low + depth) < 1e-4) break;
+  }
+  for (let f = 0; f < motion.frames; f++) trans[3 * f + 2] += shift;
+  sdf?.free();
+  sim.free();
+  ch.free();
+  sc?.free();
+  return { ...motion, trans };
+}
+
+describe('kinematic refinement (wasm)', () => {
+  it('lifts the demo clip sunk 3 cm into the floor out of it, moving joints < 3 cm on average', () => {
+    const demo = trim(demoMotion(readFileSync(join(motionDir, 'Boxing_Toes.bvh'), 'utf8')), 0, 150);
+    const input = sunk(demo, 0.03);
+    const r = refineMotion(core, input);
+    expect(Math.min(...r.clearanceBefore)).toBeCloseTo(-0.03, 3);
+    expect(Math.min(...r.clearanceAfter)).toBeGreaterThanOrEqual(-0.005);
+    expect(r.meanJointShift).toBeLessThan(0.03);
+    // it did something: the feet came up (a no-op would leave -3 cm and shift 0)
+    expect(r.meanJointShift).toBeGreaterThan(0.003);
+    expect(r.stages.map((s) => s.sweeps).every((n) => n >= 1)).toBe(true);
+    expect(r.stages[3].interaction).toBeLessThan(0.01 * r.stages[2].interaction);
+    expect(r.stages.every((s) => s.shape === 0)).toBe(true);  // neutral skeleton: no shape term
+    expect(r.motion.frames).toBe(150);
+    console.log(`demo 0-149 sunk 3 cm: lowest clearance ${(1000 * Math.min(...r.clearanceAfter)).toFixed(2)} mm after, mean joint shift ${(1000 * r.meanJointShift).toFixed(1)} mm, ${r.seconds.toFixed(1)} s, sweeps ${r.stages.map((s) => s.sweeps).join('/')}`);
+  }, 120_000);
+
+  it('lifts a real jump onto the box preset, sunk 3 cm, out of the floor and the box', () => {
+    const scene: SceneInput = { name: 'box', description: presetDescription('box') };
+    const input = sunk(jumpOntoBox(readFileSync(join(motionDir, '01_01.bvh'), 'utf8')), 0.03, scene);
+    const r = refineMotion(core, input, { scene });
+    expect(Math.min(...r.clearanceBefore)).toBeCloseTo(-0.03, 3);
+    expect(Math.min(...r.clearanceAfter)).toBeGreaterThanOrEqual(-0.005);
+    expect(r.meanJointShift).toBeLessThan(0.03);
+    // on the box at the end (root above its top), not pushed off it
+    const last = r.motion.frames - 1;
+    expect(r.motion.trans[3 * last + 2] - input.trans[3 * last + 2]).toBeLessThan(0.05);
+  }, 120_000);
+
+  it('rejects bad motions and stages naming the field', () => {
+    const demo = trim(demoMotion(readFileSync(join(motionDir, 'Boxing_Toes.bvh'), 'utf8')), 0, 10);
+    const nan = { ...demo, poses: demo.poses.slice() };
+    nan.poses[75] = NaN;
+    expect(() => refineMotion(core, nan)).toThrow(new RefineError('motion.poses[75]', 'a finite number (frame 1), got NaN'));
+    expect(() => refineMotion(core, { ...demo, trans: demo.trans.subarray(0, 29) })).toThrow('refine: motion.trans: expected 10 × 3 values, got 29');
+    expect(() => refineMotion(core, { ...demo, frames: 0 })).toThrow('refine: motion.frames: expected a positive whole number, got 0');
+    expect(() => refineMotion(core, demo, { stages: [] })).toThrow('refine: stages: expected at least one stage');
+    expect(() => refineMotion(core, demo, { stages: [{ ...TABLE4_STAGES[0], kinetic: -1 }] }))
+      .toThrow('refine: run: expected valid input (refine: stage 1 has a weight that is negative or not finite)');
+    expect(() => refineMotion(core, demo, { joints: [1, 2, 3] })).toThrow('refine: joints: expected 72 values (24 SMPL joints × xyz), got 3');
+    // the module is still usable
+    expect(refineMotion(core, demo, { stages: [TABLE4_STAGES[3]] }).motion.frames).toBe(10);
+  });
+
+  it('rejects bad pose prior files naming the field', () => {
+    const good = JSON.parse(readFileSync(resolve(repoRoot, 'models/pose-prior.json'), 'utf8'));
+    expect(() => parsePosePrior({ ...good, format: 'x' }, 'p.json')).toThrow(new PosePriorError('p.json', 'format', "'mocon-pose-prior/1', got \"x\""));
+    expect(() => parsePosePrior({ ...good, mean: good.mean.slice(1) }, 'p.json')).toThrow('p.json: mean: expected 51 numbers, got 50');
+    const w = good.whitening.slice();
+    w[3] = null;
+    expect(() => parsePosePrior({ ...good, whitening: w }, 'p.json')).toThrow('p.json: whitening[3]: expected a finite number, got null');
+    expect(() => parsePosePrior({ ...good, joints: [...good.joints].reverse() }, 'p.json')).toThrow('p.json: joints: expected the character');
+    expect(() => parsePosePrior(null, 'p.json')).toThrow('p.json: document: expected a JSON object');
+  });
+});
+
+describe('shipped pose prior', () => {
+  it('names its data by sha256, and is what scripts/fit-pose-prior.ts makes from it', () => {
+    const prior = shippedPosePrior();
+    const prov = prior.provenance as { data: { file: string; sha256: string }[]; frames: number };
+    for (const d of prov.data) {
+      expect(createHash('sha256').update(readFileSync(join(motionDir, d.file))).digest('hex')).toBe(d.sha256);
+    }
+    expect(prov.frames).toBeGreaterThan(5000);
+    const out = join(mkdtempSync(join(tmpdir(), 'pose-prior-')), 'p.json');
+    execFileSync('npx', ['tsx', 'scripts/fit-pose-prior.ts', '--out', out], { cwd: repoRoot, stdio: 'pipe' });
+    expect(readFileSync(out, 'utf8')).toBe(readFileSync(resolve(repoRoot, 'models/pose-prior.json'), 'utf8'));
+  }, 120_000);
+});
