@@ -3,24 +3,24 @@
 // real jump onto the box preset, sunk 3 cm, comes out of the floor and the
 // box; bad motions and prior files are errors naming the field; the shipped
 // pose prior is what its script makes from the data it names.
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 
-import { Scene, type Core } from '../../web/src/engine/core';
+import type { Core } from '../../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
 import { demoMotion } from '../../web/src/motion/demo';
+import { readMotion } from '../../web/src/motion/index';
 import { trim } from '../../web/src/motion/process';
 import type { ReferenceMotion } from '../../web/src/motion/types';
 import {
-  clearances, parsePosePrior, PosePriorError, refineMotion, RefineError, shippedPosePrior, TABLE4_STAGES,
+  groundOnScene, parsePosePrior, PosePriorError, refineMotion, RefineError, shippedPosePrior, TABLE4_STAGES,
 } from '../../web/src/refine/index';
-import { presetDescription, sceneSdf, type SceneInput } from '../../web/src/scene/index';
+import { presetDescription, type SceneInput } from '../../web/src/scene/index';
 import { jumpOntoBox } from '../../web/src/scene/terrain-motions';
-import { poseToQpos } from '../../web/src/tracking/reference';
 
 const motionDir = resolve(repoRoot, '.cache/motion');
 
@@ -29,31 +29,9 @@ beforeAll(async () => {
   core = await loadCoreNode();
 });
 
-/** The motion moved up or down so that its lowest clearance over the clip is -depth. */
+/** The motion moved as a whole so that its lowest clearance over the clip is -depth. */
 function sunk(motion: ReferenceMotion, depth: number, scene?: SceneInput): ReferenceMotion {
-  const sc = scene ? Scene.create(core, scene.description) : undefined;
-  const ch = core.buildCharacter(undefined, {}, sc);
-  const sim = ch.simulate();
-  const nq = ch.description.nq;
-  const q = new Float64Array(motion.frames * nq);
-  const pelvis = Array.from(ch.restJoints.subarray(0, 3));
-  for (let f = 0; f < motion.frames; f++) poseToQpos(ch.description, pelvis, motion.poses, 72 * f, motion.trans, 3 * f, 0, q, f * nq);
-  const sdf = sc ? sceneSdf(core, sc, [-1, -1, 4, 1]) : null;
-  // over uneven ground the lowest point changes with the height: a few rounds
-  const trans = motion.trans.slice();
-  let shift = 0;
-  for (let round = 0; round < 6; round++) {
-    const low = Math.min(...clearances(sim, q, nq, sdf));
-    shift += -depth - low;
-    for (let f = 0; f < motion.frames; f++) q[f * nq + 2] += -depth - low;
-    if (Math.abs(low + depth) < 1e-4) break;
-  }
-  for (let f = 0; f < motion.frames; f++) trans[3 * f + 2] += shift;
-  sdf?.free();
-  sim.free();
-  ch.free();
-  sc?.free();
-  return { ...motion, trans };
+  return groundOnScene(core, motion, { scene }, -depth);
 }
 
 describe('kinematic refinement (wasm)', () => {
@@ -110,6 +88,29 @@ describe('kinematic refinement (wasm)', () => {
     expect(() => parsePosePrior({ ...good, joints: [...good.joints].reverse() }, 'p.json')).toThrow('p.json: joints: expected the character');
     expect(() => parsePosePrior(null, 'p.json')).toThrow('p.json: document: expected a JSON object');
   });
+});
+
+describe('mocon refine', () => {
+  const mocon = (...args: string[]) => spawnSync(process.execPath, [resolve(repoRoot, 'bin/mocon.js'), ...args], { encoding: 'utf8', timeout: 120_000 });
+
+  it('refines the demo clip on the box preset into a motion file, with a summary', () => {
+    const out = join(mkdtempSync(join(tmpdir(), 'mocon-refine-')), 'demo.json');
+    const r = mocon('refine', 'demo', '--frames', '0:59', '--scene', 'box', '--ground', '--out', out);
+    expect(r.status).toBe(0);
+    expect(r.stderr).toMatch(/^refined 60 frames at 30 Hz in [\d.]+ s on box -> /);
+    expect(r.stderr).toMatch(/stage 4: data .* interaction .* \(\d+ sweeps\)/);
+    expect(r.stderr).toMatch(/lowest clearance above the scene: input -?0\.0 mm, refined -?\d\.\d mm/);
+    const m = readMotion(readFileSync(out), 'demo.json');
+    expect(m.frames).toBe(60);
+    expect(m.fps).toBe(30);
+  }, 120_000);
+
+  it('fails with a clear message and exit code 1', () => {
+    const r = mocon('refine', 'demo', '--scene', 'moon', '--out', join(tmpdir(), 'x.npz'));
+    expect(r.status).toBe(1);
+    expect(r.stderr).toBe("mocon: error: --scene must be one of stairs, box, slope or a .obj/.glb/.gltf file, got 'moon'\n");
+    expect(mocon('refine', 'nope.bvh', '--out', join(tmpdir(), 'x.npz')).stderr).toMatch(/^mocon: error: cannot read nope\.bvh: ENOENT/);
+  }, 60_000);
 });
 
 describe('shipped pose prior', () => {

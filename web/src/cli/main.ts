@@ -5,6 +5,7 @@ import { registerBatch } from './batch';
 import { registerBatchReport } from './batch-report';
 import { registerConvert } from './convert';
 import { registerPseudoGt } from './pseudo-gt';
+import { registerRefine } from './refine';
 import { registerTrack } from './track';
 
 export function buildProgram(): Command {
@@ -14,6 +15,7 @@ export function buildProgram(): Command {
     .configureOutput({ writeErr: (s) => process.stderr.write(s) });
   registerConvert(program);
   registerTrack(program);
+  registerRefine(program);
   registerBatch(program);
   registerBatchReport(program);
   registerPseudoGt(program);

@@ -209,6 +209,62 @@ function rootExtent(q: Float64Array, nq: number): [number, number, number, numbe
   return b;
 }
 
+/** A character in the scene (or on the flat ground), its simulation and the scene's SDF over the clip; free() releases all. */
+function posed(core: Core, motion: ReferenceMotion, opts: Pick<RefineOptions, 'scene' | 'joints'>) {
+  const joints = opts.joints ? Array.from(opts.joints) : null;
+  if (joints && joints.length !== 72) throw new RefineError('joints', `72 values (24 SMPL joints × xyz), got ${joints.length}`);
+  const scene = opts.scene ? Scene.create(core, opts.scene.description) : undefined;
+  let character: Character | undefined;
+  let sim: Sim | undefined;
+  try {
+    character = core.buildCharacter(joints ?? undefined, {}, scene);
+    sim = character.simulate();
+    const nq = character.description.nq;
+    const qpos = motionQpos(motion, character, nq);
+    const sdf = scene ? sceneSdf(core, scene, rootExtent(qpos, nq)) : null;
+    const [ch, s] = [character, sim];
+    return {
+      character: ch, sim: s, nq, qpos, sdf, joints,
+      free(): void {
+        sdf?.free();
+        s.free();
+        ch.free();
+        scene?.free();
+      },
+    };
+  } catch (e) {
+    sim?.free();
+    character?.free();
+    scene?.free();
+    throw e;
+  }
+}
+
+/**
+ * The motion moved up or down as a whole so that the lowest clearance of the
+ * body above the scene over the clip is `clearance` (0: what the tracker's
+ * reference does, docs/tracking.md). A few rounds: over uneven ground the
+ * shift changes which point is lowest.
+ */
+export function groundOnScene(core: Core, motion: ReferenceMotion, opts: Pick<RefineOptions, 'scene' | 'joints'> = {}, clearance = 0): ReferenceMotion {
+  checkMotion(motion);
+  const p = posed(core, motion, opts);
+  try {
+    let shift = 0;
+    for (let round = 0; round < 8; round++) {
+      const low = clearances(p.sim, p.qpos, p.nq, p.sdf).reduce((a, b) => Math.min(a, b), Infinity);
+      shift += clearance - low;
+      for (let o = 2; o < p.qpos.length; o += p.nq) p.qpos[o] += clearance - low;
+      if (Math.abs(low - clearance) < 1e-4) break;
+    }
+    const trans = motion.trans.slice();
+    for (let f = 0; f < motion.frames; f++) trans[3 * f + 2] += shift;
+    return { ...motion, trans, meta: { ...motion.meta, steps: [...motion.meta.steps, { op: 'ground', offset: [0, 0, shift] }] } };
+  } finally {
+    p.free();
+  }
+}
+
 /** Refines a motion (resampled to 30 Hz first) in a scene; see RefineResult. */
 export function refineMotion(core: Core, motion: ReferenceMotion, opts: RefineOptions = {}): RefineResult {
   checkMotion(motion);
@@ -216,18 +272,11 @@ export function refineMotion(core: Core, motion: ReferenceMotion, opts: RefineOp
   if (stages.length < 1) throw new RefineError('stages', 'at least one stage');
   const t0 = performance.now();
   const m30 = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
-  const joints = opts.joints ? Array.from(opts.joints) : null;
-  if (joints && joints.length !== 72) throw new RefineError('joints', `72 values (24 SMPL joints × xyz), got ${joints.length}`);
-  const scene = opts.scene ? Scene.create(core, opts.scene.description) : undefined;
-  const character = core.buildCharacter(joints ?? undefined, {}, scene);
-  const nq = character.description.nq;
-  let sim: Sim | undefined;
-  let sdf: SceneSdf | null = null;
+  const p = posed(core, m30, opts);
+  const { character, sim, nq, sdf, joints } = p;
+  const input = p.qpos;
   let refiner: Refiner | undefined;
   try {
-    sim = character.simulate();
-    const input = motionQpos(m30, character, nq);
-    sdf = scene ? sceneSdf(core, scene, rootExtent(input, nq)) : null;
     refiner = new Refiner(core, character, opts.prior ?? shippedPosePrior(), nq);
     const { qpos, report } = refiner.run(input, FRAME_RATE, stages, sdf);
     const refined = qposMotion(qpos, m30, character, nq);
@@ -250,9 +299,6 @@ export function refineMotion(core: Core, motion: ReferenceMotion, opts: RefineOp
     };
   } finally {
     refiner?.free();
-    sdf?.free();
-    sim?.free();
-    character.free();
-    scene?.free();
+    p.free();
   }
 }
