@@ -117,6 +117,8 @@ if(EMSCRIPTEN)
   target_link_libraries(mocon_core PRIVATE mujoco_static)
   target_compile_options(mocon_core PRIVATE ${MOCON_CXX_FLAGS})
   set(MOCON_EXPORTS "${CMAKE_CURRENT_SOURCE_DIR}/exports.txt")
+  # the list is read here, at configure time: a new export must re-run CMake
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MOCON_EXPORTS}")
   file(STRINGS "${MOCON_EXPORTS}" MOCON_EXPORT_LIST REGEX "^_")
   string(REPLACE ";" "," MOCON_EXPORT_CSV "${MOCON_EXPORT_LIST}")
   target_link_options(mocon_core PRIVATE
