@@ -14,11 +14,11 @@ export interface TrackInputs {
   frames: string;
 }
 
-/** `mocon track demo …` with these settings: the result hash it prints. */
-export function cliDemoHash(s: TrackInputs): string {
+/** `mocon track demo …` with these settings (and `extra` options, e.g. a scene): the result hash it prints. */
+export function cliDemoHash(s: TrackInputs, extra: string[] = []): string {
   const out = join(mkdtempSync(join(tmpdir(), 'mocon-e2e-')), 'cli.npz');
   const r = spawnSync('node', [resolve('bin/mocon.js'), 'track', 'demo', '--out', out, '--quiet',
-    '--samples', s.samples, '--saved', s.saved, '--seed', s.seed, '--frames', s.frames], { encoding: 'utf8' });
+    '--samples', s.samples, '--saved', s.saved, '--seed', s.seed, '--frames', s.frames, ...extra], { encoding: 'utf8' });
   const m = /result hash ([0-9a-f]{64})/.exec(r.stderr);
   if (!m) throw new Error(`the CLI printed no hash (exit ${r.status}): ${r.stderr}`);
   return m[1];

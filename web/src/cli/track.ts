@@ -16,7 +16,7 @@ import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
-import { isPresetName, PRESET_NAMES, sceneFromArg, type SceneInput } from '../scene/index';
+import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import type { Core } from '../engine/core';
 import type { ReferenceMotion } from '../motion/types';
 
@@ -115,18 +115,9 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneLabel(scene)}\nresult hash ${hash}\nreference hash ${referenceHash}`,
+      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
   return { result, hash };
-}
-
-/** How the summary names a scene: preset name or mesh file, and what the tracker took from it. */
-export function sceneLabel(scene: SceneInput | null): string {
-  if (scene === null) return 'flat ground (z = 0)';
-  if (isPresetName(scene.name)) return `${scene.name} preset (docs/scenes.md)`;
-  // a dropped mesh is a height field: [floor_z, 0 boxes, 1, cx cy hx hy nrow ncol, heights]
-  const [, , , , , hx, , nrow, ncol] = scene.description;
-  return `${scene.name} as a ${nrow} × ${ncol} height field, ${((2 * hx) / (ncol - 1) * 100).toFixed(1)} cm apart`;
 }
 
 /** The tracker options `track` and `batch` share (checked by trackSettings). */

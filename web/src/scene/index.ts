@@ -2,7 +2,7 @@
 // mesh becomes a flat scene description (what workers and links carry), and
 // a scene plus the motion's extent becomes the SDF the reference is lifted
 // onto and the refinement's interaction term reads.
-import { buildSdf, Scene, type Core, type SceneSdf } from '../engine/core';
+import { buildSdf, Scene, type Core, type SceneSdf, type TriangleMesh } from '../engine/core';
 import { readSceneMesh } from './mesh-file';
 import { isPresetName, presetDescription, PRESET_NAMES } from './presets';
 
@@ -21,7 +21,15 @@ const MAX_TERRAIN_SAMPLES = 1024;
 
 /** A dropped terrain mesh (.obj, .glb, .gltf) as a height-field scene. */
 export async function sceneFromMeshFile(core: Core, bytes: Uint8Array, file: string): Promise<SceneInput> {
-  const mesh = await readSceneMesh(bytes, file);
+  return terrainScene(core, await readSceneMesh(bytes, file), file);
+}
+
+/**
+ * A terrain mesh already read (readSceneMesh) as a height-field scene. Apart
+ * from sceneFromMeshFile for the app: its page parses the file with the
+ * three.js it already holds, and the tracker worker, without three.js, samples it.
+ */
+export function terrainScene(core: Core, mesh: TriangleMesh, file: string): SceneInput {
   let extent = 0;
   for (let a = 0; a < 2; a++) {
     let lo = Infinity;
@@ -54,6 +62,15 @@ export async function sceneFromArg(core: Core, arg: string, read: (path: string)
     throw new Error(`cannot read ${arg}: ${(e as Error).message}`);
   }
   return sceneFromMeshFile(core, bytes, arg);
+}
+
+/** How the CLI's summary and the app name a scene: the preset, or the mesh file and the height field taken from it. */
+export function sceneSummary(scene: SceneInput | null): string {
+  if (scene === null) return 'flat ground (z = 0)';
+  if (isPresetName(scene.name)) return `${scene.name} preset (docs/scenes.md)`;
+  // a dropped mesh is a height field: [floor_z, 0 boxes, 1, cx cy hx hy nrow ncol, heights]
+  const [, , , , , hx, , nrow, ncol] = scene.description;
+  return `${scene.name} as a ${nrow} × ${ncol} height field, ${((2 * hx) / (ncol - 1) * 100).toFixed(1)} cm apart`;
 }
 
 /** SDF resolution and margin for tracking (seed Sec. 1.6: 256 samples along the longest axis). */

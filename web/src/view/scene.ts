@@ -46,6 +46,8 @@ export class SceneView {
   readonly world = createSimulationFrame();
   /** number of frames rendered so far */
   frames = 0;
+  /** the ground plane and its grids (three.js y = simulation z), moved by setGroundHeight */
+  private readonly ground = new THREE.Group();
   private dirty = true;
 
   private readonly resizeObserver: ResizeObserver;
@@ -82,7 +84,7 @@ export class SceneView {
 
     this.addLights();
     this.addGround(options.groundHalfSize ?? 5);
-    this.scene.add(this.world);
+    this.scene.add(this.ground, this.world);
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
@@ -163,6 +165,12 @@ export class SceneView {
     }
   }
 
+  /** Puts the ground at simulation height z (a dropped terrain's ground lies under its lowest point). */
+  setGroundHeight(z: number): void {
+    this.ground.position.y = z;
+    this.invalidate();
+  }
+
   resize(): void {
     const w = Math.max(1, this.container.clientWidth);
     const h = Math.max(1, this.container.clientHeight);
@@ -212,13 +220,13 @@ export class SceneView {
     plane.name = 'ground';
     plane.rotation.x = -Math.PI / 2;
     plane.receiveShadow = true;
-    this.scene.add(plane);
+    this.ground.add(plane);
 
     const fine = new THREE.GridHelper(2 * half, 20 * half, 0xc6ccd4, 0xc6ccd4);
     fine.position.y = 0.0005;
     const coarse = new THREE.GridHelper(2 * half, 2 * half, 0x8b95a3, 0x8b95a3);
     coarse.position.y = 0.001;
-    this.scene.add(fine, coarse);
+    this.ground.add(fine, coarse);
   }
 }
 
