@@ -94,7 +94,6 @@ double Refiner::FrameObjective(int t, const double* qpos, const RefineWeights& w
                                RefineTerms* sum) {
   const int nv = m_->nv;
   RefineTerms local;
-  RefineTerms* terms = &local;
   const bool lin = H != nullptr;
   Kinematics(qpos, lin);
   for (int j = 0; j < kSmplJoints; j++) JointPosition(j, joints_.data() + 3 * j);
@@ -113,7 +112,7 @@ double Refiner::FrameObjective(int t, const double* qpos, const RefineWeights& w
     const double* target = target_joints_.data() + 3 * (t * kSmplJoints + j);
     double r[3], v[3];
     mju_sub3(r, p, target);
-    terms->data += sq3(r) / sd2;
+    local.data += sq3(r) / sd2;
     mju_scl3(v, r, w.data / sd2);
     double alpha = w.data / sd2;
     for (int s = t - 1; kinetic && s <= t + 1; s++) {
@@ -126,7 +125,7 @@ double Refiner::FrameObjective(int t, const double* qpos, const RefineWeights& w
         acc[a] = xm - 2 * x0 + xp;
       }
       const double c = s == t ? -2 : 1;
-      terms->kinetic += sq3(acc) / sk2;
+      local.kinetic += sq3(acc) / sk2;
       mju_addToScl3(v, acc, c * w.kinetic / sk2);
       alpha += c * c * w.kinetic / sk2;
     }
@@ -144,7 +143,7 @@ double Refiner::FrameObjective(int t, const double* qpos, const RefineWeights& w
     mju_negQuat(conj, target_quats_.data() + 4 * (t * m_->nbody + b));
     mju_mulQuat(qd, d_->xquat + 4 * b, conj);
     mju_quat2Vel(e, qd, 1);
-    terms->data += lever2 * sq3(e);
+    local.data += lever2 * sq3(e);
     if (lin && w.data > 0) {
       mj_jacBody(m_, d_, nullptr, J, b);
       add_normal(H, g, J, e, 3, nv, w.data * lever2);
@@ -157,7 +156,7 @@ double Refiner::FrameObjective(int t, const double* qpos, const RefineWeights& w
     for (int i = 0; i < kMovableJoints; i++) mju_quat2Vel(a + 3 * i, qpos + pd_[i].qposadr, 1);
     for (int i = 0; i < kPriorDim; i++) a[i] -= prior_mean_[i];
     mju_mulMatVec(z, prior_w_.data(), a, kPriorDim, kPriorDim);
-    terms->prior += mju_dot(z, z, kPriorDim);
+    local.prior += mju_dot(z, z, kPriorDim);
     if (lin && w.prior > 0) {
       // d(axis-angle)/d(local angular displacement), 3 x 3 per joint, by
       // central differences of MuJoCo's own quaternion integration
@@ -184,7 +183,7 @@ double Refiner::FrameObjective(int t, const double* qpos, const RefineWeights& w
       add_normal(H, g, Jz, z, kPriorDim, nv, w.prior);
     }
   }
-  cost += w.data * terms->data + w.prior * terms->prior + w.kinetic * terms->kinetic;
+  cost += w.data * local.data + w.prior * local.prior + w.kinetic * local.kinetic;
 
   // interaction: penetration of every contact point, and contact of planted feet
   struct Low {
