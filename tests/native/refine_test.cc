@@ -48,7 +48,7 @@ struct Fixture {
       double* f = q.data() + t * nq;
       mju_copy(f, sim->m->qpos0, nq);
       f[0] += 0.004 * t;
-      f[2] = sim->d->qpos[2] - sink;
+      f[2] -= sink;
       for (int i = 0; i < MC_MOVABLE_JOINTS; i++) {
         const mocon::PdJoint& j = sim->pd[i];
         if (j.smpl != 16 && j.smpl != 17) continue;  // shoulders
@@ -119,6 +119,27 @@ TEST(Refine, LiftsAMotionSunkIntoTheFloorOutOfIt) {
   // the stages ran; the last one removed the interaction cost it started with
   EXPECT_GT(report[3 * MC_REFINE_REPORT_COUNT + MC_REFINE_R_SWEEPS], 0);
   EXPECT_LT(report[3 * MC_REFINE_REPORT_COUNT + MC_REFINE_R_INTERACTION], report[2 * MC_REFINE_REPORT_COUNT + MC_REFINE_R_INTERACTION] * 0.01);
+}
+
+TEST(Refine, PlantedFeetFloatingAreBroughtDownFeetFarUpAreNot) {
+  Fixture fx;
+  fx.set_identity_prior(1.0);
+  for (const double lift : {0.06, 0.3}) {
+    const std::vector<double> in = fx.motion(-lift);
+    std::vector<double> out;
+    ASSERT_EQ(fx.run(in, kTable4, nullptr, &out), 0) << mc_last_error();
+    double lowest = INFINITY, highest = -INFINITY;
+    for (int t = 0; t < (int)in.size() / fx.nq; t++) {
+      lowest = std::fmin(lowest, fx.lowest(out.data() + t * fx.nq));
+      highest = std::fmax(highest, fx.lowest(out.data() + t * fx.nq));
+    }
+    if (lift < 0.1) {  // standing still 6 cm up: the contact term puts the feet on the floor
+      EXPECT_GE(lowest, -0.005);
+      EXPECT_LE(highest, 0.005);
+    } else {  // 30 cm up is no contact (a jump): left in the air
+      EXPECT_NEAR(lowest, lift, 0.005);
+    }
+  }
 }
 
 TEST(Refine, WithoutTheInteractionStageThePenetrationStays) {

@@ -20,7 +20,9 @@ import {
   groundOnScene, parsePosePrior, PosePriorError, refineMotion, RefineError, shippedPosePrior, TABLE4_STAGES,
 } from '../../web/src/refine/index';
 import { presetDescription, type SceneInput } from '../../web/src/scene/index';
-import { jumpOntoBox } from '../../web/src/scene/terrain-motions';
+import { jumpOntoBox, jumpsUpStairs } from '../../web/src/scene/terrain-motions';
+import { footContacts } from '../../web/src/metrics/index';
+import { fkAll } from '../../web/src/motion/fk';
 
 const motionDir = resolve(repoRoot, '.cache/motion');
 
@@ -61,6 +63,23 @@ describe('kinematic refinement (wasm)', () => {
     // on the box at the end (root above its top), not pushed off it
     const last = r.motion.frames - 1;
     expect(r.motion.trans[3 * last + 2] - input.trans[3 * last + 2]).toBeLessThan(0.05);
+  }, 120_000);
+
+  it('brings the floating planted feet of the stairs jumps (lifted as the tracker does) onto the steps', () => {
+    const scene: SceneInput = { name: 'stairs', description: presetDescription('stairs') };
+    const input = groundOnScene(core, jumpsUpStairs(readFileSync(join(motionDir, '01_01.bvh'), 'utf8')), { scene });
+    const r = refineMotion(core, input, { scene });
+    const contact = footContacts({ fps: 30, frames: input.frames, joints: fkAll(input) });
+    const floating = (c: Float64Array): number => {
+      const gaps = Array.from(c).filter((_, f) => contact[f]).map((h) => Math.max(0, h));
+      return gaps.reduce((a, b) => a + b, 0) / gaps.length;
+    };
+    // the whole-clip lift puts the push-off (toes down) on the steps and leaves the standing frames ~7 cm up
+    expect(floating(r.clearanceBefore)).toBeGreaterThan(0.05);
+    expect(floating(r.clearanceAfter)).toBeLessThan(0.01);
+    expect(Math.min(...r.clearanceAfter)).toBeGreaterThanOrEqual(-0.005);
+    // the flights stay in the air
+    expect(Math.max(...r.clearanceAfter)).toBeGreaterThan(0.2);
   }, 120_000);
 
   it('rejects bad motions and stages naming the field', () => {

@@ -251,7 +251,8 @@ void Refiner::ContactFlags(const std::vector<double>& input_clearance) {
         mju_sub3(d, target_joints_.data() + 3 * (b * kSmplJoints + j), target_joints_.data() + 3 * (a * kSmplJoints + j));
         speed = std::fmin(speed, mju_norm3(d) * fps_ / (b - a));
       }
-      planted_[2 * t + f] = speed < kContactSpeed && input_clearance[2 * t + f] < kContactBand;
+      const double c = input_clearance[3 * t + f];
+      planted_[2 * t + f] = speed < kContactSpeed && c < kContactBand && c - input_clearance[3 * t + 2] < kContactLowest;
     }
   }
 }
@@ -324,22 +325,24 @@ bool Refiner::Run(const double* qpos, int frames, double fps, const std::vector<
   trial_.assign(nq, 0);
   target_joints_.assign(3 * kSmplJoints * frames, 0);
   target_quats_.assign(4 * nb * frames, 0);
-  std::vector<double> foot_clearance(2 * frames, INFINITY);
+  // per frame: each foot's clearance, then the body's (index 2)
+  std::vector<double> clearance(3 * frames, INFINITY);
   for (int t = 0; t < frames; t++) {
     Kinematics(q_.data() + t * nq, false);
     for (int j = 0; j < kSmplJoints; j++) JointPosition(j, target_joints_.data() + 3 * (t * kSmplJoints + j));
     mju_copy(target_quats_.data() + 4 * nb * t, d_->xquat, 4 * nb);
     for (const ContactPoint& p : contacts_) {
+      double x[3], grad[3];
+      contact_point_world(d_, p, x);
+      const double c = Clearance(x, grad) - p.radius;
       for (int f = 0; f < 2; f++) {
-        if (p.body != feet_[f]) continue;
-        double x[3], grad[3];
-        contact_point_world(d_, p, x);
-        foot_clearance[2 * t + f] = std::fmin(foot_clearance[2 * t + f], Clearance(x, grad) - p.radius);
+        if (p.body == feet_[f]) clearance[3 * t + f] = std::fmin(clearance[3 * t + f], c);
       }
+      clearance[3 * t + 2] = std::fmin(clearance[3 * t + 2], c);
     }
   }
   x_ = target_joints_;
-  ContactFlags(foot_clearance);
+  ContactFlags(clearance);
 
   report->clear();
   for (const RefineWeights& w : stages) {

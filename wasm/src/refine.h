@@ -25,8 +25,9 @@
 //   kinetic     second differences of the joint positions, per kKineticScale
 //   interaction per contact point of the shapes: min(0, sdf - radius)^2 per
 //               kInteractionScale (penetration), and for each foot the input
-//               marks as in contact (slow, near the scene) its clearance^2
-//               (contact: pulls a floating planted foot onto the scene)
+//               marks as planted (slow, near the scene, the body's lowest
+//               part) its clearance^2 (contact: pulls a floating planted
+//               foot onto the scene)
 #ifndef MOCON_REFINE_H_
 #define MOCON_REFINE_H_
 
@@ -47,7 +48,8 @@ constexpr double kRotationLever = 0.05;     // m per radian of body orientation 
 constexpr double kKineticScale = 0.02;      // m per frame^2 (30 Hz): stage 4 smooths above ~6 Hz
 constexpr double kInteractionScale = 0.001; // m of penetration or contact gap
 constexpr double kContactSpeed = 0.3;       // m/s: a foot slower than this in the input is planted
-constexpr double kContactBand = 0.05;       // m: ... if its clearance in the input is below this
+constexpr double kContactBand = 0.15;       // m: ... if its clearance in the input is below this
+constexpr double kContactLowest = 0.02;     // m: ... and within this of the body's lowest point (it bears weight)
 constexpr int kPriorDim = 3 * kMovableJoints;
 
 struct RefineWeights {
@@ -98,7 +100,8 @@ class Refiner {
   void JointPosition(int j, double* out) const;
   void JointJacobian(int j, double* jacp);
   double Clearance(const double* x, double* grad) const;
-  // planted_ from the input's foot speeds and clearances (frames x 2).
+  // planted_ from the input's foot speeds and clearances (frames x 3: left
+  // foot, right foot, whole body).
   void ContactFlags(const std::vector<double>& input_clearance);
 
   mjModel* m_ = nullptr;
