@@ -7,6 +7,7 @@
 import type { CostWeights } from '../engine/core';
 import { RECORD, TARGET_DOF } from '../engine/core';
 import type { SamplerPool } from './pool';
+import type { RunMessage } from './protocol';
 import { controlStepTargets, initialState, type TrackingReference } from './reference';
 
 /** Default sampling spread per joint (radians, std of the axis-angle offset, axes x y z); see docs/tracking.md. */
@@ -104,11 +105,57 @@ interface Elite {
   record: Float64Array | null;
 }
 
+/** One frame t → t + 1 to sample: what the tracker hands to a FrameSampler. */
+export interface FrameJob {
+  ref: TrackingReference;
+  pool: SamplerPool;
+  /** the reference of the frame (seed with the attempt number mixed in, frame t + 1, targets) */
+  base: Omit<RunMessage, 'id' | 'type' | 'first' | 'count' | 'mean' | 'std'>;
+  /** the sample budget of this attempt (N, doubled on retries) */
+  samples: number;
+}
+
+/** What a frame's sampling gives the selection: end-state records (RECORD layout) and the rollouts it simulated. */
+export interface FrameRollouts {
+  records: Float64Array[];
+  /** costs for the progress report (every rollout's, or what the method has) */
+  costs: Float64Array;
+  /** rollouts simulated, for samples/s and budget comparisons */
+  evaluated: number;
+}
+
+/** The sampling of one frame; the default draws N samples from a Distribution (distributionSampler). */
+export type FrameSampler = (job: FrameJob) => Promise<FrameRollouts>;
+
 export interface TrackHooks {
   onProgress?: (p: TrackProgress) => void;
   signal?: AbortSignal;
   distribution?: Distribution;
+  /** replaces the per-frame sampling (then `distribution` is not used), e.g. CMA-ES per start state (methods.ts) */
+  sampler?: FrameSampler;
   weights?: CostWeights;
+}
+
+/** N samples split over the K start states, drawn from `distribution`, in batches over the pool. */
+export function distributionSampler(distribution: Distribution): FrameSampler {
+  return async ({ ref, pool, base, samples }) => {
+    const { mean, std } = await distribution(ref, base.frame - 1, base.states, base.starts);
+    // several batches per worker so uneven rollouts (contacts cost more) even out
+    const chunks = Math.min(samples, pool.size * 8);
+    const ranges = Array.from({ length: chunks }, (_, c) => {
+      const a = Math.floor((c * samples) / chunks);
+      return [a, Math.floor(((c + 1) * samples) / chunks) - a] as const;
+    });
+    const results = await Promise.all(ranges.map(([first, count]) => pool.run({ ...base, mean, std, first, count })));
+    const rs = pool.recordSize;
+    const costs = new Float64Array(samples);
+    const records: Float64Array[] = [];
+    results.forEach((r, c) => {
+      costs.set(r.costs, ranges[c][0]);
+      for (let i = 0; i < r.records.length / rs; i++) records.push(r.records.subarray(i * rs, (i + 1) * rs));
+    });
+    return { records, costs, evaluated: samples };
+  };
 }
 
 export async function track(ref: TrackingReference, pool: SamplerPool, settingsIn: Partial<TrackSettings>, hooks: TrackHooks = {}): Promise<PhysicalMotion> {
@@ -119,9 +166,8 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
   if (!(settings.samples >= 1 && settings.saved >= 1 && settings.saved <= settings.samples)) {
     throw new Error(`samples (${settings.samples}) and saved states (${settings.saved}) must satisfy 1 <= saved <= samples`);
   }
-  const distribution = hooks.distribution ?? gaussianAroundReference();
+  const frameSampler = hooks.sampler ?? distributionSampler(hooks.distribution ?? gaussianAroundReference());
   const S = pool.stateSize;
-  const rs = pool.recordSize;
   const t0 = performance.now();
 
   const history: Elite[][] = [[{ state: initialState(ref, first, S), cost: 0, parent: -1, record: null }]];
@@ -145,30 +191,17 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
     const samples = settings.samples * 2 ** (failureFrame >= 0 ? windowRetries : 0);
     const states = new Float64Array(k * S);
     elites.forEach((e, i) => states.set(e.state, i * S));
-    const { mean, std } = await distribution(ref, t, states, k);
     controlStepTargets(ref, t, stepQuats);
     const base = {
       seed: (settings.seed + attempt * 7919) >>> 0, frame: t + 1,
       qposPrev: ref.qpos.subarray(t * ref.nq, (t + 1) * ref.nq).slice(),
       qpos: ref.qpos.subarray((t + 1) * ref.nq, (t + 2) * ref.nq).slice(),
       qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
-      stepQuats, starts: k, states, mean, std, keep: settings.saved,
+      stepQuats, starts: k, states, keep: settings.saved,
     };
-    // several batches per worker so uneven rollouts (contacts cost more) even out
-    const chunks = Math.min(samples, pool.size * 8);
-    const ranges = Array.from({ length: chunks }, (_, c) => {
-      const a = Math.floor((c * samples) / chunks);
-      return [a, Math.floor(((c + 1) * samples) / chunks) - a] as const;
-    });
-    const results = await Promise.all(ranges.map(([firstId, count]) => pool.run({ ...base, first: firstId, count })));
-    evaluated += samples;
+    const { records: pooled, costs, evaluated: simulated } = await frameSampler({ ref, pool, base, samples });
+    evaluated += simulated;
 
-    const costs = new Float64Array(samples);
-    const pooled: Float64Array[] = [];
-    results.forEach((r, c) => {
-      costs.set(r.costs, ranges[c][0]);
-      for (let i = 0; i < r.records.length / rs; i++) pooled.push(r.records.subarray(i * rs, (i + 1) * rs));
-    });
     // K best over all batches; equal costs ordered by sample id, so the split
     // over workers cannot change the result
     pooled.sort((a, b) => a[RECORD.cost] - b[RECORD.cost] || a[RECORD.sample] - b[RECORD.sample]);
