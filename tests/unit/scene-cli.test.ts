@@ -1,12 +1,14 @@
-// `mocon track IN --scene …` through the launcher: a preset or a terrain mesh
-// is tracked in and recorded (summary line, `sim_scene` in the .npz); a bad
-// name or a bad file stops before anything is written, naming it.
+// `mocon track IN --scene …` and `mocon batch … --scene` through the
+// launcher: a preset or a terrain mesh is tracked in and recorded (summary
+// line, `sim_scene` in the .npz, the batch sidecar's key); a bad name or a
+// bad file stops before anything is written, naming it.
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
+import { readSidecar } from '../../web/src/batch/sidecar';
 import { readNpzArrays } from '../../web/src/motion/npz';
 import { presetDescription } from '../../web/src/scene/index';
 import { repo } from './motion-fixtures';
@@ -14,8 +16,8 @@ import { repo } from './motion-fixtures';
 const dir = mkdtempSync(join(tmpdir(), 'mocon-scene-cli-'));
 // 3 frames, few samples, one worker: the scene path, not tracking quality
 const TINY = ['--frames', '0:2', '--samples', '16', '--saved', '4', '--workers', '1', '--quiet', '--no-prior'];
-const track = (out: string, scene: string) =>
-  spawnSync(process.execPath, [resolve(repo, 'bin/mocon.js'), 'track', 'demo', '--out', out, ...TINY, '--scene', scene], { encoding: 'utf8', timeout: 120_000 });
+const mocon = (...args: string[]) => spawnSync(process.execPath, [resolve(repo, 'bin/mocon.js'), ...args], { encoding: 'utf8', timeout: 120_000 });
+const track = (out: string, scene: string) => mocon('track', 'demo', '--out', out, ...TINY, '--scene', scene);
 
 /** The `sim_scene` array of a written .npz. */
 const simScene = (npz: string): number[] => Array.from(readNpzArrays(readFileSync(npz), npz, ['sim_scene']).get('sim_scene')!.data as Float64Array);
@@ -72,4 +74,34 @@ describe('mocon track --scene', () => {
     expect(c.stderr).toContain(`mocon: error: ${glb}: glTF: expected a glTF 2.0 file with its buffers embedded`);
     expect(existsSync(out)).toBe(false);
   }, 60_000);
+});
+
+describe('mocon batch --scene', () => {
+  it('tracks every input in the scene, keys the sidecar by it; a bad scene writes nothing', () => {
+    const clips = join(dir, 'clips');
+    const clip = join(clips, 'toes.bvh');
+    // 6 frames at 100 fps of the demo's file: two frames at 30 Hz
+    const bvh = readFileSync(resolve(repo, '.cache/motion/Boxing_Toes.bvh'), 'utf8');
+    const [head, motion] = bvh.split(/^MOTION\s*$/m);
+    const lines = motion.trim().split('\n');
+    const data = lines.filter((l) => /^[-\d]/.test(l.trim())).slice(0, 7);
+    mkdirSync(clips, { recursive: true });
+    writeFileSync(clip, `${head}MOTION\nFrames: ${data.length}\n${lines.find((l) => l.startsWith('Frame Time'))}\n${data.join('\n')}\n`);
+    const out = join(dir, 'batch-box');
+    const r = mocon('batch', join(clips, '*.bvh'), '--out', out, '--samples', '16', '--saved', '4', '--quiet', '--scene', 'box');
+    expect(r.stderr).toContain('scene: box preset (docs/scenes.md)');
+    expect(r.status).toBe(0);
+    const sc = readSidecar(join(out, 'toes.bvh.meta.json'))!;
+    expect(sc.status).toBe('tracked');
+    expect((sc.settings.scene as { name: string }).name).toBe('box');
+    expect(sc.metrics).toBeNull();
+    expect(sc.metricsError).toMatch(/^not measured in a scene \(box\)/);
+    expect(simScene(join(out, 'toes.bvh.npz'))).toEqual(Array.from(presetDescription('box')));
+
+    const bad = join(dir, 'batch-bad');
+    const b = mocon('batch', join(clips, '*.bvh'), '--out', bad, '--quiet', '--scene', join(dir, 'missing.glb'));
+    expect(b.status).toBe(1);
+    expect(b.stderr).toMatch(/^mocon: error: cannot read .*missing\.glb: ENOENT/m);
+    expect(existsSync(bad)).toBe(false);
+  }, 120_000);
 });

@@ -23,11 +23,14 @@ import { readMotion } from '../motion/index';
 import { evaluateTracking } from '../tracking/evaluate';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
 import { encodeResult } from '../tracking/export';
+import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import { trackerOptions, trackSettings, trackWithProgress } from './track';
 
 export interface BatchOptions {
   out: string; shard?: string; samples: string; saved: string; seed: string; workers?: string; frames?: string;
   quiet?: boolean; list?: boolean;
+  /** --scene: one scene for every input (docs/scenes.md); absent: the flat ground */
+  scene?: string;
 }
 
 export interface BatchSummary {
@@ -54,12 +57,14 @@ function checkEngine(key: RunKey): void {
   }
 }
 
-export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf: string): Promise<RunKey> {
+export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null): Promise<RunKey> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
   return {
     settings: {
       ...s, last: Number.isFinite(s.last) ? s.last : null,
       weights: DEFAULT_WEIGHTS, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
+      // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
+      scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,
     },
     engine: {
       version: core.version(),
@@ -86,17 +91,20 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
   const mine = inShard(manifest.entries, shard);
   const shardName = `${shard.index}/${shard.count}`;
   const dir = resolve(o.out);
+  const core = await loadCoreNode();
+  // before the output directory is made: a bad scene stops the batch with nothing written
+  const scene = o.scene === undefined ? null : await sceneFromArg(core, o.scene, (p) => readFileSync(p));
   mkdirSync(dir, { recursive: true });
 
-  const core = await loadCoreNode();
   const character = core.buildCharacter();
   const sim = character.simulate();
-  const key = await runKey(core, settings, character.mjcf);
+  const key = await runKey(core, settings, character.mjcf, scene);
   const summary: BatchSummary = { shard, items: mine.length, tracked: 0, skipped: 0, failed: 0, stopped: null };
 
   const removed = removeStaleTemporaries(dir);
   log(`batch ${manifest.source}: ${manifest.entries.length} inputs, shard ${shardName} has ${mine.length} | ${core.version()} | ` +
-    `${settings.samples} samples, ${settings.saved} saved, seed ${settings.seed}, ${workers} worker${workers > 1 ? 's' : ''} | out ${dir}` +
+    `${settings.samples} samples, ${settings.saved} saved, seed ${settings.seed}, ${workers} worker${workers > 1 ? 's' : ''} | ` +
+    `scene: ${sceneSummary(scene)} | out ${dir}` +
     (removed.length ? ` | removed ${removed.length} temporary file${removed.length > 1 ? 's' : ''} of killed runs` : ''));
 
   const abort = new AbortController();
@@ -117,7 +125,7 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
         log(`${tag}: ${state}`);
         continue;
       }
-      const r = await runItem(e, dir, key, { core, sim, settings, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}` });
+      const r = await runItem(e, dir, key, { core, sim, settings, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene });
       if (r.kind === 'skipped') summary.skipped++;
       else if (r.kind === 'tracked') summary.tracked++;
       else if (r.kind === 'failed') summary.failed++;
@@ -148,7 +156,7 @@ function itemState(e: ManifestEntry, dir: string, key: RunKey): string {
 
 interface ItemContext {
   core: Core; sim: Sim; settings: Partial<TrackSettings>; workers: number; shard: string;
-  quiet?: boolean; signal: AbortSignal; label: string;
+  quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null;
 }
 
 type ItemResult = { kind: 'skipped' | 'tracked' | 'failed'; line: string } | { kind: 'stopped' };
@@ -195,7 +203,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   let session;
   try {
     const motion = readMotion(bytes, basename(e.abs));
-    session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label });
+    session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene });
   } catch (err) {
     if (c.signal.aborted) return { kind: 'stopped' };
     return fail(inputSha256, err);
@@ -204,11 +212,13 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   if (result.cancelled) return { kind: 'stopped' };
 
   checkEngine(key);
-  const data = encodeResult(session.result, session.reference, 'npz');
+  const data = encodeResult(session.result, session.reference, 'npz', c.scene);
   writeFileAtomic(outPath, data);
   let metrics: ItemMetrics | null = null;
   let metricsError: string | null = null;
   try {
+    // the plausibility metrics measure against the flat floor z = 0: in a scene they would be wrong
+    if (c.scene) throw new Error(`not measured in a scene (${c.scene.name}): the plausibility metrics measure against the flat floor (docs/scenes.md)`);
     const r = evaluateTracking(result, reference, c.sim);
     metrics = {
       mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
@@ -260,6 +270,7 @@ export function registerBatch(program: Command): void {
     .option('--frames <A:B>', 'frame range at 30 Hz of every input, inclusive (default: all)')
     .option('--list', 'list the inputs of this shard and whether each is complete; track nothing')
     .option('--quiet', 'no progress bar')
+    .option('--scene <scene>', `one scene for every input: ${PRESET_NAMES.join(', ')} or a terrain mesh (.obj, .glb, .gltf); default the flat ground`)
     .action(async (manifest: string, o: BatchOptions) => {
       const s = await runBatch(manifest, o);
       if (s.stopped) process.exitCode = s.stopped === 'SIGTERM' ? 143 : 130;
