@@ -1,153 +1,221 @@
-// npm run eval: tracking quality over seeds and sample budgets, with the
-// shared metrics, written to docs/eval.md and docs/eval.json.
-//   npm run eval                       full run: demo clip, 10 s, 10 seeds, N = 1000
-//   npm run eval -- --quick            a small run (npm test runs it), into .cache/eval-quick/
-//   npm run eval -- --seeds 3 --samples 1000,250 --frames 0:149 --workers 2
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+// npm run eval: tracking quality per clip × method × sample budget over seeds,
+// with the shared metrics, into its sections of docs/eval.md (the rest of the
+// file is left as it is) and docs/eval.json; with --lift-leg the seed's
+// Table 5 protocol into docs/eval-lift-leg.json and its section.
+//   npm run eval                        clips demo,01_01; gaussian=1000, cmaes=1000, prior=1000/250/100; 10 seeds
+//   npm run eval -- --quick             every method once on a few frames (npm test), into .cache/eval-quick/
+//   npm run eval -- --lift-leg          lift leg, every method at N = 1000, 100 seeds
+//   npm run eval -- --clips demo --methods gaussian,cmaes --samples 1000,250 --seeds 3 --frames 0:149 --workers 2
+// Methods: web/src/tracking/methods.ts; a method whose model is missing is
+// reported as not run, with the reason.
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
-import { resolve } from 'node:path';
+import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
+import type { Core } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
-import { successRate } from '../web/src/metrics/index';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
+import { readMotion } from '../web/src/motion/index';
+import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
+import { resample } from '../web/src/motion/process';
+import type { ReferenceMotion } from '../web/src/motion/types';
+import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
 import { evaluateTracking } from '../web/src/tracking/evaluate';
+import { parseMethods, METHOD_LABELS, type MethodSpec } from '../web/src/tracking/methods';
+import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, resultHash } from '../web/src/tracking/tracker';
+import { liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
-const { values: args } = parseArgs({
-  options: {
-    quick: { type: 'boolean', default: false },
-    seeds: { type: 'string' },
-    samples: { type: 'string' },
-    frames: { type: 'string' },
-    workers: { type: 'string' },
-    out: { type: 'string' },
+interface ClipDef {
+  name: string;
+  description: string;
+  /** default 30 Hz frame range [first, last] */
+  frames: [number, number];
+  load: () => ReferenceMotion;
+}
+
+const motionFile = (name: string): string => resolve(repoRoot, '.cache/motion', name);
+const CLIPS: Record<string, ClipDef> = {
+  demo: {
+    name: 'demo',
+    description: `Boxing_Toes.bvh source frames ${DEMO_FRAMES.start}–${DEMO_FRAMES.end} (the app's demo), held out from training (scripts/train.sh)`,
+    frames: [0, 299],
+    load: () => demoMotion(readFileSync(motionFile('Boxing_Toes.bvh'), 'utf8')),
   },
+  '01_01': {
+    name: '01_01',
+    description: 'CMU 01_01.bvh (standing, forward jumps, turns), a training clip of the prior (scripts/train.sh: the whole clip)',
+    frames: [0, 299],
+    load: () => resample(readMotion(readFileSync(motionFile('01_01.bvh')), '01_01.bvh')),
+  },
+};
+const LIFT_LEG_CLIP: ClipDef = {
+  name: 'lift-leg',
+  description: `lift leg made from demo frame ${LIFT_LEG.demoFrame} and keyframes (web/src/motion/lift-leg.ts)`,
+  frames: [0, Math.round(LIFT_LEG.keyframes[LIFT_LEG.keyframes.length - 1].t * LIFT_LEG.fps)],
+  load: () => liftLegFromBvh(readFileSync(motionFile('Boxing_Toes.bvh'), 'utf8')),
+};
+
+const MAIN = { begin: '<!-- eval:begin (scripts/eval.ts) -->', end: '<!-- eval:end -->' };
+const LIFT = { begin: '<!-- lift-leg:begin (scripts/eval.ts --lift-leg) -->', end: '<!-- lift-leg:end -->' };
+
+interface Options {
+  quick: boolean;
+  liftLeg: boolean;
+  seeds: number;
+  methods: MethodSpec[];
+  clips: ClipDef[];
+  frames: [number, number] | null;
+  workers: number;
+  outBase: string;
+  prior: string;
+  command: string;
+}
+
+function intArg(name: string, v: string): number {
+  const n = Number(v);
+  if (!Number.isInteger(n) || n < 1) throw new Error(`--${name}: expected a positive integer, got '${v}'`);
+  return n;
+}
+
+export function parseOptions(argv: string[]): Options {
+  const { values: a } = parseArgs({
+    args: argv,
+    options: {
+      quick: { type: 'boolean', default: false },
+      'lift-leg': { type: 'boolean', default: false },
+      seeds: { type: 'string' },
+      samples: { type: 'string' },
+      methods: { type: 'string' },
+      clips: { type: 'string' },
+      frames: { type: 'string' },
+      workers: { type: 'string' },
+      prior: { type: 'string' },
+      out: { type: 'string' },
+    },
+  });
+  const quick = a.quick ?? false;
+  const liftLeg = a['lift-leg'] ?? false;
+  const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : '10'));
+  const samples = a.samples ?? (quick ? '60' : String(DEFAULT_SETTINGS.samples));
+  const defaultMethods = quick || liftLeg || a.samples ? 'gaussian,cmaes,prior' : 'gaussian=1000,cmaes=1000,prior=1000/250/100';
+  const methods = parseMethods(a.methods ?? defaultMethods, samples);
+  const clipNames = (a.clips ?? (quick ? 'demo' : 'demo,01_01')).split(',').map((s) => s.trim());
+  if (liftLeg && a.clips) throw new Error('--lift-leg tracks the lift-leg motion; --clips does not apply');
+  const clips = liftLeg ? [LIFT_LEG_CLIP] : clipNames.map((n) => {
+    const c = CLIPS[n];
+    if (!c) throw new Error(`--clips: unknown clip '${n}' (expected ${Object.keys(CLIPS).join(', ')})`);
+    return c;
+  });
+  let frames: [number, number] | null = quick ? [0, 8] : null;
+  if (a.frames) {
+    const m = /^(\d+):(\d+)$/.exec(a.frames);
+    if (!m || Number(m[2]) <= Number(m[1])) throw new Error(`--frames: expected A:B with A < B, got '${a.frames}'`);
+    frames = [Number(m[1]), Number(m[2])];
+  }
+  const workers = intArg('workers', a.workers ?? String(availableParallelism()));
+  const outBase = resolve(repoRoot, a.out ?? (quick ? '.cache/eval-quick/eval' : 'docs/eval'));
+  const prior = resolve(a.prior ?? DEFAULT_PRIOR);
+  const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, command };
+}
+
+const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
+  penetrationMeanMm: p.penetration.meanMm, penetrationMaxMm: p.penetration.maxMm, floatingMeanMm: p.floating.meanMm,
+  skating: p.footSkating?.ratio ?? null, jitter: p.jitterMmPerFrame2,
 });
 
-const quick = args.quick ?? false;
-const seeds = Number(args.seeds ?? (quick ? 2 : 10));
-const budgets = (args.samples ?? (quick ? '60' : String(DEFAULT_SETTINGS.samples))).split(',').map(Number);
-const [first, last] = (args.frames ?? (quick ? '0:15' : '0:299')).split(':').map(Number);
-const workers = Number(args.workers ?? availableParallelism());
-const outBase = resolve(repoRoot, args.out ?? (quick ? '.cache/eval-quick/eval' : 'docs/eval'));
-for (const [name, v] of Object.entries({ seeds, first, last, workers })) {
-  if (!Number.isInteger(v) || v < 0) throw new Error(`--${name}: expected a non-negative integer, got ${v}`);
-}
-if (budgets.some((b) => !Number.isInteger(b) || b < 1)) throw new Error(`--samples: expected comma-separated positive integers, got ${args.samples}`);
-
-interface Run {
-  clip: string;
-  method: string;
-  samples: number;
-  seed: number;
-  success: boolean;
-  failedFrames: number[];
-  frames: number;
-  seconds: number;
-  samplesPerSecond: number;
-  retries: number;
-  hash: string;
-  mpjpeMm: number;
-  paMpjpeMm: number;
-  globalMpjpeMm: number;
-  accelErrorMmPerFrame2: number | null;
-  output: { penetrationMeanMm: number; penetrationMaxMm: number; floatingMeanMm: number | null; skating: number | null; jitter: number | null };
-  input: { penetrationMeanMm: number; penetrationMaxMm: number; floatingMeanMm: number | null; skating: number | null; jitter: number | null };
-}
-
-async function main(): Promise<void> {
-  const core = await loadCoreNode();
-  const clip = 'demo (Boxing_Toes.bvh, source frames ' + `${DEMO_FRAMES.start}–${DEMO_FRAMES.end})`;
-  const motion = demoMotion(readFileSync(resolve(repoRoot, '.cache/motion/Boxing_Toes.bvh'), 'utf8'));
+async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<Run[]> {
   const character = core.buildCharacter();
   const sim = character.simulate();
   const runs: Run[] = [];
-  const t0 = performance.now();
-  for (const samples of budgets) {
-    for (let seed = 1; seed <= seeds; seed++) {
-      const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, workers, { samples, seed, first, last });
-      const r = evaluateTracking(result, reference, sim);
-      const plaus = (p: typeof r.output) => ({
-        penetrationMeanMm: p.penetration.meanMm, penetrationMaxMm: p.penetration.maxMm, floatingMeanMm: p.floating.meanMm,
-        skating: p.footSkating?.ratio ?? null, jitter: p.jitterMmPerFrame2,
-      });
-      const run: Run = {
-        clip, method: 'Gaussian sampling (SAMCON)', samples, seed, success: result.success, failedFrames: result.failedFrames,
-        frames: result.frames, seconds: result.stats.seconds, samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds,
-        retries: result.stats.retries, hash: await resultHash(result),
-        mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
-        accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, output: plaus(r.output), input: plaus(r.reference),
-      };
-      runs.push(run);
-      process.stderr.write(
-        `N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}`}, ` +
-          `MPJPE ${run.mpjpeMm.toFixed(1)} mm, max penetration ${run.output.penetrationMaxMm.toFixed(1)} mm, ${run.seconds.toFixed(0)} s\n`,
-      );
+  try {
+    for (const clip of o.clips) {
+      const motion = clip.load();
+      const [first, last] = o.frames ?? clip.frames;
+      for (const spec of o.methods) {
+        const m = loaded.find((x) => x.name === spec.name)!;
+        if (!m.available) continue;
+        for (const samples of spec.budgets) {
+          for (let seed = 1; seed <= o.seeds; seed++) {
+            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, seed, first, last }, m.hooks);
+            const r = evaluateTracking(result, reference, sim);
+            const run: Run = {
+              clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames,
+              frames: result.frames, seconds: result.stats.seconds, rollouts: result.stats.samplesEvaluated,
+              samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds, retries: result.stats.retries, hash: await resultHash(result),
+              mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
+              accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, output: plausibility(r.output), input: plausibility(r.reference),
+            };
+            runs.push(run);
+            process.stderr.write(
+              `${clip.name} ${spec.name} N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}`}, ` +
+                `MPJPE ${run.mpjpeMm.toFixed(1)} mm, ${(run.rollouts / (run.frames - 1)).toFixed(0)} rollouts/frame, ${run.seconds.toFixed(1)} s\n`,
+            );
+          }
+        }
+      }
     }
+  } finally {
+    sim.free();
+    character.free();
   }
-  const seconds = (performance.now() - t0) / 1000;
-  sim.free();
-  character.free();
-
-  const mean = (xs: number[]): number => xs.reduce((a, b) => a + b, 0) / Math.max(1, xs.length);
-  const fmt = (x: number | null | undefined, d = 1): string => (x === null || x === undefined || !Number.isFinite(x) ? '–' : x.toFixed(d));
-  const command = `npm run eval --${quick ? ' --quick' : ''} --seeds ${seeds} --samples ${budgets.join(',')} --frames ${first}:${last} --workers ${workers}`;
-  const lines = [
-    '# Evaluation',
-    '',
-    `Made by \`${command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}), ${seconds.toFixed(0)} s in all.`,
-    `Clip: ${clip}, frames ${first}–${last} at 30 Hz (${((last - first) / 30).toFixed(1)} s). Metrics: [metrics.md](metrics.md); a run succeeds when no frame failed (fall or cost bound, after retries: [tracking.md](tracking.md)).`,
-    '',
-    '## Success and accuracy',
-    '',
-    '| method | samples | success rate (95 % CI) | MPJPE mm | PA-MPJPE mm | global MPJPE mm | accel error mm/frame² | samples/s | s per run |',
-    '|---|---:|---|---:|---:|---:|---:|---:|---:|',
-  ];
-  for (const samples of budgets) {
-    const rs = runs.filter((r) => r.samples === samples);
-    const sr = successRate(rs.map((r) => r.success));
-    lines.push(
-      `| ${rs[0].method} | ${samples} | ${sr.successes}/${sr.trials} = ${(100 * sr.rate).toFixed(0)} % (${(100 * sr.ci95.low).toFixed(0)}–${(100 * sr.ci95.high).toFixed(0)} %) | ` +
-        `${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ${fmt(mean(rs.map((r) => r.paMpjpeMm)))} | ${fmt(mean(rs.map((r) => r.globalMpjpeMm)))} | ` +
-        `${fmt(mean(rs.map((r) => r.accelErrorMmPerFrame2 ?? NaN)), 2)} | ${fmt(mean(rs.map((r) => r.samplesPerSecond)), 0)} | ${fmt(mean(rs.map((r) => r.seconds)), 0)} |`,
-    );
-  }
-  lines.push(
-    '',
-    '## Physical plausibility, input vs output',
-    '',
-    'Lowest point of the character\'s geometry per frame (the input posed kinematically on the same body); means over runs.',
-    '',
-    '| samples | motion | penetration mean / max mm | floating mean mm | foot skating | jitter mm/frame² |',
-    '|---:|---|---|---:|---:|---:|',
-  );
-  for (const samples of budgets) {
-    const rs = runs.filter((r) => r.samples === samples);
-    for (const which of ['input', 'output'] as const) {
-      const p = rs.map((r) => r[which]);
-      lines.push(
-        `| ${samples} | ${which} | ${fmt(mean(p.map((x) => x.penetrationMeanMm)))} / ${fmt(Math.max(...p.map((x) => x.penetrationMaxMm)))} | ` +
-          `${fmt(mean(p.map((x) => x.floatingMeanMm ?? NaN)))} | ${fmt(mean(p.map((x) => x.skating ?? NaN)), 3)} | ${fmt(mean(p.map((x) => x.jitter ?? NaN)), 2)} |`,
-      );
-    }
-  }
-  lines.push('', '## Runs', '', '| samples | seed | result | MPJPE mm | max penetration mm | retries | result hash |', '|---:|---:|---|---:|---:|---:|---|');
-  for (const r of runs) {
-    lines.push(
-      `| ${r.samples} | ${r.seed} | ${r.success ? 'success' : `failed at ${r.failedFrames.slice(0, 4).join(', ')}${r.failedFrames.length > 4 ? ', …' : ''}`} | ` +
-        `${fmt(r.mpjpeMm)} | ${fmt(r.output.penetrationMaxMm)} | ${r.retries} | \`${r.hash.slice(0, 16)}\` |`,
-    );
-  }
-  mkdirSync(resolve(outBase, '..'), { recursive: true });
-  writeFileSync(`${outBase}.md`, lines.join('\n') + '\n');
-  writeFileSync(`${outBase}.json`, JSON.stringify({ command, clip, first, last, seeds, budgets, workers, seconds, runs }, null, 1));
-  process.stdout.write(lines.join('\n') + `\n\nwritten to ${outBase}.md and .json\n`);
+  return runs;
 }
 
-main().catch((e) => {
-  process.stderr.write(`eval: ${e instanceof Error ? e.message : String(e)}\n`);
-  process.exit(1);
-});
+function header(o: Options, seconds: number): string[] {
+  const frames = (c: ClipDef): string => {
+    const [a, b] = o.frames ?? c.frames;
+    return `${a}–${b} (${((b - a) / 30).toFixed(1)} s)`;
+  };
+  return [
+    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; seeds 1–${o.seeds}, K = ${DEFAULT_SETTINGS.saved}.`,
+    '',
+    '| clip | what | frames at 30 Hz |',
+    '|---|---|---|',
+    ...o.clips.map((c) => `| ${c.name} | ${c.description} | ${frames(c)} |`),
+    '',
+    'Methods: ' + o.methods.map((m) => `${m.name} = ${METHOD_LABELS[m.name]} (N = ${m.budgets.join(', ')})`).join('; ') + '.',
+    '',
+  ];
+}
+
+async function main(): Promise<void> {
+  const o = parseOptions(process.argv.slice(2));
+  const core = await loadCoreNode();
+  const loaded = await Promise.all(o.methods.map((m) => loadMethodNode(m.name, o.prior)));
+  const unavailable: Unavailable[] = loaded.flatMap((m) => (m.available ? [] : [{ method: m.name, reason: m.reason }]));
+  for (const u of unavailable) process.stderr.write(`eval: ${u.method} not run: ${u.reason}\n`);
+  const t0 = performance.now();
+  let runs: Run[];
+  try {
+    runs = await runAll(core, o, loaded);
+  } finally {
+    for (const m of loaded) if (m.available) await m.release();
+  }
+  const seconds = (performance.now() - t0) / 1000;
+
+  const marks = o.liftLeg ? LIFT : MAIN;
+  const body = o.liftLeg
+    ? ['## Lift leg (seed Table 5)', '', ...header(o, seconds), ...liftLegTable(runs, unavailable), '', ...runsTable(runs)]
+    : ['## Tracking per clip, method and sample budget', '', ...header(o, seconds), ...trackingTables(runs, unavailable)];
+  const section = [marks.begin, ...body, marks.end].join('\n');
+  const mdPath = `${o.outBase}.md`;
+  const jsonPath = o.liftLeg ? `${o.outBase}-lift-leg.json` : `${o.outBase}.json`;
+  mkdirSync(dirname(mdPath), { recursive: true });
+  const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
+  writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
+  const { methods, clips, frames, workers, seeds, command } = o;
+  writeFileSync(jsonPath, JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, seconds, unavailable, runs }, null, 1) + '\n');
+  process.stdout.write(section + `\n\nwritten to ${mdPath} and ${jsonPath}\n`);
+}
+
+if (process.argv[1] && resolve(process.argv[1]) === resolve(repoRoot, 'scripts/eval.ts')) {
+  main().catch((e) => {
+    process.stderr.write(`eval: ${e instanceof Error ? e.message : String(e)}\n`);
+    process.exit(1);
+  });
+}

@@ -1,0 +1,168 @@
+// The tables of npm run eval (scripts/eval.ts), kept apart from the runs so
+// they can be tested: runs grouped by clip × method × sample budget, success
+// rates with their Wilson intervals, the lift-leg table beside the seed's
+// Table 5, and the sections of docs/eval.md they replace.
+import { successRate } from '../web/src/metrics/index';
+import { METHOD_LABELS, type MethodName } from '../web/src/tracking/methods';
+
+export interface Plausibility {
+  penetrationMeanMm: number;
+  penetrationMaxMm: number;
+  floatingMeanMm: number | null;
+  skating: number | null;
+  jitter: number | null;
+}
+
+export interface Run {
+  clip: string;
+  method: MethodName;
+  samples: number;
+  seed: number;
+  success: boolean;
+  failedFrames: number[];
+  frames: number;
+  seconds: number;
+  /** rollouts simulated over the run (retries included) */
+  rollouts: number;
+  samplesPerSecond: number;
+  retries: number;
+  hash: string;
+  mpjpeMm: number;
+  paMpjpeMm: number;
+  globalMpjpeMm: number;
+  accelErrorMmPerFrame2: number | null;
+  output: Plausibility;
+  input: Plausibility;
+}
+
+export interface Unavailable {
+  method: MethodName;
+  reason: string;
+}
+
+export interface Group {
+  clip: string;
+  method: MethodName;
+  samples: number;
+  runs: Run[];
+}
+
+/** Runs grouped by clip, method, budget, in the order they first appear. */
+export function groupRuns(runs: readonly Run[]): Group[] {
+  const groups: Group[] = [];
+  for (const r of runs) {
+    let g = groups.find((x) => x.clip === r.clip && x.method === r.method && x.samples === r.samples);
+    if (!g) groups.push((g = { clip: r.clip, method: r.method, samples: r.samples, runs: [] }));
+    g.runs.push(r);
+  }
+  return groups;
+}
+
+export const mean = (xs: readonly number[]): number => (xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : NaN);
+/** mean of the finite values (null and NaN left out); NaN when there are none */
+const meanOf = (xs: readonly (number | null)[]): number => mean(xs.filter((x): x is number => x !== null && Number.isFinite(x)));
+
+export function fmt(x: number | null | undefined, digits = 1): string {
+  return x === null || x === undefined || !Number.isFinite(x) ? '–' : x.toFixed(digits);
+}
+
+/** "9/10 = 90 % (60–98 %)" */
+export function rateText(outcomes: readonly boolean[]): string {
+  const sr = successRate(outcomes);
+  const pc = (x: number): string => (100 * x).toFixed(0);
+  return `${sr.successes}/${sr.trials} = ${pc(sr.rate)} % (${pc(sr.ci95.low)}–${pc(sr.ci95.high)} %)`;
+}
+
+function failedText(r: Run): string {
+  if (r.success) return 'success';
+  return `failed at ${r.failedFrames.slice(0, 4).join(', ')}${r.failedFrames.length > 4 ? ', …' : ''}`;
+}
+
+function unavailableLines(unavailable: readonly Unavailable[]): string[] {
+  return unavailable.map((u) => `**${u.method} (${METHOD_LABELS[u.method]}) was not run: ${u.reason}.**`);
+}
+
+/** Success, accuracy, plausibility (input and output) and every run, per clip × method × budget. */
+export function trackingTables(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
+  const groups = groupRuns(runs);
+  const lines = [...unavailableLines(unavailable), ...(unavailable.length ? [''] : [])];
+  lines.push(
+    '### Success and accuracy',
+    '',
+    '| clip | method | samples | success rate (95 % CI) | MPJPE mm | PA-MPJPE mm | global MPJPE mm | accel error mm/frame² | rollouts per frame | samples/s | s per run |',
+    '|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|',
+  );
+  for (const g of groups) {
+    const rs = g.runs;
+    lines.push(
+      `| ${g.clip} | ${g.method} | ${g.samples} | ${rateText(rs.map((r) => r.success))} | ${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ` +
+        `${fmt(mean(rs.map((r) => r.paMpjpeMm)))} | ${fmt(mean(rs.map((r) => r.globalMpjpeMm)))} | ${fmt(meanOf(rs.map((r) => r.accelErrorMmPerFrame2)), 2)} | ` +
+        `${fmt(mean(rs.map((r) => r.rollouts / Math.max(1, r.frames - 1))), 0)} | ${fmt(mean(rs.map((r) => r.samplesPerSecond)), 0)} | ${fmt(mean(rs.map((r) => r.seconds)), 0)} |`,
+    );
+  }
+  lines.push(
+    '',
+    '### Physical plausibility, input vs output',
+    '',
+    'Lowest point of the character\'s geometry per frame (the input posed kinematically on the same body); means over runs, max over runs for the max.',
+    '',
+    '| clip | method | samples | motion | penetration mean / max mm | floating mean mm | foot skating | jitter mm/frame² |',
+    '|---|---|---:|---|---|---:|---:|---:|',
+  );
+  for (const g of groups) {
+    for (const which of ['input', 'output'] as const) {
+      const p = g.runs.map((r) => r[which]);
+      lines.push(
+        `| ${g.clip} | ${g.method} | ${g.samples} | ${which} | ${fmt(mean(p.map((x) => x.penetrationMeanMm)))} / ${fmt(Math.max(...p.map((x) => x.penetrationMaxMm)))} | ` +
+          `${fmt(meanOf(p.map((x) => x.floatingMeanMm)))} | ${fmt(meanOf(p.map((x) => x.skating)), 3)} | ${fmt(meanOf(p.map((x) => x.jitter)), 2)} |`,
+      );
+    }
+  }
+  lines.push('', ...runsTable(runs));
+  return lines;
+}
+
+/** One row per run. */
+export function runsTable(runs: readonly Run[]): string[] {
+  const lines = ['### Runs', '', '| clip | method | samples | seed | result | MPJPE mm | max penetration mm | retries | rollouts | s | result hash |', '|---|---|---:|---:|---|---:|---:|---:|---:|---:|---|'];
+  for (const r of runs) {
+    lines.push(
+      `| ${r.clip} | ${r.method} | ${r.samples} | ${r.seed} | ${failedText(r)} | ${fmt(r.mpjpeMm)} | ${fmt(r.output.penetrationMaxMm)} | ${r.retries} | ${r.rollouts} | ${fmt(r.seconds, 0)} | \`${r.hash.slice(0, 16)}\` |`,
+    );
+  }
+  return lines;
+}
+
+/** The seed's Table 5 (Sec. 2): lift-leg success rates, and which of our methods stands for each. */
+export const TABLE5: readonly { method: MethodName; paper: string; rate: number }[] = [
+  { method: 'prior', paper: 'Neural MoCon', rate: 0.97 },
+  { method: 'cmaes', paper: 'Liu et al. 2015', rate: 0.9 },
+  { method: 'gaussian', paper: 'Liu et al. 2010', rate: 0.83 },
+];
+
+/** Our lift-leg success rates beside the paper's, one row per method and budget. */
+export function liftLegTable(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
+  const lines = ['| method (ours) | paper\'s counterpart | paper: success rate | samples | ours: success rate (95 % CI) | MPJPE mm | s per run |', '|---|---|---:|---:|---|---:|---:|'];
+  for (const row of TABLE5) {
+    const paper = `${row.paper} | ${(100 * row.rate).toFixed(0)} %`;
+    const u = unavailable.find((x) => x.method === row.method);
+    if (u) {
+      lines.push(`| ${row.method} | ${paper} | – | not run: ${u.reason} | – | – |`);
+      continue;
+    }
+    const groups = groupRuns(runs.filter((r) => r.method === row.method));
+    if (groups.length === 0) lines.push(`| ${row.method} | ${paper} | – | not asked for (--methods) | – | – |`);
+    for (const g of groups) {
+      lines.push(`| ${row.method} | ${paper} | ${g.samples} | ${rateText(g.runs.map((r) => r.success))} | ${fmt(mean(g.runs.map((r) => r.mpjpeMm)))} | ${fmt(mean(g.runs.map((r) => r.seconds)), 0)} |`);
+    }
+  }
+  return lines;
+}
+
+/** `md` with the part between `begin` and `end` (markers included) replaced by `section`, or `section` appended. */
+export function replaceSection(md: string, begin: string, end: string, section: string): string {
+  const a = md.indexOf(begin);
+  const b = md.indexOf(end, a);
+  if (a >= 0 && b > a) return md.slice(0, a) + section + md.slice(b + end.length);
+  return md.trimEnd() + '\n\n' + section + '\n';
+}

@@ -1,0 +1,96 @@
+// npm run eval's options and tables (scripts/eval.ts, scripts/eval-report.ts):
+// grouping by clip × method × budget, success rates with their intervals,
+// the lift-leg table beside the seed's Table 5, sections of docs/eval.md
+// replaced without touching the rest, and the option defaults.
+import { describe, expect, it } from 'vitest';
+
+import { groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
+import { parseOptions } from '../../scripts/eval';
+
+const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3 };
+function run(clip: string, method: Run['method'], samples: number, seed: number, success: boolean): Run {
+  return {
+    clip, method, samples, seed, success, failedFrames: success ? [] : [12, 13], frames: 31, seconds: 10, rollouts: 30 * samples,
+    samplesPerSecond: 3 * samples, retries: success ? 0 : 2, hash: 'ab'.repeat(32), mpjpeMm: 40 + seed, paMpjpeMm: 30, globalMpjpeMm: 50,
+    accelErrorMmPerFrame2: seed === 1 ? null : 4, output: plaus, input: { ...plaus, penetrationMaxMm: 0 },
+  };
+}
+
+describe('eval tables', () => {
+  const runs = [
+    run('demo', 'gaussian', 1000, 1, true), run('demo', 'gaussian', 1000, 2, false),
+    run('demo', 'cmaes', 1000, 1, true), run('01_01', 'gaussian', 1000, 1, false), run('demo', 'gaussian', 250, 1, true),
+  ];
+
+  it('groups runs by clip, method and budget in the order they came', () => {
+    expect(groupRuns(runs).map((g) => `${g.clip}/${g.method}/${g.samples}:${g.runs.length}`)).toEqual([
+      'demo/gaussian/1000:2', 'demo/cmaes/1000:1', '01_01/gaussian/1000:1', 'demo/gaussian/250:1',
+    ]);
+  });
+
+  it('writes success rates with their Wilson intervals', () => {
+    expect(rateText([...Array(9).fill(true), false])).toBe('9/10 = 90 % (60–98 %)');
+    expect(rateText([...Array(97).fill(true), ...Array(3).fill(false)])).toBe('97/100 = 97 % (92–99 %)');
+  });
+
+  it('has one success row and an input and output row per group, a row per run, and says what was not run', () => {
+    const md = trackingTables(runs, [{ method: 'prior', reason: 'models/prior.onnx not found' }]).join('\n');
+    expect(md).toContain('**prior (learned prior (Neural MoCon)) was not run: models/prior.onnx not found.**');
+    expect(md).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 41.5 | 30.0 | 50.0 | 4.00 | 1000 | 3000 | 10 |');
+    expect(md.match(/\| demo \| gaussian \| 1000 \| (input|output) \|/g)).toHaveLength(2);
+    expect(md).toContain('| 01_01 | gaussian | 1000 | 1 | failed at 12, 13 | 41.0 | 5.0 | 2 | 30000 | 10 |');
+    expect(md.match(/^\| (demo|01_01) \| \w+ \| \d+ \| \d \| /gm)).toHaveLength(runs.length);
+  });
+
+  it('puts the lift-leg rates beside the paper\'s 97 / 90 / 83 %', () => {
+    const lift = [run('lift-leg', 'gaussian', 1000, 1, true), run('lift-leg', 'gaussian', 1000, 2, true), run('lift-leg', 'cmaes', 1000, 1, false)];
+    const md = liftLegTable(lift, [{ method: 'prior', reason: 'models/prior.onnx not found' }]).join('\n');
+    expect(md).toContain('| prior | Neural MoCon | 97 % | – | not run: models/prior.onnx not found | – | – |');
+    expect(md).toContain('| cmaes | Liu et al. 2015 | 90 % | 1000 | 0/1 = 0 % (0–79 %) | 41.0 | 10 |');
+    expect(md).toContain('| gaussian | Liu et al. 2010 | 83 % | 1000 | 2/2 = 100 % (34–100 %) | 41.5 | 10 |');
+    expect(liftLegTable([], []).join('\n')).toContain('| gaussian | Liu et al. 2010 | 83 % | – | not asked for (--methods) | – | – |');
+  });
+
+  it('replaces its own section of docs/eval.md and leaves the rest, or appends it', () => {
+    const md = '# Evaluation\n\nintro\n\n<!-- a -->\nold\n<!-- /a -->\n\n<!-- terrain -->\nkept\n';
+    expect(replaceSection(md, '<!-- a -->', '<!-- /a -->', '<!-- a -->\nnew\n<!-- /a -->')).toBe('# Evaluation\n\nintro\n\n<!-- a -->\nnew\n<!-- /a -->\n\n<!-- terrain -->\nkept\n');
+    expect(replaceSection('# Evaluation\n', '<!-- b -->', '<!-- /b -->', '<!-- b -->\nx\n<!-- /b -->')).toBe('# Evaluation\n\n<!-- b -->\nx\n<!-- /b -->\n');
+  });
+});
+
+describe('eval options', () => {
+  it('the full run is issue 6\'s table: demo and 01_01, gaussian and cmaes at 1000, the prior at 1000, 250, 100, 10 seeds', () => {
+    const o = parseOptions([]);
+    expect(o.clips.map((c) => c.name)).toEqual(['demo', '01_01']);
+    expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000, 250, 100] }]);
+    expect(o.seeds).toBe(10);
+    expect(o.frames).toBeNull();
+    expect(o.command).toBe('npm run eval');
+    expect(o.outBase).toMatch(/docs\/eval$/);
+  });
+
+  it('--quick covers every method on a few frames of the demo', () => {
+    const o = parseOptions(['--quick']);
+    expect(o.methods.map((m) => m.name)).toEqual(['gaussian', 'cmaes', 'prior']);
+    expect(o.clips.map((c) => c.name)).toEqual(['demo']);
+    expect(o.frames![1] - o.frames![0]).toBeLessThanOrEqual(15);
+    expect(o.outBase).toMatch(/\.cache\/eval-quick\/eval$/);
+  });
+
+  it('--lift-leg runs every method on the lift-leg motion, 100 seeds by default', () => {
+    const o = parseOptions(['--lift-leg']);
+    expect(o.clips.map((c) => c.name)).toEqual(['lift-leg']);
+    expect(o.clips[0].frames).toEqual([0, 120]);
+    expect(o.seeds).toBe(100);
+    expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000] }]);
+    expect(parseOptions(['--lift-leg', '--seeds', '3', '--samples', '250']).command).toBe('npm run eval -- --lift-leg --seeds 3 --samples 250');
+  });
+
+  it('names a bad option', () => {
+    expect(() => parseOptions(['--clips', 'demo,nope'])).toThrow(/--clips: unknown clip 'nope' \(expected demo, 01_01\)/);
+    expect(() => parseOptions(['--lift-leg', '--clips', 'demo'])).toThrow(/--clips does not apply/);
+    expect(() => parseOptions(['--frames', '10:5'])).toThrow(/--frames: expected A:B with A < B/);
+    expect(() => parseOptions(['--seeds', '0'])).toThrow(/--seeds: expected a positive integer/);
+    expect(() => parseOptions(['--methods', 'gaussian,foo'])).toThrow(/unknown method 'foo'/);
+  });
+});
