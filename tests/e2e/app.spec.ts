@@ -2,12 +2,12 @@
 // track gives the CLI's hash, its shared link reproduces it in a fresh page,
 // dropped files load (or fail readably without replacing the motion), and
 // the result view renders.
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 
 import { expect, test } from '@playwright/test';
 
-import { cliDemoHash, dropFile, pngStats, watchProblems } from './helpers';
+import { bvhHead, cliDemoHash, dropFile, pngStats, watchProblems } from './helpers';
 
 const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
 
@@ -22,10 +22,13 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
   await expect(page.locator('#motion-frames')).toHaveText(/^\d+$/);
   await expect(page.locator('#track-start')).toBeEnabled();
+  // (its 3 s budget is held by first-frame.spec.ts, over several first visits)
   await expect(page.locator('#first-frame')).toHaveText(/^[\d,]+ ms$/, { timeout: 20_000 });
   const firstFrameMs = Number((await page.locator('#first-frame').textContent())!.replace(/[^\d]/g, ''));
-  expect(firstFrameMs).toBeLessThanOrEqual(3000);
-  await expect(page.locator('#track-prior')).toBeDisabled();
+  // The learned prior: on by default when the build has one (as in the CLI), else off and locked.
+  const priorBuilt = existsSync(resolve('models/prior.onnx'));
+  await expect(page.locator('#track-prior')).toBeChecked({ checked: priorBuilt });
+  await expect(page.locator('#track-prior')).toBeEnabled({ enabled: priorBuilt });
 
   await page.fill('#track-samples', settings.samples);
   await page.fill('#track-saved', settings.saved);
@@ -84,6 +87,7 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   const link = await page.locator('#share-url').inputValue();
   expect(link).toContain('src=demo');
   expect(link).toContain('run=1');
+  expect(link).toContain(`prior=${priorBuilt ? 1 : 0}`);
   await expect(page.locator('#messages')).toBeHidden();
   expect(problems).toEqual([]);
 
@@ -135,11 +139,7 @@ test('a dropped BVH loads and shows its frame count; a corrupt one shows an erro
 test('a small dropped clip travels in the link; a bad link is a readable error', async ({ page, context }) => {
   const bvh = readFileSync(resolve('.cache/motion/01_01.bvh'), 'utf8');
   // The first 30 frames (0.25 s at 120 fps) of the CMU clip: 12 KB in the link.
-  const [head, motion] = bvh.split(/^MOTION\s*$/m);
-  const lines = motion.trim().split('\n');
-  const frameTime = lines.find((l) => l.startsWith('Frame Time'))!;
-  const data = lines.filter((l) => /^[-\d]/.test(l.trim())).slice(0, 30);
-  const clip = `${head}MOTION\nFrames: ${data.length}\n${frameTime}\n${data.join('\n')}\n`;
+  const clip = bvhHead(bvh, 30);
   await page.goto('/');
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
   await dropFile(page, 'clip.bvh', clip);

@@ -100,3 +100,22 @@ export async function dropFile(page: Page, name: string, content: string | Uint8
     }
   }, [name, b64]);
 }
+
+/** The first `frames` frames of a BVH file (its hierarchy unchanged): a short clip for quick tests and links. */
+export function bvhHead(bvh: string, frames: number): string {
+  const [head, motion] = bvh.split(/^MOTION\s*$/m);
+  const lines = motion.trim().split('\n');
+  const frameTime = lines.find((l) => l.startsWith('Frame Time'))!;
+  const data = lines.filter((l) => /^[-\d]/.test(l.trim())).slice(0, frames);
+  return `${head}MOTION\nFrames: ${data.length}\n${frameTime}\n${data.join('\n')}\n`;
+}
+
+/** Hides the panels for a frame so a canvas screenshot shows the scene alone; returns the PNG. */
+export async function canvasStill(page: Page, path?: string): Promise<Buffer> {
+  const ids = ['panel', 'results', 'timeline', 'cost-legend'];
+  await page.evaluate((list) => list.forEach((id) => (document.getElementById(id)!.style.visibility = 'hidden')), ids);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const shot = await page.locator('#view canvas').screenshot({ path });
+  await page.evaluate((list) => list.forEach((id) => (document.getElementById(id)!.style.visibility = '')), ids);
+  return shot;
+}

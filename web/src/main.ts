@@ -14,7 +14,7 @@ import { ExportPanel } from './ui/export-panel';
 import { renderMetrics } from './ui/metrics-summary';
 import { installMotionInput } from './ui/motion-input';
 import { Plots } from './ui/plots';
-import { SettingsForm } from './ui/settings';
+import { SettingsForm, trackSettings } from './ui/settings';
 import { decodeShare, encodeShare, type ShareState } from './ui/share-link';
 import { Timeline } from './ui/timeline';
 import { CharacterMesh } from './view/character-mesh';
@@ -24,6 +24,9 @@ import { MAX_CANDIDATES, MAX_SAVED_DRAWN, MotionStage } from './view/stage';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
+
+/** Whether the build holds the learned prior (models/prior.onnx); set by vite.config.ts. */
+declare const __MOCON_PRIOR__: boolean;
 
 const engineErrors: string[] = [];
 function showEngineError(message: string): void {
@@ -54,7 +57,7 @@ const stage = new MotionStage();
 view?.world.add(stage.group);
 const timeline = new Timeline();
 const plots = new Plots($('plots'));
-const settingsForm = new SettingsForm();
+const settingsForm = new SettingsForm(__MOCON_PRIOR__);
 const legend = new CostLegend(DEFAULT_SETTINGS.costBound);
 const candidatesInput = input('view-candidates');
 candidatesInput.max = String(MAX_CANDIDATES);
@@ -64,7 +67,6 @@ const candidatesShown = (): number => Math.min(MAX_CANDIDATES, Math.max(0, Math.
 
 let idle: CharacterMesh | null = null;
 let pendingIdle: Float64Array | null = null; // latest poses, applied at the next frame
-let firstFrameShown = false;
 let pelvis = 1; // body index of the root link, from the description
 
 // During tracking the latest frame's candidates are drawn at most every
@@ -84,21 +86,29 @@ function drawCandidates(now: number): void {
   view?.invalidate();
 }
 
+// The first interactive frame: the first render showing the loaded motion
+// (the demo, or a link's clip) with Track available. Marked from navigation
+// start as the performance mark "mocon:first-interactive" (the e2e budget is 3 s).
+let firstInteractive = false;
+function noteFirstInteractive(): void {
+  if (firstInteractive || current.frames === 0) return;
+  firstInteractive = true;
+  view?.invalidate(); // this frame renders
+  // Runs after this frame's render, which follows the callbacks synchronously.
+  queueMicrotask(() => ($('first-frame').textContent = `${fmt(performance.mark('mocon:first-interactive').startTime)} ms`));
+}
+
 view?.addFrameCallback((_t, dt) => {
   const t0 = performance.now();
   timeline.tick(dt);
   drawCandidates(t0);
+  noteFirstInteractive();
   performance.measure('mocon:frame-update', { start: t0, end: performance.now() });
   if (idle === null || pendingIdle === null) return;
   if (!idle.group.visible) return; // hidden: its poses wait, no render needed
   idle.setPoses(pendingIdle);
   view?.invalidate();
   pendingIdle = null;
-  if (!firstFrameShown) {
-    firstFrameShown = true;
-    // Runs after this frame's render, which follows the callbacks synchronously.
-    queueMicrotask(() => ($('first-frame').textContent = `${fmt(performance.now())} ms`));
-  }
 });
 
 // The idle simulation runs only while its character is on show: during
@@ -152,7 +162,9 @@ function onDemoMessage(ev: MessageEvent<DemoMessage>): void {
       break;
   }
 }
-startIdleDemo();
+// The idle demo starts once the first motion has loaded or failed to
+// (updateIdleVisible): both workers compile the same wasm core, and on a
+// busy machine the motion — the first interactive frame — comes first.
 
 // ---- the current motion and the tracker worker ----
 
@@ -189,10 +201,13 @@ function tracker(): Worker {
   };
   w.onerror = (e) => {
     e.preventDefault();
+    // One message per failed worker: errors still queued after terminate() are stale.
+    if (trackerWorker !== w) return;
     messages.show(`Tracker worker failed: ${e.message || 'could not start (see the browser console)'}`);
     w.terminate();
     trackerWorker = null;
     if (tracking) endTracking('tracking stopped: the tracker worker failed');
+    else updateIdleVisible();
   };
   trackerWorker = w;
   return w;
@@ -257,6 +272,7 @@ function onTrackerMessage(m: TrackerMessage): void {
     }
     case 'load-error':
       if (m.id !== loadId) return;
+      updateIdleVisible();
       pendingSource = null;
       afterLoad = null;
       $('motion-status').textContent = '';
@@ -365,10 +381,11 @@ function startTracking(): void {
   const source = current.source.kind === 'file'
     ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
     : current.source;
-  send({
-    type: 'track', source, settings, candidates: MAX_SAVED_DRAWN, joints: body.active?.joints ?? null,
-    workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)),
-  }, source.kind === 'file' ? [source.bytes.buffer] : []);
+  const request = {
+    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, candidates: MAX_SAVED_DRAWN,
+    joints: body.active?.joints ?? null, workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)),
+  };
+  send(request, source.kind === 'file' ? [source.bytes.buffer] : []);
   updateShareLink();
 }
 
@@ -450,12 +467,12 @@ button('share-copy').addEventListener('click', async () => {
     $('share-status').textContent = 'select and copy the link above';
   }
 });
-for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames']) input(id).addEventListener('change', updateShareLink);
+for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior']) input(id).addEventListener('change', updateShareLink);
 
 function openFromLink(): void {
   let state: ShareState | null = null;
   try {
-    state = decodeShare(location.hash);
+    state = decodeShare(location.hash, settingsForm.priorAvailable);
   } catch (e) {
     messages.show(`${errorText(e)}. Opened the demo with default settings instead.`);
   }

@@ -1,5 +1,7 @@
 // Tracking settings: the form's fields, their validation (the same ranges as
-// `mocon track`) and their defaults.
+// `mocon track`) and their defaults. The learned prior is on by default when
+// the build has one (models/prior.onnx, as `mocon track` defaults to it) and
+// cannot be switched on when it has none.
 
 import { input } from './dom';
 
@@ -10,9 +12,12 @@ export interface Settings {
   /** first and last reference frame, inclusive (30 Hz) */
   first: number;
   last: number;
+  /** sample around the learned prior (true) or a Gaussian around the reference (false) */
+  prior: boolean;
 }
 
-export const DEFAULTS: Settings = { samples: 1000, saved: 20, seed: 1, first: 0, last: 89 };
+export const defaultSettings = (priorAvailable: boolean): Settings =>
+  ({ samples: 1000, saved: 20, seed: 1, first: 0, last: 89, prior: priorAvailable });
 
 export class SettingsError extends Error {
   constructor(readonly field: string, message: string) {
@@ -40,14 +45,34 @@ export function parseFrameRange(field: string, v: string): [number, number] {
   return [a, b];
 }
 
+/** What a form or a link gives; prior: '1', '0', or null for the default. */
+export interface RawSettings {
+  samples: string;
+  saved: string;
+  seed: string;
+  frames: string;
+  prior: string | null;
+}
+
 /** Checks a full settings object (from the form or a link). */
-export function validateSettings(raw: { samples: string; saved: string; seed: string; frames: string }, prefix = ''): Settings {
+export function validateSettings(raw: RawSettings, priorAvailable: boolean, prefix = ''): Settings {
   const samples = int(`${prefix}samples`, raw.samples, 1, 1_000_000);
   const saved = int(`${prefix}saved`, raw.saved, 1, 4096);
   if (saved > samples) throw new SettingsError(`${prefix}saved`, `(${saved}) cannot exceed samples (${samples})`);
   const seed = int(`${prefix}seed`, raw.seed, 0, 2 ** 31 - 1);
   const [first, last] = parseFrameRange(`${prefix}frames`, raw.frames);
-  return { samples, saved, seed, first, last };
+  if (raw.prior !== null && raw.prior !== '0' && raw.prior !== '1') throw new SettingsError(`${prefix}prior`, `0 or 1 expected, got '${raw.prior}'`);
+  const prior = raw.prior === null ? priorAvailable : raw.prior === '1';
+  if (prior && !priorAvailable) {
+    throw new SettingsError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
+  }
+  return { samples, saved, seed, first, last, prior };
+}
+
+/** The settings the tracker takes (the prior travels in the request on its own). */
+export function trackSettings(s: Settings): Omit<Settings, 'prior'> {
+  const { prior: _prior, ...rest } = s;
+  return rest;
 }
 
 /** The settings fields of the page. */
@@ -57,19 +82,23 @@ export class SettingsForm {
     saved: input('track-saved'),
     seed: input('track-seed'),
     frames: input('track-frames'),
+    prior: input('track-prior'),
   };
 
-  constructor() {
-    this.set(DEFAULTS);
-    const prior = input('track-prior');
-    prior.disabled = true;
-    prior.checked = false;
+  constructor(readonly priorAvailable: boolean) {
+    this.set(defaultSettings(priorAvailable));
+    this.fields.prior.title = priorAvailable
+      ? 'sample around the learned prior (models/prior.onnx); off: a Gaussian around the reference'
+      : 'no trained prior in this build (models/prior.onnx): sampling is a Gaussian around the reference';
+    this.setEnabled(true);
   }
 
   /** The validated settings; throws SettingsError naming the field. */
   read(): Settings {
     const f = this.fields;
-    return validateSettings({ samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value });
+    return validateSettings({
+      samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value, prior: f.prior.checked ? '1' : '0',
+    }, this.priorAvailable);
   }
 
   set(s: Settings): void {
@@ -77,9 +106,11 @@ export class SettingsForm {
     this.fields.saved.value = String(s.saved);
     this.fields.seed.value = String(s.seed);
     this.fields.frames.value = `${s.first}:${s.last}`;
+    this.fields.prior.checked = s.prior;
   }
 
   setEnabled(on: boolean): void {
     for (const el of Object.values(this.fields)) el.disabled = !on;
+    if (!this.priorAvailable) this.fields.prior.disabled = true;
   }
 }

@@ -2,10 +2,13 @@
 // user clip deflated + base64url), the settings and the seed, so that opening
 // it reproduces the same run (`run=1` starts it). Every field is validated with
 // a readable error.
-//   #v=1&src=demo&samples=1000&saved=20&seed=1&frames=0:89&run=1
+//   #v=1&src=demo&samples=1000&saved=20&seed=1&frames=0:89&prior=0&run=1
 //   #v=1&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
+// `scene=stairs|box|slope` names a preset scene (absent: the flat ground); a
+// dropped scene mesh is not carried (it stays on the user's machine).
 import { deflateSync, inflateSync } from 'fflate';
 
+import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
 import { validateSettings, type Settings } from './settings';
 
 export const SHARE_VERSION = 1;
@@ -19,6 +22,8 @@ export type ShareSource = { kind: 'demo' } | { kind: 'clip'; name: string; bytes
 export interface ShareState {
   source: ShareSource;
   settings: Settings;
+  /** a preset scene; null or absent: the flat ground */
+  scene?: PresetName | null;
   run: boolean;
 }
 
@@ -68,14 +73,20 @@ export function encodeShare(state: ShareState): string {
   p.set('saved', String(s.saved));
   p.set('seed', String(s.seed));
   p.set('frames', `${s.first}:${s.last}`);
+  p.set('prior', s.prior ? '1' : '0');
+  if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'scene', 'run']);
 
-/** Parses a fragment (with or without '#'); null when there is none. */
-export function decodeShare(fragment: string): ShareState | null {
+/**
+ * Parses a fragment (with or without '#'); null when there is none.
+ * priorAvailable: whether this build has the learned prior (a link without
+ * `prior` takes the default; one asking for a prior this build lacks is an error).
+ */
+export function decodeShare(fragment: string, priorAvailable: boolean): ShareState | null {
   const text = fragment.replace(/^#/, '');
   if (text === '') return null;
   const p = new URLSearchParams(text);
@@ -106,12 +117,17 @@ export function decodeShare(fragment: string): ShareState | null {
   } else throw new ShareLinkError('src', `'demo' or 'clip' expected, got '${src}'`);
   let settings: Settings;
   try {
-    settings = validateSettings({ samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames') });
+    settings = validateSettings(
+      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior') }, priorAvailable);
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
     throw new Error(`shared link: ${(e as Error).message}`);
   }
+  const scene = p.get('scene');
+  if (scene !== null && !isPresetName(scene)) {
+    throw new ShareLinkError('scene', `one of ${PRESET_NAMES.join(', ')} expected (links carry preset scenes only), got '${scene}'`);
+  }
   const run = p.get('run');
   if (run !== null && run !== '0' && run !== '1') throw new ShareLinkError('run', `0 or 1 expected, got '${run}'`);
-  return { source, settings, run: run === '1' };
+  return { source, settings, scene, run: run === '1' };
 }

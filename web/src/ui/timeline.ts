@@ -91,14 +91,9 @@ export class Timeline {
   /** Advances by dt seconds of wall time when playing. */
   tick(dt: number): void {
     if (!this.playing || this.length < 2) return;
-    this.position += dt * this.fps * Number(this.speed.value);
-    if (this.position >= this.length) {
-      if (this.loop.checked) this.position %= this.length;
-      else {
-        this.position = this.length - 1;
-        this.pause();
-      }
-    }
+    const next = advance(this.position, dt * this.fps * Number(this.speed.value), this.length, this.loop.checked);
+    this.position = next.position;
+    if (next.ended) this.pause();
     this.emit();
   }
 
@@ -110,4 +105,15 @@ export class Timeline {
     this.counter.textContent = this.length === 0 ? '– / –' : `${f + 1} / ${this.length}`;
     for (const cb of this.listeners) cb(f);
   }
+}
+
+/**
+ * One step of playback: `frames` (fractional) on from `position` in a clip of
+ * `length` frames. Past the end it wraps when looping, else it stops on the
+ * last frame (ended).
+ */
+export function advance(position: number, frames: number, length: number, loop: boolean): { position: number; ended: boolean } {
+  const p = position + frames;
+  if (p < length) return { position: p, ended: false };
+  return loop ? { position: p % length, ended: false } : { position: length - 1, ended: true };
 }

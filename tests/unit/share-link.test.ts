@@ -1,0 +1,41 @@
+// The shareable link's fragment: settings, seed, prior on/off and the source
+// survive a round trip; a link asking for what this build cannot do (the
+// learned prior without models/prior.onnx) or with a malformed field is an
+// error naming the field.
+import { describe, expect, it } from 'vitest';
+
+import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/share-link';
+import { defaultSettings } from '../../web/src/ui/settings';
+
+const state = (prior: boolean): ShareState => ({
+  source: { kind: 'demo' },
+  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior },
+  run: true,
+});
+
+describe('share link', () => {
+  it('round-trips settings, seed and the prior switch', () => {
+    for (const prior of [false, true]) {
+      const text = encodeShare(state(prior));
+      expect(text).toContain(`prior=${prior ? 1 : 0}`);
+      expect(decodeShare(`#${text}`, true)).toEqual(state(prior));
+    }
+    const clip: ShareState = { ...state(false), source: { kind: 'clip', name: 'walk.bvh', bytes: new TextEncoder().encode('HIERARCHY…') } };
+    expect(decodeShare(encodeShare(clip), false)).toEqual(clip);
+  });
+
+  it('without a prior field the link takes this build\'s default', () => {
+    const text = '#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29';
+    expect(decodeShare(text, false)!.settings.prior).toBe(false);
+    expect(decodeShare(text, true)!.settings.prior).toBe(true);
+    expect(defaultSettings(true).prior).toBe(true);
+    expect(defaultSettings(false).prior).toBe(false);
+  });
+
+  it('asking for a prior this build lacks, or a malformed switch, is an error naming the field', () => {
+    expect(() => decodeShare(encodeShare(state(true)), false)).toThrow(/^shared link: prior: the learned prior is asked for, but this build has none/);
+    expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&prior=yes', true))
+      .toThrow("shared link: prior: 0 or 1 expected, got 'yes'");
+    expect(decodeShare(encodeShare(state(false)), false)!.settings.prior).toBe(false);
+  });
+});
