@@ -18,7 +18,7 @@ import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
-import { resample } from '../web/src/motion/process';
+import { resample, trim } from '../web/src/motion/process';
 import type { ReferenceMotion } from '../web/src/motion/types';
 import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
 import { evaluateTracking } from '../web/src/tracking/evaluate';
@@ -47,9 +47,12 @@ const CLIPS: Record<string, ClipDef> = {
   },
   '01_01': {
     name: '01_01',
-    description: 'CMU 01_01.bvh (standing, forward jumps, turns), a training clip of the prior (scripts/train.sh: the whole clip)',
+    description: 'CMU 01_01.bvh from source frame 4 (its frame 0 is a T-pose): standing, forward jumps, turns; a training clip of the prior (scripts/train.sh: the whole clip)',
     frames: [0, 299],
-    load: () => resample(readMotion(readFileSync(motionFile('01_01.bvh')), '01_01.bvh')),
+    load: () => {
+      const m = readMotion(readFileSync(motionFile('01_01.bvh')), '01_01.bvh');
+      return resample(trim(m, 4, m.frames));
+    },
   },
 };
 const LIFT_LEG_CLIP: ClipDef = {
@@ -172,7 +175,7 @@ function header(o: Options, seconds: number): string[] {
     return `${a}–${b} (${((b - a) / 30).toFixed(1)} s)`;
   };
   return [
-    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; seeds 1–${o.seeds}, K = ${DEFAULT_SETTINGS.saved}.`,
+    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${DEFAULT_SETTINGS.saved}.`,
     '',
     '| clip | what | frames at 30 Hz |',
     '|---|---|---|',
