@@ -12,18 +12,22 @@ import { $, button, errorText, fmt, input, MessageList } from './ui/dom';
 import { CostLegend } from './ui/cost-legend';
 import { ExportPanel } from './ui/export-panel';
 import { renderMetrics } from './ui/metrics-summary';
-import { installMotionInput } from './ui/motion-input';
+import { installMotionInput, type DroppedFile } from './ui/motion-input';
 import { Plots } from './ui/plots';
 import { SettingsForm, trackSettings } from './ui/settings';
 import { decodeShare, encodeShare, type ShareState } from './ui/share-link';
+import { ScenePanel } from './ui/scene-panel';
 import { Timeline } from './ui/timeline';
+import { readSceneMesh, SCENE_MESH_EXTENSIONS } from './scene/mesh-file';
 import { CharacterMesh } from './view/character-mesh';
 import { SceneView } from './view/scene';
+import { SceneMesh } from './view/scene-mesh';
 import { SkinnedBody } from './view/skinned-body';
 import { MAX_CANDIDATES, MAX_SAVED_DRAWN, MotionStage } from './view/stage';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
+import type { SceneSource } from './workers/scene-request';
 
 /** Whether the build holds the learned prior (models/prior.onnx); set by vite.config.ts. */
 declare const __MOCON_PRIOR__: boolean;
@@ -55,6 +59,9 @@ function createView(): SceneView | null {
 const view = createView();
 const stage = new MotionStage();
 view?.world.add(stage.group);
+const sceneMesh = new SceneMesh();
+view?.world.add(sceneMesh.group);
+const scenePanel = new ScenePanel((source) => loadScene(source));
 const timeline = new Timeline();
 const plots = new Plots($('plots'));
 const settingsForm = new SettingsForm(__MOCON_PRIOR__);
@@ -182,7 +189,8 @@ let trackerWorker: Worker | null = null;
 // The idle default character stands in only while nothing else shows the
 // physical character (no result, no candidates, no shape-specific body).
 function updateIdleVisible(): void {
-  const on = !stage.hasResult && !tracking && body.active === null;
+  // (its simulation stands on the flat ground: in another scene it would float or sink)
+  const on = !stage.hasResult && !tracking && body.active === null && scenePanel.scene === null;
   if (idle) idle.group.visible = on;
   if (on) startIdleDemo();
   else stopIdleDemo();
@@ -223,10 +231,39 @@ function loadMotion(source: MotionSource, then: (() => void) | null = null): voi
   $('motion-status').textContent = `reading ${source.kind === 'file' ? source.name : 'the demo motion'}…`;
   // The worker gets a copy: `current` keeps the bytes for tracking and links.
   const copy: MotionSource = source.kind === 'file' ? { kind: 'file', name: source.name, bytes: source.bytes.slice() } : source;
-  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null }, copy.kind === 'file' ? [copy.bytes.buffer] : []);
+  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null, scene: scenePanel.scene },
+    copy.kind === 'file' ? [copy.bytes.buffer] : []);
   pendingSource = source;
 }
 let pendingSource: MotionSource | null = null;
+
+// A scene is asked of the tracker worker (it parses meshes and builds the
+// scene in the core); only a built scene replaces the current one, then the
+// motion is loaded again so its ghost stands on the new ground.
+let sceneId = 0;
+let pendingScene: { source: SceneSource; then: () => void } | null = null;
+function loadScene(source: SceneSource, then: () => void = () => loadMotion(current.source)): void {
+  const name = source.kind === 'flat' ? 'flat ground' : source.name;
+  if (tracking) {
+    messages.show(`${name}: scene not changed, a tracking run is in progress (cancel it first)`);
+    return;
+  }
+  $('scene-status').textContent = `building ${name}…`;
+  // The worker gets a copy: the panel keeps the mesh so it can be picked again.
+  const copy: SceneSource = source.kind === 'mesh'
+    ? { kind: 'mesh', name: source.name, mesh: { vertices: source.mesh.vertices.slice(), triangles: source.mesh.triangles.slice() } }
+    : source;
+  send({ type: 'scene', id: ++sceneId, source: copy }, copy.kind === 'mesh' ? [copy.mesh.vertices.buffer, copy.mesh.triangles.buffer] : []);
+  pendingScene = { source, then };
+}
+
+/** A dropped or picked terrain mesh: parsed here (three.js's loaders), a failed parse changes nothing. */
+function loadSceneFile(f: DroppedFile): void {
+  readSceneMesh(f.bytes, f.name).then(
+    (mesh) => loadScene({ kind: 'mesh', name: f.name, mesh }),
+    (e: unknown) => messages.show(`Scene not loaded, the current scene (${scenePanel.label}) stays: ${errorText(e)}`),
+  );
+}
 
 let modelId = 0;
 /** bytes null: new betas for the model the worker holds. */
@@ -303,6 +340,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('results').hidden = false;
       plots.show(m.series, m.frames, m.failedFrames);
       renderMetrics($('metrics') as HTMLTableElement, m.report);
+      $('results-scene-note').hidden = scenePanel.scene === null;
       exportPanel.setAvailable(true);
       timeline.start();
       return;
@@ -331,6 +369,25 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('motion-status').textContent = '';
       messages.show(`Body model not loaded, the current body (${body.active?.name ?? 'default'}) stays: ${m.message}`);
       return;
+    case 'scene-loaded': {
+      if (m.id !== sceneId || pendingScene === null) return; // superseded by a later pick
+      const { source, then } = pendingScene;
+      pendingScene = null;
+      scenePanel.applied(source, m.scene);
+      sceneMesh.show(m.drawing);
+      view?.setGroundHeight(m.drawing?.floorZ ?? 0);
+      applyGhostBeside();
+      updateIdleVisible();
+      updateShareLink();
+      then();
+      return;
+    }
+    case 'scene-error':
+      if (m.id !== sceneId || pendingScene === null) return;
+      pendingScene = null;
+      scenePanel.refresh();
+      messages.show(`Scene not loaded, the current scene (${scenePanel.label}) stays: ${m.message}`);
+      return;
     case 'error':
       if (tracking) endTracking(`Tracking failed: ${m.message}`);
       messages.show(tracking ? `Tracking failed: ${m.message}` : m.message);
@@ -351,6 +408,7 @@ function endTracking(status: string): void {
   tracking = false;
   pendingCandidates = null;
   body.setEnabled(true);
+  scenePanel.setEnabled(true);
   updateIdleVisible();
   stage.clearCandidates();
   legend.hide();
@@ -372,6 +430,7 @@ function startTracking(): void {
   clearResult();
   tracking = true;
   body.setEnabled(false);
+  scenePanel.setEnabled(false);
   updateIdleVisible();
   button('track-start').disabled = true;
   button('track-cancel').disabled = false;
@@ -383,7 +442,7 @@ function startTracking(): void {
     : current.source;
   const request = {
     type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, candidates: MAX_SAVED_DRAWN,
-    joints: body.active?.joints ?? null, workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)),
+    joints: body.active?.joints ?? null, workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)), scene: scenePanel.scene,
   };
   send(request, source.kind === 'file' ? [source.bytes.buffer] : []);
   updateShareLink();
@@ -405,11 +464,13 @@ timeline.onFrame((f) => {
   view?.invalidate();
 });
 const ghostBeside = input('ghost-beside');
-ghostBeside.addEventListener('change', () => {
-  stage.setGhostBeside(ghostBeside.checked);
+// In a scene the ghost is overlaid: moved beside, it would float over or sink into the scene's steps.
+function applyGhostBeside(): void {
+  stage.setGhostBeside(ghostBeside.checked && scenePanel.scene === null);
   view?.invalidate();
-});
-stage.setGhostBeside(ghostBeside.checked);
+}
+ghostBeside.addEventListener('change', applyGhostBeside);
+applyGhostBeside();
 
 // ---- motion input ----
 
@@ -429,11 +490,14 @@ const body = new BodyPanel({
   onError: (msg) => messages.show(msg),
 });
 // A dropped .npz that holds a body model changes the body, never the motion.
+const isSceneMesh = (name: string): boolean => SCENE_MESH_EXTENSIONS.some((e) => name.toLowerCase().endsWith(e));
 installMotionInput(document.body, input('file-picker'), (f) => {
-  if (/\.npz$/i.test(f.name) && isSmplModelFile(f.bytes)) loadBodyModel(f.name, f.bytes);
+  if (isSceneMesh(f.name)) loadSceneFile(f);
+  else if (/\.npz$/i.test(f.name) && isSmplModelFile(f.bytes)) loadBodyModel(f.name, f.bytes);
   else loadMotion({ kind: 'file', name: f.name, bytes: f.bytes });
 }, (msg) => messages.show(msg));
 installMotionInput(null, body.picker, (f) => loadBodyModel(f.name, f.bytes), (msg) => messages.show(msg), ['.npz']);
+installMotionInput(null, scenePanel.picker, loadSceneFile, (msg) => messages.show(msg), SCENE_MESH_EXTENSIONS);
 button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' }));
 
 // ---- shareable link ----
@@ -441,14 +505,17 @@ button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' })
 function shareState(run: boolean): ShareState {
   const settings = settingsForm.read();
   const s = current.source;
-  return { source: s.kind === 'demo' ? s : { kind: 'clip', name: s.name, bytes: s.bytes }, settings, run };
+  return { source: s.kind === 'demo' ? s : { kind: 'clip', name: s.name, bytes: s.bytes }, settings, scene: scenePanel.preset, run };
 }
 
 function updateShareLink(): void {
   const out = input('share-url');
   try {
     out.value = `${location.origin}${location.pathname}${location.search}#${encodeShare(shareState(true))}`;
-    $('share-status').textContent = body.active ? 'the link runs the default body: the body model file stays on this machine' : '';
+    $('share-status').textContent = [
+      body.active ? 'the link runs the default body: the body model file stays on this machine' : '',
+      scenePanel.isFile ? `the link uses the flat ground: the scene mesh ${scenePanel.label} stays on this machine` : '',
+    ].filter(Boolean).join('; ');
   } catch (e) {
     out.value = '';
     $('share-status').textContent = errorText(e);
@@ -482,7 +549,9 @@ function openFromLink(): void {
   }
   settingsForm.set(state.settings);
   const source: MotionSource = state.source.kind === 'demo' ? state.source : { kind: 'file', name: state.source.name, bytes: state.source.bytes };
-  loadMotion(source, state.run ? startTracking : null);
+  const after = state.run ? startTracking : null;
+  if (state.scene) loadScene({ kind: 'preset', name: state.scene }, () => loadMotion(source, after));
+  else loadMotion(source, after);
 }
 
 openFromLink();
@@ -492,6 +561,7 @@ window.addEventListener('pagehide', () => {
   trackerWorker?.terminate();
   idle?.dispose();
   stage.dispose();
+  sceneMesh.dispose();
   plots.clear();
   view?.dispose();
 });

@@ -6,12 +6,14 @@
 //            states (the candidates) and their costs; at the end the result,
 //            its body poses, per-frame series and the metrics report
 //  - export: the last result as .npz / .json / .bvh bytes
+//  - scene:  a preset or a dropped terrain mesh → the scene load and track
+//            then carry (scene-request.ts) and its triangles for the view
 //  - model:  an SMPL-format body model + betas → the shape's joints (for
 //            load and track), its character and its skinned mesh data
 // In: TrackerRequest; out: TrackerMessage. Arrays travel as transferables.
 import demoBvhUrl from '@motion-data/Boxing_Toes.bvh?url';
 
-import type { CharacterDescription, Core, Sim } from '../engine/core';
+import { Scene, type CharacterDescription, type Core, type Sim } from '../engine/core';
 import { loadCoreBrowser } from '../engine/load-browser';
 import { globalMpjpePerFrame, type TrackingReport } from '../metrics/index';
 import { demoMotion } from '../motion/demo';
@@ -21,8 +23,10 @@ import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel 
 import { evaluateTracking, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
-import { makeReference, type TrackingReference } from '../tracking/reference';
-import { trackMotion } from '../tracking/session';
+import type { TrackingReference } from '../tracking/reference';
+import { sceneReference, trackMotion } from '../tracking/session';
+import type { SceneInput } from '../scene/index';
+import { resolveScene, type SceneReply, type SceneSource } from './scene-request';
 import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import { costHistogram } from '../view/cost-scale';
 import type { BodyMeshData } from '../view/skinned-body';
@@ -31,11 +35,13 @@ export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; byte
 
 /** joints: 72 SMPL T-pose joints of a shape-specific character; null or absent for the default one */
 export type TrackerRequest =
-  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null }
+  /** scene: the scene the reference is lifted onto (and tracked in); null or absent: the flat ground */
+  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null }
   /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
-  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null }
+  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; scene?: SceneInput | null }
   /** bytes null: new betas for the model loaded last */
   | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
+  | { type: 'scene'; id: number; source: SceneSource }
   | { type: 'cancel' }
   | { type: 'export'; format: MotionFormat };
 
@@ -95,11 +101,12 @@ export type TrackerMessage =
     mesh: BodyMeshData | null;
   }
   | { type: 'model-error'; id: number; message: string }
+  | SceneReply
   | { type: 'error'; message: string };
 
 let abort: AbortController | null = null;
 let corePromise: Promise<Core> | null = null;
-let last: { result: PhysicalMotion; reference: TrackingReference; name: string } | null = null;
+let last: { result: PhysicalMotion; reference: TrackingReference; name: string; scene: SceneInput | null } | null = null;
 let bodyModel: SmplModel | null = null;
 const post = (m: TrackerMessage, transfer: Transferable[] = []): void => postMessage(m, { transfer });
 const message = (e: unknown): string => (e instanceof Error ? e.message : String(e));
@@ -129,14 +136,16 @@ function posesOf(sim: Sim, qpos: Float64Array, nq: number, frames: number): Floa
   return out;
 }
 
-async function load(id: number, source: MotionSource, joints: number[] | null | undefined): Promise<void> {
+async function load(id: number, source: MotionSource, joints: number[] | null | undefined, sceneInput: SceneInput | null): Promise<void> {
   const c = await core();
   const motion = await loadSource(source);
   const character = c.buildCharacter(joints ?? undefined);
+  const scene = sceneInput ? Scene.create(c, sceneInput.description) : undefined;
   try {
     const sim = character.simulate();
     try {
-      const ref = makeReference(motion, character, sim);
+      // the ghost stands where the tracker will start: lifted onto the scene as trackMotion lifts it
+      const ref = sceneReference(c, motion, character, sim, scene);
       const poses = posesOf(sim, ref.qpos, ref.nq, ref.frames);
       post({
         type: 'loaded', id, name: source.kind === 'demo' ? 'demo' : source.name,
@@ -148,6 +157,7 @@ async function load(id: number, source: MotionSource, joints: number[] | null | 
       sim.free();
     }
   } finally {
+    scene?.free();
     character.free();
   }
 }
@@ -165,6 +175,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     const { result, reference } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, msg.settings, {
       signal: abort.signal,
       joints: msg.joints,
+      scene: msg.scene,
       onProgress: (p) => {
         post({
           type: 'progress', done: p.done, total: p.total, framesPerSecond: p.framesPerSecond, etaSeconds: p.etaSeconds,
@@ -201,7 +212,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     ).map((m) => m * 1000);
     let report: TrackingReport | null = null;
     if (result.frames >= 3) report = evaluateTracking(result, reference, sim);
-    last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, '') };
+    last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, ''), scene: msg.scene ?? null };
     const s = result.stats;
     const mm = (a: Float64Array): Float64Array => a.map((x) => x * 1000);
     const series: ResultSeries = {
@@ -252,8 +263,8 @@ async function loadModel(msg: Extract<TrackerRequest, { type: 'model' }>): Promi
 
 function exportResult(format: MotionFormat): void {
   if (last === null) throw new Error('export: there is no tracking result yet; press Track first');
-  const { result, reference, name } = last;
-  const bytes = encodeResult(result, reference, format);
+  const { result, reference, name, scene } = last;
+  const bytes = encodeResult(result, reference, format, scene);
   post({ type: 'file', format, name: `${name}-physical.${format}`, bytes }, [bytes.buffer]);
 }
 
@@ -265,7 +276,7 @@ self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
       return;
     case 'load':
       try {
-        await load(msg.id, msg.source, msg.joints);
+        await load(msg.id, msg.source, msg.joints, msg.scene ?? null);
       } catch (e) {
         post({ type: 'load-error', id: msg.id, message: message(e) });
       }
@@ -282,6 +293,14 @@ self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
         await loadModel(msg);
       } catch (e) {
         post({ type: 'model-error', id: msg.id, message: message(e) });
+      }
+      return;
+    case 'scene':
+      try {
+        const r = resolveScene(await core(), msg.source);
+        post({ type: 'scene-loaded', id: msg.id, ...r }, r.drawing ? [r.drawing.vertices.buffer, r.drawing.triangles.buffer] : []);
+      } catch (e) {
+        post({ type: 'scene-error', id: msg.id, message: message(e) });
       }
       return;
     case 'export':
