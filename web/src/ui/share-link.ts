@@ -4,8 +4,11 @@
 // a readable error.
 //   #v=1&src=demo&samples=1000&saved=20&seed=1&frames=0:89&prior=0&run=1
 //   #v=1&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
+// `scene=stairs|box|slope` names a preset scene (absent: the flat ground); a
+// dropped scene mesh is not carried (it stays on the user's machine).
 import { deflateSync, inflateSync } from 'fflate';
 
+import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
 import { validateSettings, type Settings } from './settings';
 
 export const SHARE_VERSION = 1;
@@ -19,6 +22,8 @@ export type ShareSource = { kind: 'demo' } | { kind: 'clip'; name: string; bytes
 export interface ShareState {
   source: ShareSource;
   settings: Settings;
+  /** a preset scene; null or absent: the flat ground */
+  scene?: PresetName | null;
   run: boolean;
 }
 
@@ -69,11 +74,12 @@ export function encodeShare(state: ShareState): string {
   p.set('seed', String(s.seed));
   p.set('frames', `${s.first}:${s.last}`);
   p.set('prior', s.prior ? '1' : '0');
+  if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'scene', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -117,7 +123,11 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
     if (e instanceof ShareLinkError) throw e;
     throw new Error(`shared link: ${(e as Error).message}`);
   }
+  const scene = p.get('scene');
+  if (scene !== null && !isPresetName(scene)) {
+    throw new ShareLinkError('scene', `one of ${PRESET_NAMES.join(', ')} expected (links carry preset scenes only), got '${scene}'`);
+  }
   const run = p.get('run');
   if (run !== null && run !== '0' && run !== '1') throw new ShareLinkError('run', `0 or 1 expected, got '${run}'`);
-  return { source, settings, run: run === '1' };
+  return { source, settings, scene, run: run === '1' };
 }
