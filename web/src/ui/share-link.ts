@@ -129,5 +129,6 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   }
   const run = p.get('run');
   if (run !== null && run !== '0' && run !== '1') throw new ShareLinkError('run', `0 or 1 expected, got '${run}'`);
-  return { source, settings, scene, run: run === '1' };
+  // no scene field: the flat ground (the state then has none either, as encodeShare was given)
+  return { source, settings, ...(scene === null ? {} : { scene }), run: run === '1' };
 }
