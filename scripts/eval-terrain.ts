@@ -80,6 +80,11 @@ async function main(): Promise<void> {
       const { result, reference } = await trackMotion(core, m, spawnNodeWorker, workers, { samples, seed }, { scene });
       refQpos.set(from, reference.qpos);
       rows.push(measure(`tracked from ${from}`, seed, result.qpos, result.first, result.failedFrames));
+      // the same before the first failure: after it the character is down or rolled back, not tracking
+      const ok = result.failedFrames.length ? result.failedFrames[0] : result.frames;
+      if (ok < result.frames && ok > 0) {
+        rows.push(measure(`tracked from ${from}, frames ${result.first}–${result.first + ok - 1} (before the first failure)`, seed, result.qpos.subarray(0, ok * result.nq), result.first));
+      }
       runs.push({ seed, from, seconds: result.stats.seconds });
     }
   }
@@ -105,6 +110,8 @@ async function main(): Promise<void> {
     '| motion | seed | penetration mean / max mm | floating mean / max mm | failed frames |',
     '|---|---:|---|---|---|',
     ...rows.map((r) => `| ${r.motion} | ${r.seed ?? '–'} | ${f1(r.penetrationMeanMm)} / ${f1(r.penetrationMaxMm)} | ${f1(r.floatingMeanMm)} / ${f1(r.floatingMaxMm)} | ${r.seed === null ? '–' : r.failedFrames.length ? `${r.failedFrames.length} (from ${r.failedFrames[0]})` : 'none'} |`),
+    '',
+    'The tracked rows are the simulated motion, failed frames included: with N = 300 Gaussian samples the character does not make the first jump (frames ≈ 30–40) and the tracker marks the rest of the clip failed; the "before the first failure" rows measure only what it tracked.',
     END,
   ];
   const mdPath = resolve(repoRoot, 'docs/eval.md');
