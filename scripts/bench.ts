@@ -13,6 +13,7 @@ import { SamplerPool } from '../web/src/tracking/pool';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { makeReference } from '../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
+import { benchPrior, priorLines } from './bench-prior';
 import { benchSdf, sdfLines } from './bench-sdf';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
@@ -206,6 +207,7 @@ async function main(): Promise<void> {
     '',
   ];
   lines.push(...sdfLines(await benchSdf(core)));
+  lines.push(...priorLines(await benchPrior(core)));
   const path = resolve(repoRoot, 'docs/benchmarks.md');
   writeFileSync(path, lines.join('\n'));
   console.log(lines.join('\n'));
