@@ -242,7 +242,8 @@ let pendingSource: MotionSource | null = null;
 // motion is loaded again so its ghost stands on the new ground.
 let sceneId = 0;
 let pendingScene: { source: SceneSource; then: () => void } | null = null;
-function loadScene(source: SceneSource, then: () => void = () => loadMotion(current.source)): void {
+// (a motion still loading is the one to load again, with what was to follow it, e.g. a link's run)
+function loadScene(source: SceneSource, then: () => void = () => loadMotion(pendingSource ?? current.source, afterLoad)): void {
   const name = source.kind === 'flat' ? 'flat ground' : source.name;
   if (tracking) {
     messages.show(`${name}: scene not changed, a tracking run is in progress (cancel it first)`);
