@@ -183,3 +183,24 @@ test('cancel stops a run and keeps what is done; bad settings are a readable err
   expect(await page.locator('#track-hash').textContent()).toBe(cliDemoHash(next));
   expect(problems).toEqual([]);
 });
+
+test('timeline speed: frames advanced per second of (the page\'s fake) time follow the setting', async ({ page }) => {
+  test.setTimeout(120_000);
+  // Playwright's clock drives requestAnimationFrame: runFor(400) is 0.4 s of
+  // frames whatever the machine's load, so the count is exact to a frame.
+  await page.clock.install();
+  const n = await openWithClip(page, 120);
+  for (const [speed, frames] of [['0.5', 6], ['1', 12], ['2', 24]] as const) {
+    if ((await page.locator('#tl-play').getAttribute('aria-pressed')) === 'true') await page.click('#tl-play');
+    await page.selectOption('#tl-speed', speed);
+    await page.locator('#tl-scrub').fill('0');
+    await expect(page.locator('#tl-frame')).toHaveText(`1 / ${n}`);
+    await page.clock.pauseAt(Date.now() + 60_000);
+    await page.click('#tl-play');
+    await page.clock.runFor(400);
+    const advanced = (await shownFrame(page)) - 1;
+    console.log(`speed ${speed}×: ${advanced} frames in 0.4 s (${frames} expected)`);
+    expect(Math.abs(advanced - frames)).toBeLessThanOrEqual(1); // the first animation frame has no time step
+    await page.clock.resume();
+  }
+});
