@@ -27,6 +27,8 @@ import type { TrackingReference } from '../tracking/reference';
 import { sceneReference, trackMotion } from '../tracking/session';
 import type { SceneInput } from '../scene/index';
 import { resolveScene, type SceneReply, type SceneSource } from './scene-request';
+import { priorDistribution } from '../prior/distribution';
+import { spawnPriorWorker } from '../prior/load-browser';
 import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import { costHistogram } from '../view/cost-scale';
 import type { BodyMeshData } from '../view/skinned-body';
@@ -38,7 +40,8 @@ export type TrackerRequest =
   /** scene: the scene the reference is lifted onto (and tracked in); null or absent: the flat ground */
   | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null }
   /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
-  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; scene?: SceneInput | null }
+  /** prior false: sample a Gaussian around the reference instead of the learned prior (the default, as in the CLI) */
+  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; prior?: boolean; scene?: SceneInput | null }
   /** bytes null: new betas for the model loaded last */
   | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
   | { type: 'scene'; id: number; source: SceneSource }
@@ -169,6 +172,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
   const motion = await loadSource(msg.source);
   const character = c.buildCharacter(msg.joints ?? undefined);
   const sim = character.simulate();
+  const prior = msg.prior === false ? null : spawnPriorWorker();
   try {
     const wanted = Math.max(0, Math.floor(msg.candidates ?? 0));
     const S = sim.dims.state;
@@ -176,6 +180,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
       signal: abort.signal,
       joints: msg.joints,
       scene: msg.scene,
+      distribution: prior ? priorDistribution(prior.run) : undefined,
       onProgress: (p) => {
         post({
           type: 'progress', done: p.done, total: p.total, framesPerSecond: p.framesPerSecond, etaSeconds: p.etaSeconds,
@@ -229,6 +234,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
       series.lowestInput.buffer, series.lowestOutput.buffer]);
   } finally {
     abort = null;
+    prior?.close();
     sim.free();
     character.free();
   }
