@@ -29,6 +29,10 @@ test('frames that fail are listed and marked on the timeline, the result still s
   await expect(page.locator('#motion-frames')).toHaveText(String(FRAMES));
 
   for (const [k, v] of Object.entries({ samples: '24', saved: '4', seed: '1', frames: `0:${FRAMES - 1}` })) await page.fill(`#track-${k}`, v);
+  // the Gaussian around the reference: a rest pose standing still is far from
+  // the prior's training data (it fails from frame 2 with 24 samples), and
+  // this test is about how failures are shown, not about the prior
+  await page.uncheck('#track-prior');
   await page.click('#track-start');
   await expect(page.locator('#track-status')).toHaveText(/^failed at frames [\d, ]+: \d+ frames in/, { timeout: 150_000 });
   const status = (await page.locator('#track-status').textContent())!;
