@@ -12,7 +12,7 @@ import { resample } from '../motion/process';
 import { axisAngleFromQuat } from '../motion/rotation';
 import { POSE_WIDTH, type ReferenceMotion } from '../motion/types';
 import { sceneSdf, type SceneInput } from '../scene/index';
-import { FRAME_RATE, poseToQpos } from '../tracking/reference';
+import { clearances, FRAME_RATE, liftOntoGround, poseToQpos } from '../tracking/reference';
 import { parsePosePrior, PRIOR_DIM, type PosePrior } from './prior';
 
 export { parsePosePrior, PosePriorError, POSE_PRIOR_FORMAT, PRIOR_JOINTS, type PosePrior } from './prior';
@@ -185,18 +185,6 @@ function qposMotion(q: Float64Array, like: ReferenceMotion, character: Character
   return { ...like, trans, poses, meta: { ...like.meta, steps: [...like.meta.steps], warnings: [...(like.meta.warnings ?? [])] } };
 }
 
-/** Per-frame clearance of the body above the scene (sdf) or above z = 0 (none). */
-export function clearances(sim: Sim, qpos: Float64Array, nq: number, sdf?: SceneSdf | null): Float64Array {
-  const state = new Float64Array(sim.dims.state);
-  const out = new Float64Array(qpos.length / nq);
-  for (let f = 0; f < out.length; f++) {
-    state.set(qpos.subarray(f * nq, (f + 1) * nq), 1);
-    sim.setState(state);
-    out[f] = sdf ? sim.sceneClearance(sdf) : sim.lowestPoint();
-  }
-  return out;
-}
-
 /** x-y rectangle the root covers (for the scene SDF's extent). */
 function rootExtent(q: Float64Array, nq: number): [number, number, number, number] {
   const b: [number, number, number, number] = [Infinity, Infinity, -Infinity, -Infinity];
@@ -250,13 +238,7 @@ export function groundOnScene(core: Core, motion: ReferenceMotion, opts: Pick<Re
   checkMotion(motion);
   const p = posed(core, motion, opts);
   try {
-    let shift = 0;
-    for (let round = 0; round < 8; round++) {
-      const low = clearances(p.sim, p.qpos, p.nq, p.sdf).reduce((a, b) => Math.min(a, b), Infinity);
-      shift += clearance - low;
-      for (let o = 2; o < p.qpos.length; o += p.nq) p.qpos[o] += clearance - low;
-      if (Math.abs(low - clearance) < 1e-4) break;
-    }
+    const shift = liftOntoGround(p.sim, p.qpos, p.nq, p.sdf, clearance);
     const trans = motion.trans.slice();
     for (let f = 0; f < motion.frames; f++) trans[3 * f + 2] += shift;
     return { ...motion, trans, meta: { ...motion.meta, steps: [...motion.meta.steps, { op: 'ground', offset: [0, 0, shift] }] } };

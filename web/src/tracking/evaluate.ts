@@ -7,19 +7,15 @@ import { trackingReport, type TrackingReport } from '../metrics/index';
 import { fkAll } from '../motion/fk';
 import type { ReferenceMotion } from '../motion/types';
 import { physicalToReference } from './export';
-import type { TrackingReference } from './reference';
+import { clearances, type TrackingReference } from './reference';
 import type { PhysicalMotion } from './tracker';
 
-/** Lowest body point per frame of a qpos sequence (frames × nq). */
-export function lowestPoints(sim: Sim, qpos: Float64Array, nq: number, frames: number): Float64Array {
-  const state = new Float64Array(sim.dims.state);
-  const out = new Float64Array(frames);
-  for (let f = 0; f < frames; f++) {
-    state.set(qpos.subarray(f * nq, (f + 1) * nq), 1);
-    sim.setState(state);
-    out[f] = sim.lowestPoint();
-  }
-  return out;
+/** Lowest body point per frame of the result and of its reference span, on z = 0. */
+export function lowestPoints(result: PhysicalMotion, ref: TrackingReference, sim: Sim): { output: Float64Array; reference: Float64Array } {
+  return {
+    output: clearances(sim, result.qpos.subarray(0, result.frames * result.nq), result.nq),
+    reference: clearances(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.nq),
+  };
 }
 
 /** The reference on the simulator's floor, frames [first, first + frames). */
@@ -30,7 +26,8 @@ export function referenceOnFloor(ref: TrackingReference, first: number, frames: 
   return { ...m, frames, trans, poses: m.poses.slice(72 * first, 72 * (first + frames)) };
 }
 
-export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference, sim: Sim): TrackingReport {
+/** `lowest`: lowestPoints(result, ref, sim) when the caller has it already. */
+export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference, sim: Sim, lowest = lowestPoints(result, ref, sim)): TrackingReport {
   const out = physicalToReference(result, ref);
   const input = referenceOnFloor(ref, result.first, result.frames);
   const failed = new Uint8Array(result.frames);
@@ -39,8 +36,8 @@ export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference,
     { fps: out.fps, frames: out.frames, joints: fkAll(out) },
     { fps: input.fps, frames: input.frames, joints: fkAll(input) },
     {
-      outputLowest: lowestPoints(sim, result.qpos, result.nq, result.frames),
-      referenceLowest: lowestPoints(sim, ref.qpos.subarray(result.first * ref.nq), ref.nq, result.frames),
+      outputLowest: lowest.output,
+      referenceLowest: lowest.reference,
       failed,
     },
   );

@@ -6,7 +6,7 @@
 // (docs/character.md), an SMPL pose maps to qpos without conversion: the root
 // quaternion is the global orientation, each ball joint's quaternion its
 // local rotation, and the pelvis sits at trans + J_pelvis.
-import type { Character, CharacterDescription, Sim } from '../engine/core';
+import type { Character, CharacterDescription, SceneSdf, Sim } from '../engine/core';
 import { resample } from '../motion/process';
 import {
   quatConj, quatFromAxisAngleAt, quatMul, quatSlerp, axisAngleFromQuat, type Quat,
@@ -57,12 +57,44 @@ export function poseToQpos(
 }
 
 /**
- * Builds the reference. `sim` (a simulation of the same character) is used
- * to find the body's lowest point over the clip for the ground shift; with
- * `clearance` (the body's height above a scene, docs/scenes.md) the clip is
- * lifted onto that scene instead of onto z = 0.
+ * Per frame of a qpos sequence (frames × nq): how far the body's shapes are
+ * above the scene of `sdf` (negative: inside it), or without one the height
+ * of its lowest point above z = 0.
  */
-export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim, clearance?: (sim: Sim) => number): TrackingReference {
+export function clearances(sim: Sim, qpos: Float64Array, nq: number, sdf?: SceneSdf | null): Float64Array {
+  const state = new Float64Array(sim.dims.state);
+  const out = new Float64Array(Math.floor(qpos.length / nq));
+  for (let f = 0; f < out.length; f++) {
+    state.set(qpos.subarray(f * nq, (f + 1) * nq), 1);
+    sim.setState(state);
+    out[f] = sdf ? sim.sceneClearance(sdf) : sim.lowestPoint();
+  }
+  return out;
+}
+
+/**
+ * Raises (or lowers) every frame's root of `qpos` in place so the clip's
+ * lowest clearance is `target`; returns the height added. Over a scene a
+ * lift changes which point is lowest, so it repeats (a few rounds, each
+ * exact where the ground is flat); over z = 0 one round is exact.
+ */
+export function liftOntoGround(sim: Sim, qpos: Float64Array, nq: number, sdf?: SceneSdf | null, target = 0): number {
+  let shift = 0;
+  for (let round = 0; round < (sdf ? 8 : 1); round++) {
+    const d = target - clearances(sim, qpos, nq, sdf).reduce((a, b) => Math.min(a, b), Infinity);
+    for (let o = 2; o < qpos.length; o += nq) qpos[o] += d;
+    shift += d;
+    if (Math.abs(d) < 1e-4) break;
+  }
+  return shift;
+}
+
+/**
+ * Builds the reference. `sim` (a simulation of the same character) is used
+ * to lift the clip so the body's lowest point over it touches z = 0, or with
+ * `sdf` (docs/scenes.md) the scene.
+ */
+export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim, sdf?: SceneSdf | null): TrackingReference {
   const m30 = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
   const desc = character.description;
   const { nq, nv } = desc;
@@ -71,29 +103,8 @@ export function makeReference(motion: ReferenceMotion, character: Character, sim
   const qpos = new Float64Array(frames * nq);
   for (let f = 0; f < frames; f++) poseToQpos(desc, pelvisRest, m30.poses, 72 * f, m30.trans, 3 * f, 0, qpos, f * nq);
 
-  // Ground: the lowest point of the body's geometry over the whole clip on z = 0.
-  const state = new Float64Array(sim.dims.state);
-  let lowest = Infinity;
-  for (let f = 0; f < frames; f++) {
-    state.set(qpos.subarray(f * nq, f * nq + nq), 1);
-    sim.setState(state);
-    lowest = Math.min(lowest, clearance ? clearance(sim) : sim.lowestPoint());
-  }
-  let groundShift = -lowest;
-  // Over uneven ground a lift changes which point is lowest: repeat until the
-  // lowest clearance over the clip is zero (a few rounds; each is exact on flat parts).
-  for (let round = 0; clearance && round < 8; round++) {
-    let low = Infinity;
-    for (let f = 0; f < frames; f++) {
-      state.set(qpos.subarray(f * nq, f * nq + nq), 1);
-      state[3] += groundShift;
-      sim.setState(state);
-      low = Math.min(low, clearance(sim));
-    }
-    groundShift -= low;
-    if (Math.abs(low) < 1e-4) break;
-  }
-  for (let f = 0; f < frames; f++) qpos[f * nq + 2] += groundShift;
+  // Ground: the lowest point of the body's geometry over the whole clip.
+  const groundShift = liftOntoGround(sim, qpos, nq, sdf);
 
   const qvel = new Float64Array(frames * nv);
   for (let f = 0; f < frames; f++) {

@@ -42,7 +42,7 @@ export function sceneReference(core: Core, motion: ReferenceMotion, character: C
   if (!scene) return makeReference(motion, character, sim);
   const sdf = sceneSdf(core, scene, footprint(motion, character.restJoints));
   try {
-    return makeReference(motion, character, sim, (s) => s.sceneClearance(sdf));
+    return makeReference(motion, character, sim, sdf);
   } finally {
     sdf.free();
   }

@@ -215,15 +215,15 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
       { fps: out.fps, frames: out.frames, joints: fkAll(out) },
       { fps: input.fps, frames: input.frames, joints: fkAll(input) },
     ).map((m) => m * 1000);
+    const lowest = lowestPoints(result, reference, sim);
     let report: TrackingReport | null = null;
-    if (result.frames >= 3) report = evaluateTracking(result, reference, sim);
+    if (result.frames >= 3) report = evaluateTracking(result, reference, sim, lowest);
     last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, ''), scene: msg.scene ?? null };
     const s = result.stats;
     const mm = (a: Float64Array): Float64Array => a.map((x) => x * 1000);
     const series: ResultSeries = {
       cost: result.cost.slice(), rootHeight, contacts: result.contacts.slice(), jointError,
-      lowestInput: mm(lowestPoints(sim, reference.qpos.subarray(result.first * reference.nq), reference.nq, result.frames)),
-      lowestOutput: mm(lowestPoints(sim, result.qpos, result.nq, result.frames)),
+      lowestInput: mm(lowest.reference), lowestOutput: mm(lowest.output),
     };
     const qpos = result.qpos.slice(); // the worker keeps its own for export
     post({
