@@ -6,6 +6,7 @@ import { expect, test } from '@playwright/test';
 import { pngStats } from './helpers';
 
 test('the character stands on the grid, simulated live, and the canvas renders', async ({ page }, testInfo) => {
+  test.setTimeout(90_000); // waits for one 10 s restart of the demo on top of the start-up
   const problems: string[] = [];
   page.on('console', (m) => {
     if (m.type() === 'error') problems.push(m.text());
@@ -52,9 +53,22 @@ test('the character stands on the grid, simulated live, and the canvas renders',
   // The character's blue (b − r ≈ 90) is far from the grey ground and grid (b − r < 30).
   expect(stats.characterFraction).toBeGreaterThan(0.01);
 
-  // The demo restarts every 10 s of simulated time, standing again.
-  await expect.poll(simTime, { timeout: 15_000 }).toBeGreaterThan(9);
-  await expect.poll(simTime, { timeout: 5_000 }).toBeLessThan(2);
+  // The demo restarts every 10 s of simulated time, standing again. Watch
+  // the clock in the page for the wrap itself: polling from here for the
+  // 9–10 s window (1 s of wall time) misses it on a busy machine.
+  const lastBeforeRestart = await page.locator('#sim-time').evaluate(
+    (el) =>
+      new Promise<number>((resolve) => {
+        let previous = 0;
+        new MutationObserver(() => {
+          const t = Number(el.textContent!.replace(/[^\d.]/g, ''));
+          if (t < previous - 5) resolve(previous);
+          previous = t;
+        }).observe(el, { childList: true, characterData: true, subtree: true });
+      }),
+  );
+  expect(lastBeforeRestart).toBeGreaterThan(9);
+  expect(await simTime()).toBeLessThan(2);
   const pelvisAfter = Number((await page.locator('#pelvis-height').textContent())!.replace(/[^\d.]/g, ''));
   expect(pelvisAfter).toBeGreaterThan(0.9);
 
