@@ -17,8 +17,11 @@ import { readMotion } from '../../web/src/motion/index';
 import { trim } from '../../web/src/motion/process';
 import type { ReferenceMotion } from '../../web/src/motion/types';
 import {
-  groundOnScene, parsePosePrior, PosePriorError, refineMotion, RefineError, shippedPosePrior, TABLE4_STAGES,
+  groundOnScene, parsePosePrior, PosePriorError, refineMotion, refineRange, RefineError, shippedPosePrior, TABLE4_STAGES,
 } from '../../web/src/refine/index';
+import { trackMotion } from '../../web/src/tracking/session';
+import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
+import { gaussianAroundReference } from '../../web/src/tracking/tracker';
 import { presetDescription, type SceneInput } from '../../web/src/scene/index';
 import { jumpOntoBox, jumpsUpStairs } from '../../web/src/scene/terrain-motions';
 import { footContacts } from '../../web/src/metrics/index';
@@ -52,6 +55,34 @@ describe('kinematic refinement (wasm)', () => {
     expect(r.motion.frames).toBe(150);
     console.log(`demo 0-149 sunk 3 cm: lowest clearance ${(1000 * Math.min(...r.clearanceAfter)).toFixed(2)} mm after, mean joint shift ${(1000 * r.meanJointShift).toFixed(1)} mm, ${r.seconds.toFixed(1)} s, sweeps ${r.stages.map((s) => s.sweeps).join('/')}`);
   }, 120_000);
+
+  it('refines the tracked frames only (tracking with refine): the rest of the clip and its frame numbers stay', async () => {
+    const demo = trim(demoMotion(readFileSync(join(motionDir, 'Boxing_Toes.bvh'), 'utf8')), 0, 120);
+    const input = sunk(demo, 0.03);
+    const r = refineRange(core, input, 40, 69);
+    const grounded = groundOnScene(core, input);  // what tracking does to the clip before it refines
+    expect(r.motion.frames).toBe(120);
+    expect([r.first, r.last]).toEqual([40, 69]);
+    expect(r.result.motion.frames).toBe(30);
+    expect(Math.min(...r.result.clearanceAfter)).toBeGreaterThanOrEqual(-0.005);
+    const same = (a: Float64Array, b: Float64Array, from: number, to: number, w: number): boolean =>
+      a.subarray(w * from, w * to).every((x, i) => x === b[w * from + i]);
+    expect(same(r.motion.poses, grounded.poses, 0, 40, 72) && same(r.motion.poses, grounded.poses, 70, 120, 72)).toBe(true);
+    expect(same(r.motion.trans, grounded.trans, 0, 40, 3) && same(r.motion.trans, grounded.trans, 70, 120, 3)).toBe(true);
+    expect(same(r.motion.poses, grounded.poses, 40, 70, 72)).toBe(false);
+    expect(() => refineRange(core, input, 119, 119)).toThrow(/^refine: frames: expected at least two frames/);
+
+    // the session refines when asked, and tracks the refined reference
+    const settings = { samples: 16, saved: 4, seed: 5, first: 40, last: 44 };
+    const hooks = { distribution: gaussianAroundReference() };
+    const plain = await trackMotion(core, input, spawnNodeWorker, 1, settings, hooks);
+    const refined = await trackMotion(core, input, spawnNodeWorker, 1, settings, { ...hooks, refine: true });
+    expect(plain.refinement).toBeNull();
+    expect(refined.refinement!.motion.frames).toBe(5);
+    expect(refined.reference.frames).toBe(plain.reference.frames);
+    expect(refined.result.first).toBe(40);
+    expect(Array.from(refined.reference.qpos)).not.toEqual(Array.from(plain.reference.qpos));
+  }, 180_000);
 
   it('lifts a real jump onto the box preset, sunk 3 cm, out of the floor and the box', () => {
     const scene: SceneInput = { name: 'box', description: presetDescription('box') };

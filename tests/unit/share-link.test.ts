@@ -7,9 +7,9 @@ import { describe, expect, it } from 'vitest';
 import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/share-link';
 import { defaultSettings } from '../../web/src/ui/settings';
 
-const state = (prior: boolean): ShareState => ({
+const state = (prior: boolean, refine = false): ShareState => ({
   source: { kind: 'demo' },
-  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior },
+  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior, refine },
   run: true,
 });
 
@@ -37,5 +37,16 @@ describe('share link', () => {
     expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&prior=yes', true))
       .toThrow("shared link: prior: 0 or 1 expected, got 'yes'");
     expect(decodeShare(encodeShare(state(false)), false)!.settings.prior).toBe(false);
+  });
+
+  it('carries the refine switch; links without it do not refine; a malformed one names the field', () => {
+    const text = encodeShare(state(false, true));
+    expect(text).toContain('refine=1');
+    expect(decodeShare(text, false)).toEqual(state(false, true));
+    expect(encodeShare(state(false))).not.toContain('refine');
+    expect(decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29', false)!.settings.refine).toBe(false);
+    expect(defaultSettings(true).refine).toBe(false);
+    expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&refine=2', false))
+      .toThrow("shared link: refine: 0 or 1 expected, got '2'");
   });
 });

@@ -25,6 +25,7 @@ import { SceneMesh } from './view/scene-mesh';
 import { SkinnedBody } from './view/skinned-body';
 import { MAX_CANDIDATES, MAX_SAVED_DRAWN, MotionStage } from './view/stage';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
+import type { CharacterDescription } from './engine/core';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
 import type { SceneSource } from './workers/scene-request';
@@ -181,6 +182,8 @@ interface CurrentMotion {
   frames: number;
 }
 let current: CurrentMotion = { source: { kind: 'demo' }, name: 'demo', frames: 0 };
+/** the character the current reference is drawn with (the tracker worker's last load) */
+let description: CharacterDescription | null = null;
 let loadId = 0;
 let afterLoad: (() => void) | null = null;
 let tracking = false;
@@ -298,6 +301,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('motion-status').textContent = m.warnings.length ? `warnings: ${m.warnings.join('; ')}` : '';
       $('reference-hash').textContent = m.referenceHash;
       clearResult();
+      description = m.description;
       stage.setReference(m.description, m.poses);
       view?.precompile(stage.group);
       timeline.setLength(m.frames);
@@ -335,6 +339,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       );
       $('track-hash').textContent = m.hash;
       $('track-hash').title = `reference hash ${m.referenceHash}`;
+      if (m.referencePoses && description) stage.setReference(description, m.referencePoses); // the refined reference
       stage.setResult(m.poses, m.first);
       updateIdleVisible();
       timeline.setLength(m.frames, m.failedFrames);
@@ -419,6 +424,13 @@ function endTracking(status: string): void {
   settingsForm.setEnabled(true);
 }
 
+// One core is left to the page (its thread, and the browser's GPU process
+// that draws the view): with every core sampling, the page's thread waits
+// for the CPU and a frame can take a second to come out.
+function samplerWorkers(): number {
+  return Math.max(1, Math.min(4, (navigator.hardwareConcurrency || 2) - 1));
+}
+
 function startTracking(): void {
   if (tracking) return;
   let settings;
@@ -442,8 +454,8 @@ function startTracking(): void {
     ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
     : current.source;
   const request = {
-    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, candidates: MAX_SAVED_DRAWN,
-    joints: body.active?.joints ?? null, workers: Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2)), scene: scenePanel.scene,
+    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, refine: settings.refine, candidates: MAX_SAVED_DRAWN,
+    joints: body.active?.joints ?? null, workers: samplerWorkers(), scene: scenePanel.scene,
   };
   send(request, source.kind === 'file' ? [source.bytes.buffer] : []);
   updateShareLink();
@@ -535,7 +547,7 @@ button('share-copy').addEventListener('click', async () => {
     $('share-status').textContent = 'select and copy the link above';
   }
 });
-for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior']) input(id).addEventListener('change', updateShareLink);
+for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine']) input(id).addEventListener('change', updateShareLink);
 
 function openFromLink(): void {
   let state: ShareState | null = null;

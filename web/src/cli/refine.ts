@@ -24,18 +24,23 @@ export interface RefineCliOptions {
 
 const mm = (m: number): string => (1000 * m).toFixed(1);
 
-/** The summary `mocon refine` prints: per stage the terms, then what changed. */
-export function refineSummary(r: RefineResult, sceneName: string, out: string): string {
+/** What a refinement changed, one line (also in `mocon track --refine`'s summary). */
+export function refineChange(r: RefineResult): string {
   const low = (c: Float64Array): number => c.reduce((a, b) => Math.min(a, b), Infinity);
   const sinking = (c: Float64Array): number => c.filter((v) => v < -0.005).length;
+  return `lowest clearance above the scene: input ${mm(low(r.clearanceBefore))} mm, refined ${mm(low(r.clearanceAfter))} mm` +
+    ` | frames more than 5 mm in it: ${sinking(r.clearanceBefore)} -> ${sinking(r.clearanceAfter)}` +
+    ` | mean joint shift ${mm(r.meanJointShift)} mm`;
+}
+
+/** The summary `mocon refine` prints: per stage the terms, then what changed. */
+export function refineSummary(r: RefineResult, sceneName: string, out: string): string {
   const lines = [
     `refined ${r.motion.frames} frames at 30 Hz in ${r.seconds.toFixed(1)} s on ${sceneName} -> ${out}`,
     ...r.stages.map((s, i) =>
       `  stage ${i + 1}: data ${s.data.toExponential(3)}  prior ${s.prior.toExponential(3)}  shape ${s.shape.toExponential(3)}  ` +
       `kinetic ${s.kinetic.toExponential(3)}  interaction ${s.interaction.toExponential(3)}  (${s.sweeps} sweeps)`),
-    `lowest clearance above the scene: input ${mm(low(r.clearanceBefore))} mm, refined ${mm(low(r.clearanceAfter))} mm` +
-      ` | frames more than 5 mm in it: ${sinking(r.clearanceBefore)} -> ${sinking(r.clearanceAfter)}` +
-      ` | mean joint shift ${mm(r.meanJointShift)} mm`,
+    refineChange(r),
   ];
   return lines.join('\n');
 }

@@ -16,6 +16,7 @@ import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { refineChange } from './refine';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import type { Core } from '../engine/core';
 import type { ReferenceMotion } from '../motion/types';
@@ -30,6 +31,8 @@ export interface TrackOptions {
   prior?: string | false;
   /** --scene stairs|box|slope|FILE.obj|.glb|.gltf; absent: the flat ground */
   scene?: string;
+  /** --refine: refine the tracked frames kinematically first (seed Sec. 1.5) */
+  refine?: boolean;
 }
 
 function int(name: string, v: string, min: number, max: number): number {
@@ -65,7 +68,7 @@ export function trackSettings(
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
 export async function trackWithProgress(
   core: Core, motion: ReferenceMotion, settings: Partial<TrackSettings>, workers: number,
-  o: { quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution; scene?: SceneInput | null } = {},
+  o: { quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution; scene?: SceneInput | null; refine?: boolean } = {},
 ): Promise<SessionResult> {
   const bar = o.quiet ? null : new SingleBar({
     format: `${o.label ?? 'tracking'} [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}`,
@@ -77,6 +80,7 @@ export async function trackWithProgress(
       signal: o.signal,
       distribution: o.distribution,
       scene: o.scene,
+      refine: o.refine,
       onProgress: (p) => {
         if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
         started = true;
@@ -104,7 +108,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const scene = o.scene === undefined ? null : await sceneFromArg(core, o.scene, (p) => readFileSync(p));
   const prior = await nodePrior(o.prior);
   const session = await withGracefulStop('stopping after this frame', log, (signal) =>
-    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution, scene }))
+    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution, scene, refine: o.refine }))
     .finally(() => prior.release());
   const { result, reference: ref } = session;
   writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat, scene));
@@ -115,7 +119,9 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}\nresult hash ${hash}\nreference hash ${referenceHash}`,
+      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}` +
+      (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
+      `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
   return { result, hash };
 }
@@ -139,6 +145,7 @@ export function registerTrack(program: Command): void {
     .option('--quiet', 'no progress bar')
     .option('--prior <file>', 'learned sampling prior (.onnx, its .json beside it; default: models/prior.onnx when it exists)')
     .option('--no-prior', 'sample a Gaussian around the reference instead of the prior')
+    .option('--refine', 'refine the tracked frames kinematically before tracking (seed Sec. 1.5, Table 4; docs/scenes.md)')
     .option('--scene <scene>', `scene to track in: ${PRESET_NAMES.join(', ')} (docs/scenes.md) or a terrain mesh (.obj, .glb, .gltf, y-up); default the flat ground`)
     .action(async (input: string, o: TrackOptions) => {
       const { result } = await runTrack(input, o);

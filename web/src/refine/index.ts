@@ -8,7 +8,7 @@
 import shipped from '../../../models/pose-prior.json';
 import { Scene, type Character, type Core, type CoreModule, type SceneSdf, type Sim } from '../engine/core';
 import { fkAll } from '../motion/fk';
-import { resample } from '../motion/process';
+import { resample, trim } from '../motion/process';
 import { axisAngleFromQuat } from '../motion/rotation';
 import { POSE_WIDTH, type ReferenceMotion } from '../motion/types';
 import { sceneSdf, type SceneInput } from '../scene/index';
@@ -283,4 +283,35 @@ export function refineMotion(core: Core, motion: ReferenceMotion, opts: RefineOp
     refiner?.free();
     p.free();
   }
+}
+
+/** A clip whose frames [first, last] (30 Hz) were refined, and that refinement's report. */
+export interface RangeRefinement {
+  /** the whole clip at 30 Hz, on the scene, with frames first..last replaced by their refinement */
+  motion: ReferenceMotion;
+  result: RefineResult;
+  first: number;
+  last: number;
+}
+
+/**
+ * What tracking with refinement tracks: the clip at 30 Hz set on the scene
+ * as the tracker sets it (lowest point over the clip touching it), then the
+ * tracked frames refined and put back in place, so frame numbers, the
+ * frames outside the range and the ground the tracker finds stay as they
+ * were. Refining only the tracked frames keeps a 30-frame run on a long
+ * clip to a second or two.
+ */
+export function refineRange(core: Core, motion: ReferenceMotion, first: number, last: number, opts: RefineOptions = {}): RangeRefinement {
+  checkMotion(motion);
+  const m30 = groundOnScene(core, Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE), opts);
+  const a = Math.max(0, Math.floor(first));
+  const b = Math.min(m30.frames - 1, Number.isFinite(last) ? Math.floor(last) : m30.frames - 1);
+  if (!(b > a)) throw new RefineError('frames', `at least two frames in [${first}, ${last}] of a ${m30.frames}-frame clip at 30 Hz`);
+  const result = refineMotion(core, trim(m30, a, b + 1), opts);
+  const trans = m30.trans.slice();
+  const poses = m30.poses.slice();
+  trans.set(result.motion.trans, 3 * a);
+  poses.set(result.motion.poses, POSE_WIDTH * a);
+  return { motion: { ...m30, trans, poses }, result, first: a, last: b };
 }

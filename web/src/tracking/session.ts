@@ -4,6 +4,7 @@
 import { Scene, type Character, type Core, type Sim } from '../engine/core';
 import { sceneSdf, type SceneInput } from '../scene/index';
 import type { ReferenceMotion } from '../motion/types';
+import { refineRange, type RefineResult } from '../refine/index';
 import { SamplerPool, type Spawn } from './pool';
 import { makeReference, type TrackingReference } from './reference';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, track, type PhysicalMotion, type TrackHooks, type TrackSettings } from './tracker';
@@ -11,6 +12,8 @@ import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, track, type PhysicalMotion, type Tra
 export interface SessionResult {
   result: PhysicalMotion;
   reference: TrackingReference;
+  /** what the refinement did, when asked for */
+  refinement: RefineResult | null;
 }
 
 export interface SessionHooks extends TrackHooks {
@@ -18,6 +21,8 @@ export interface SessionHooks extends TrackHooks {
   joints?: readonly number[] | null;
   /** the scene to track in (docs/scenes.md); default the flat ground at z = 0 */
   scene?: SceneInput | null;
+  /** refine the tracked frames kinematically first (seed Sec. 1.5, web/src/refine): the reference is then the refined motion */
+  refine?: boolean;
 }
 
 /** x-y rectangle the pelvis covers over the clip. */
@@ -57,8 +62,9 @@ export async function trackMotion(
   const scene = hooks.scene ? Scene.create(core, hooks.scene.description) : undefined;
   const character = core.buildCharacter(joints ?? undefined, {}, scene);
   try {
+    const refined = hooks.refine ? refineRange(core, motion, s.first, s.last, { scene: hooks.scene, joints }) : null;
     const sim = character.simulate();
-    const reference = sceneReference(core, motion, character, sim, scene);
+    const reference = sceneReference(core, refined ? refined.motion : motion, character, sim, scene);
     sim.free();
     if (s.first >= reference.frames - 1) {
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);
@@ -68,7 +74,7 @@ export async function trackMotion(
       scene: hooks.scene ? Array.from(hooks.scene.description) : null,
     });
     try {
-      return { result: await track(reference, pool, s, hooks), reference };
+      return { result: await track(reference, pool, s, hooks), reference, refinement: refined?.result ?? null };
     } finally {
       pool.close();
     }

@@ -14,10 +14,12 @@ export interface Settings {
   last: number;
   /** sample around the learned prior (true) or a Gaussian around the reference (false) */
   prior: boolean;
+  /** refine the tracked frames kinematically before tracking (seed Sec. 1.5; `mocon track --refine`) */
+  refine: boolean;
 }
 
 export const defaultSettings = (priorAvailable: boolean): Settings =>
-  ({ samples: 1000, saved: 20, seed: 1, first: 0, last: 89, prior: priorAvailable });
+  ({ samples: 1000, saved: 20, seed: 1, first: 0, last: 89, prior: priorAvailable, refine: false });
 
 export class SettingsError extends Error {
   constructor(readonly field: string, message: string) {
@@ -45,13 +47,14 @@ export function parseFrameRange(field: string, v: string): [number, number] {
   return [a, b];
 }
 
-/** What a form or a link gives; prior: '1', '0', or null for the default. */
+/** What a form or a link gives; prior and refine: '1', '0', or null for the default. */
 export interface RawSettings {
   samples: string;
   saved: string;
   seed: string;
   frames: string;
   prior: string | null;
+  refine: string | null;
 }
 
 /** Checks a full settings object (from the form or a link). */
@@ -66,12 +69,13 @@ export function validateSettings(raw: RawSettings, priorAvailable: boolean, pref
   if (prior && !priorAvailable) {
     throw new SettingsError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
   }
-  return { samples, saved, seed, first, last, prior };
+  if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new SettingsError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
+  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1' };
 }
 
-/** The settings the tracker takes (the prior travels in the request on its own). */
-export function trackSettings(s: Settings): Omit<Settings, 'prior'> {
-  const { prior: _prior, ...rest } = s;
+/** The settings the tracker takes (the prior and the refinement travel in the request on their own). */
+export function trackSettings(s: Settings): Omit<Settings, 'prior' | 'refine'> {
+  const { prior: _prior, refine: _refine, ...rest } = s;
   return rest;
 }
 
@@ -83,6 +87,7 @@ export class SettingsForm {
     seed: input('track-seed'),
     frames: input('track-frames'),
     prior: input('track-prior'),
+    refine: input('track-refine'),
   };
 
   constructor(readonly priorAvailable: boolean) {
@@ -98,6 +103,7 @@ export class SettingsForm {
     const f = this.fields;
     return validateSettings({
       samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value, prior: f.prior.checked ? '1' : '0',
+      refine: f.refine.checked ? '1' : '0',
     }, this.priorAvailable);
   }
 
@@ -107,6 +113,7 @@ export class SettingsForm {
     this.fields.seed.value = String(s.seed);
     this.fields.frames.value = `${s.first}:${s.last}`;
     this.fields.prior.checked = s.prior;
+    this.fields.refine.checked = s.refine;
   }
 
   setEnabled(on: boolean): void {

@@ -74,12 +74,13 @@ export function encodeShare(state: ShareState): string {
   p.set('seed', String(s.seed));
   p.set('frames', `${s.first}:${s.last}`);
   p.set('prior', s.prior ? '1' : '0');
+  if (s.refine) p.set('refine', '1');
   if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'scene', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'scene', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -118,7 +119,7 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   let settings: Settings;
   try {
     settings = validateSettings(
-      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior') }, priorAvailable);
+      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine') }, priorAvailable);
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
     throw new Error(`shared link: ${(e as Error).message}`);

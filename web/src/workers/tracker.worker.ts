@@ -41,7 +41,7 @@ export type TrackerRequest =
   | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null }
   /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
   /** prior false: sample a Gaussian around the reference instead of the learned prior (the default, as in the CLI) */
-  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; prior?: boolean; scene?: SceneInput | null }
+  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; prior?: boolean; scene?: SceneInput | null; refine?: boolean }
   /** bytes null: new betas for the model loaded last */
   | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
   | { type: 'scene'; id: number; source: SceneSource }
@@ -90,6 +90,8 @@ export type TrackerMessage =
     first: number;
     /** frames × nbody × 7 body poses of the result */
     poses: Float64Array;
+    /** when the run refined its reference first: the refined reference posed (frames × nbody × 7, the new ghost); else null */
+    referencePoses: Float64Array | null;
     series: ResultSeries;
     /** null when the result is too short to measure */
     report: TrackingReport | null;
@@ -176,8 +178,9 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
   try {
     const wanted = Math.max(0, Math.floor(msg.candidates ?? 0));
     const S = sim.dims.state;
-    const { result, reference } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, msg.settings, {
+    const { result, reference, refinement } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, msg.settings, {
       signal: abort.signal,
+      refine: msg.refine,
       joints: msg.joints,
       scene: msg.scene,
       distribution: prior ? priorDistribution(prior.run) : undefined,
@@ -226,11 +229,12 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
       lowestInput: mm(lowest.reference), lowestOutput: mm(lowest.output),
     };
     const qpos = result.qpos.slice(); // the worker keeps its own for export
+    const referencePoses = refinement ? posesOf(sim, reference.qpos, reference.nq, reference.frames) : null;
     post({
       type: 'done', hash, referenceHash, success: result.success, cancelled: result.cancelled, frames: result.frames,
       failedFrames: result.failedFrames, seconds: s.seconds, samplesPerSecond: s.samplesEvaluated / s.seconds,
-      qpos, nq: result.nq, first: result.first, poses, series, report,
-    }, [qpos.buffer, poses.buffer, series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer,
+      qpos, nq: result.nq, first: result.first, poses, referencePoses, series, report,
+    }, [qpos.buffer, poses.buffer, ...(referencePoses ? [referencePoses.buffer] : []), series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer,
       series.lowestInput.buffer, series.lowestOutput.buffer]);
   } finally {
     abort = null;
