@@ -67,9 +67,10 @@ test('sampler workers that fail end the run with a readable message; the motion 
     await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
     for (const [k, v] of Object.entries({ samples: '24', saved: '4', seed: '1', frames: '0:5' })) await page.fill(`#track-${k}`, v);
     await page.click('#track-start');
-    // The sampler's uncaught error reaches the tracker worker too (its pool
-    // does not stop it there), so the page reports either.
-    await expect(page.locator('#track-status')).toHaveText(/^(Tracking failed: |tracking stopped: the tracker worker failed)/, { timeout: 60_000 });
+    // The pool handles the sampler's error (it replaces the worker, reruns
+    // the batch, and gives up after its bounded restarts): the run fails, the
+    // tracker worker does not.
+    await expect(page.locator('#track-status')).toHaveText(/^Tracking failed: /, { timeout: 60_000 });
     await expect(page.locator('#messages')).toContainText('injected failure of sampler.worker');
     await expect(page.locator('#messages li')).toHaveCount(1); // one failure, one message
     console.log(`${await page.locator('#track-status').textContent()} | ${await page.locator('#messages').textContent()}`);

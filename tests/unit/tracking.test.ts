@@ -11,7 +11,7 @@ import { EngineError, type Character, type Core } from '../../web/src/engine/cor
 import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
 import { demoMotion } from '../../web/src/motion/demo';
 import { readMotion } from '../../web/src/motion/index';
-import { SamplerPool } from '../../web/src/tracking/pool';
+import { SamplerPool, type WorkerPort } from '../../web/src/tracking/pool';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
@@ -107,6 +107,42 @@ describe('tracker inputs and failures', () => {
       expect(pool.reruns).toBe(1);
       expect(result.stats.workerRestarts).toBe(1);
       expect(await resultHash(result)).toBe(expected);
+    } finally {
+      pool.close();
+    }
+  });
+
+  it('a worker that cannot start is an error, not a restart loop: at creation, and as a replacement', async () => {
+    // a port whose script fails as it loads (a broken bundle, no wasm)
+    let starts = 0;
+    const broken = (): WorkerPort => {
+      starts++;
+      let fail: (e: Error) => void = () => {};
+      return {
+        post: () => setTimeout(() => fail(new Error('injected start failure')), 0),
+        onMessage: () => {},
+        onFailure: (cb) => (fail = cb),
+        terminate: () => {},
+      };
+    };
+    await expect(SamplerPool.create(2, broken, init)).rejects.toThrow('sampler worker failed to start: injected start failure');
+    expect(starts).toBe(2); // not replaced
+
+    // two good workers; the replacement of the one that dies mid-batch cannot start
+    let spawned = 0;
+    const pool = await SamplerPool.create(2, () => (spawned++ < 2 ? spawnNodeWorker() : broken()), init);
+    try {
+      let killed = false;
+      const run = track(ref, pool, small, {
+        onProgress: (p) => {
+          if (!killed && p.done === 2) {
+            killed = true;
+            pool.crashWhenBusyForTest(0);
+          }
+        },
+      });
+      await expect(run).rejects.toThrow('sampler worker failed to start: injected start failure');
+      expect(spawned).toBe(3);
     } finally {
       pool.close();
     }

@@ -8,7 +8,13 @@ export const spawnBrowserWorker: Spawn = (): WorkerPort => {
     post: (msg) => w.postMessage(msg),
     onMessage: (cb) => w.addEventListener('message', (ev: MessageEvent<FromWorker>) => cb(ev.data)),
     onFailure: (cb) => {
-      w.addEventListener('error', (ev) => cb(new Error(ev.message || 'sampler worker failed')));
+      w.addEventListener('error', (ev) => {
+        // handled here (the pool replaces the worker and reruns its batch, or
+        // ends the run with this message): not also an uncaught error of the
+        // tracker worker
+        ev.preventDefault();
+        cb(new Error(ev.message || 'sampler worker failed'));
+      });
       w.addEventListener('messageerror', () => cb(new Error('sampler worker message could not be read')));
     },
     terminate: () => w.terminate(),

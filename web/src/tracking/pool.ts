@@ -96,7 +96,12 @@ export class SamplerPool {
       resolveReady = res;
       rejectReady = rej;
     });
+    ready.catch(() => {}); // a replacement's start failure is handled by startFailed, not by an awaiter
     const slot: Slot = { port, ready, isReady: false, busy: false, generation };
+    const startFailed = (err: Error): void => {
+      rejectReady(err);
+      this.startFailed(index, slot, err);
+    };
     port.onMessage((msg) => {
       if (this.slots[index] !== slot) return; // a replaced worker's late message
       if (msg.type === 'ready') {
@@ -108,7 +113,7 @@ export class SamplerPool {
       } else if (msg.type === 'optimized') {
         this.finish(msg.id, { mean: msg.mean, std: msg.std, record: msg.record, evaluations: msg.evaluations, seconds: msg.seconds });
       } else if (msg.id === null) {
-        rejectReady(new Error(`sampler worker failed to start: ${msg.message}`));
+        startFailed(new Error(`sampler worker failed to start: ${msg.message}`));
       } else {
         // an error inside a run is a bad input, not a dead worker: fail the batch
         const entry = this.running.get(msg.id);
@@ -122,7 +127,9 @@ export class SamplerPool {
     });
     port.onFailure((err) => {
       if (this.closed || this.slots[index] !== slot) return;
-      this.replace(index, err);
+      // one that dies before it is ready would die again: not replaced
+      if (!slot.isReady) startFailed(new Error(`sampler worker failed to start: ${err.message}`));
+      else this.replace(index, err);
     });
     port.post(this.init);
     return slot;
@@ -144,6 +151,27 @@ export class SamplerPool {
       }
     }
     this.slots[index] = this.startWorker(index, old.generation + 1);
+  }
+
+  /**
+   * A worker that cannot start. While the pool is created, create() rejects
+   * with the error (its ready promise); a replacement that cannot start ends
+   * the pool: every batch waiting or running fails with the error, instead
+   * of waiting for a worker that will never come.
+   */
+  private startFailed(index: number, slot: Slot, err: Error): void {
+    slot.port.terminate();
+    if (this.closed || this.slots[index] !== slot || slot.generation === 0) return;
+    this.failAll(err);
+  }
+
+  private failAll(err: Error): void {
+    this.closed = true;
+    for (const s of this.slots) s.port.terminate();
+    for (const { job } of this.running.values()) job.reject(err);
+    for (const job of this.queue) job.reject(err);
+    this.running.clear();
+    this.queue = [];
   }
 
   private finish(id: number, result: RunResult | OptimizeResult): void {
@@ -196,11 +224,6 @@ export class SamplerPool {
   }
 
   close(): void {
-    this.closed = true;
-    for (const s of this.slots) s.port.terminate();
-    for (const { job } of this.running.values()) job.reject(new Error('sampler pool closed'));
-    for (const job of this.queue) job.reject(new Error('sampler pool closed'));
-    this.running.clear();
-    this.queue = [];
+    this.failAll(new Error('sampler pool closed'));
   }
 }
