@@ -3,10 +3,11 @@
   python training/export.py [--checkpoint C] [--onnx models/prior.onnx] [--json models/prior.json]
 
 The graph holds the features and the normalisation, so a host feeds the raw
-114-D vectors. Before writing prior.json the exported graph is run in
+114-D vectors; batch norms are folded into their linear layers. Before writing prior.json the exported graph is run in
 onnxruntime on the validation rows and compared with PyTorch.
 """
 import argparse
+import copy
 import hashlib
 import json
 import os
@@ -15,6 +16,8 @@ import numpy as np
 import onnx
 import onnxruntime
 import torch
+from torch import nn
+from torch.nn.utils.fusion import fuse_linear_bn_eval
 
 from model import STATE_DIM, TARGET_DIM, Prior
 
@@ -39,10 +42,28 @@ def load_model(ckpt):
     return model.eval()
 
 
+def folded(model):
+    """A copy with each batch norm folded into the linear layer before it (exact in eval mode):
+    fewer graph nodes and one pass less over the activations per layer."""
+    m = copy.deepcopy(model).eval()
+    for name in ("encoder", "pose_decoder", "std_decoder"):
+        layers, out = list(getattr(m, name)), []
+        while layers:
+            layer = layers.pop(0)
+            if isinstance(layer, nn.Linear) and layers and isinstance(layers[0], nn.BatchNorm1d):
+                layer = fuse_linear_bn_eval(layer, layers.pop(0))
+            out.append(layer)
+        setattr(m, name, nn.Sequential(*out))
+    return m
+
+
 def export_onnx(model, path):
+    """The graph of `model` with its batch norms folded; parity is checked against `model` itself."""
     x = torch.zeros(4, STATE_DIM)
+    with torch.no_grad():
+        exported = folded(model)
     torch.onnx.export(
-        model, (x, x, x), path, input_names=INPUTS, output_names=OUTPUTS, opset_version=OPSET,
+        exported, (x, x, x), path, input_names=INPUTS, output_names=OUTPUTS, opset_version=OPSET,
         dynamic_axes={n: {0: "batch"} for n in INPUTS + OUTPUTS}, dynamo=False,
     )
     onnx.checker.check_model(onnx.load(path))

@@ -26,24 +26,25 @@ FEATURE_DIM = 3 * FEATURES_PER_STATE
 EPS = 1e-12
 
 
-def rotation_matrix(aa):
-    """Rodrigues: (..., 3) axis-angle -> (..., 3, 3)."""
+def first_two_columns(aa):
+    """Rodrigues for the columns R e_x and R e_y of the rotation of (..., 3) axis-angles, each (..., 3).
+    Only these enter the features; written with slices and element-wise ops, no 3 x 3 matrices, because
+    onnxruntime-web's time on this small graph goes to the number of nodes rather than to arithmetic."""
     theta = torch.sqrt((aa * aa).sum(-1, keepdim=True) + EPS)
     k = aa / theta
-    kx, ky, kz = k[..., 0], k[..., 1], k[..., 2]
-    zero = torch.zeros_like(kx)
-    K = torch.stack([zero, -kz, ky, kz, zero, -kx, -ky, kx, zero], -1).reshape(*aa.shape[:-1], 3, 3)
-    s = torch.sin(theta)[..., None]
-    c = torch.cos(theta)[..., None]
-    eye = torch.eye(3, dtype=aa.dtype, device=aa.device)
-    return eye + s * K + (1 - c) * (K @ K)
+    kx, ky, kz = k[..., 0:1], k[..., 1:2], k[..., 2:3]
+    c, s = torch.cos(theta), torch.sin(theta)
+    t = 1 - c
+    col_x = torch.cat([c + kx * kx * t, kx * ky * t + kz * s, kx * kz * t - ky * s], -1)
+    col_y = torch.cat([kx * ky * t - kz * s, c + ky * ky * t, ky * kz * t + kx * s], -1)
+    return col_x, col_y
 
 
 def heading(reference):
-    """cos and sin of the reference root's heading: its body x axis (the subject's left) projected on the floor."""
-    left = rotation_matrix(reference[:, 3:6])[:, :, 0]
-    norm = torch.sqrt(left[:, 0] ** 2 + left[:, 1] ** 2 + EPS)
-    return left[:, 0] / norm, left[:, 1] / norm
+    """cos and sin (each (batch, 1)) of the reference root's heading: its body x axis (the subject's left) on the floor."""
+    left, _ = first_two_columns(reference[:, 3:6])
+    norm = torch.sqrt(left[:, 0:1] ** 2 + left[:, 1:2] ** 2 + EPS)
+    return left[:, 0:1] / norm, left[:, 1:2] / norm
 
 
 def to_heading(x, y, c, s):
@@ -51,23 +52,24 @@ def to_heading(x, y, c, s):
 
 
 def state_features(v, origin_xy, c, s):
-    """117 heading-invariant numbers of one 114-D state (layout above)."""
-    px, py = to_heading(v[:, 0] - origin_xy[:, 0], v[:, 1] - origin_xy[:, 1], c, s)
-    R = rotation_matrix(v[:, 3:6])
-    # heading rotation H = [[c, -s, 0], [s, c, 0], [0, 0, 1]]; H^T R keeps tilt and relative yaw
-    r0x, r0y = to_heading(R[:, 0, :], R[:, 1, :], c[:, None], s[:, None])
-    local_rot = torch.stack([r0x, r0y, R[:, 2, :]], 1)[:, :, :2].reshape(-1, 6)
-    vx, vy = to_heading(v[:, 57], v[:, 58], c, s)
-    return torch.cat([
-        px[:, None], py[:, None], v[:, 2:3], local_rot, v[:, 6:57],
-        vx[:, None], vy[:, None], v[:, 59:60], v[:, 60:114],
-    ], 1)
+    """117 heading-invariant numbers per 114-D state (layout above); v is (..., 114), c and s (..., 1)."""
+    p = to_heading(v[..., 0:1] - origin_xy[..., 0:1], v[..., 1:2] - origin_xy[..., 1:2], c, s)
+    col_x, col_y = first_two_columns(v[..., 3:6])
+    # heading rotation H = [[c, -s, 0], [s, c, 0], [0, 0, 1]]; rows of H^T R, first two columns: tilt and relative yaw
+    row0 = torch.cat([col_x[..., 0:1], col_y[..., 0:1]], -1)
+    row1 = torch.cat([col_x[..., 1:2], col_y[..., 1:2]], -1)
+    r0x, r0y = to_heading(row0, row1, c, s)
+    row2 = torch.cat([col_x[..., 2:3], col_y[..., 2:3]], -1)
+    vel = to_heading(v[..., 57:58], v[..., 58:59], c, s)
+    return torch.cat([p[0], p[1], v[..., 2:3], r0x, r0y, row2, v[..., 6:57], vel[0], vel[1], v[..., 59:114]], -1)
 
 
 def features(state, reference_prev, reference):
+    """The three states' features side by side (batch, 3 x 117), computed on the three stacked at once."""
     c, s = heading(reference)
-    origin = reference[:, 0:2]
-    return torch.cat([state_features(v, origin, c, s) for v in (state, reference_prev, reference)], 1)
+    v = torch.stack([state, reference_prev, reference], 1)  # (batch, 3, 114)
+    f = state_features(v, reference[:, None, 0:2], c[:, None], s[:, None])
+    return f.reshape(-1, FEATURE_DIM)
 
 
 def mlp(sizes, slope, last_plain):
