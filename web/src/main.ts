@@ -49,7 +49,7 @@ function createView(): SceneView | null {
       ev.preventDefault();
       showEngineError('The 3D view lost its WebGL context (GPU reset or too many pages using WebGL); reload the page.');
     });
-    view.start();
+    // Not started yet: the first render waits for the first motion (startView).
     return view;
   } catch (e) {
     showEngineError(`3D view unavailable: ${errorText(e)}. The simulation still runs; WebGL is needed to draw it.`);
@@ -58,6 +58,12 @@ function createView(): SceneView | null {
 }
 
 const view = createView();
+// The render loop starts once the first motion has loaded or failed to. A
+// frame drawn before that shows an empty ground, and here (software WebGL)
+// its commit holds the page's thread for half a second, which delays the
+// tracker worker's start and so the demo: measured, the worker thread began
+// 1.18 s after navigation behind that frame.
+const startView = (): void => view?.start();
 const stage = new MotionStage();
 view?.world.add(stage.group);
 const sceneMesh = new SceneMesh();
@@ -217,6 +223,7 @@ function tracker(): Worker {
     messages.show(`Tracker worker failed: ${e.message || 'could not start (see the browser console)'}`);
     w.terminate();
     trackerWorker = null;
+    startView();
     if (tracking) endTracking('tracking stopped: the tracker worker failed');
     else updateIdleVisible();
   };
@@ -302,6 +309,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('reference-hash').textContent = m.referenceHash;
       clearResult();
       description = m.description;
+      startView();
       stage.setReference(m.description, m.poses);
       view?.precompile(stage.group);
       timeline.setLength(m.frames);
@@ -314,6 +322,7 @@ function onTrackerMessage(m: TrackerMessage): void {
     }
     case 'load-error':
       if (m.id !== loadId) return;
+      startView();
       updateIdleVisible();
       pendingSource = null;
       afterLoad = null;
