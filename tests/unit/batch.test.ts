@@ -298,6 +298,15 @@ describe('mocon batch (CLI)', () => {
     // a stray sidecar of other settings shows up in the report
     writeFileSync(join(out, 'x.meta.json'), JSON.stringify({ ...first, input: 'x' }));
     expect(formatReport(batchReport(out))).toMatch(/WARNING: 2 different settings/);
+
+    // refining first is part of the key: redone, and its sidecar says so
+    const refined = start(['batch', list, '--out', out, ...TRACK.map((v) => (v === '3' ? '4' : v)), '--refine']);
+    expect(await refined.done).toBe(0);
+    expect(refined.err()).toMatch(/refined first/);
+    expect(refined.err()).toMatch(/a\/clip1\.json: .*\(redone: settings changed\)/);
+    const third = sidecars(out).find((c) => c.input !== 'x')!;
+    expect((third.settings.refine as { stages: unknown[] }).stages).toHaveLength(4);
+    expect(second.settings.refine).toBeUndefined();
   });
 
   it('stops on SIGTERM (a Kubernetes pod being deleted) without writing the clip in progress', async () => {

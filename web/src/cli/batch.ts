@@ -23,6 +23,7 @@ import { readMotion } from '../motion/index';
 import { evaluateTracking } from '../tracking/evaluate';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
 import { encodeResult } from '../tracking/export';
+import { TABLE4_STAGES } from '../refine/index';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import { trackerOptions, trackSettings, trackWithProgress } from './track';
 
@@ -31,6 +32,8 @@ export interface BatchOptions {
   quiet?: boolean; list?: boolean;
   /** --scene: one scene for every input (docs/scenes.md); absent: the flat ground */
   scene?: string;
+  /** --refine: refine each input's tracked frames kinematically first (seed Sec. 1.5), as `mocon track --refine` */
+  refine?: boolean;
 }
 
 export interface BatchSummary {
@@ -57,7 +60,7 @@ function checkEngine(key: RunKey): void {
   }
 }
 
-export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null): Promise<RunKey> {
+export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null, refine = false): Promise<RunKey> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
   return {
     settings: {
@@ -65,6 +68,8 @@ export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf:
       weights: DEFAULT_WEIGHTS, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
       // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
       scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,
+      // refined first: the Table 4 stages; not refined: no key (earlier sidecars stay complete)
+      refine: refine ? { stages: TABLE4_STAGES } : undefined,
     },
     engine: {
       version: core.version(),
@@ -98,13 +103,13 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
 
   const character = core.buildCharacter();
   const sim = character.simulate();
-  const key = await runKey(core, settings, character.mjcf, scene);
+  const key = await runKey(core, settings, character.mjcf, scene, o.refine === true);
   const summary: BatchSummary = { shard, items: mine.length, tracked: 0, skipped: 0, failed: 0, stopped: null };
 
   const removed = removeStaleTemporaries(dir);
   log(`batch ${manifest.source}: ${manifest.entries.length} inputs, shard ${shardName} has ${mine.length} | ${core.version()} | ` +
     `${settings.samples} samples, ${settings.saved} saved, seed ${settings.seed}, ${workers} worker${workers > 1 ? 's' : ''} | ` +
-    `scene: ${sceneSummary(scene)} | out ${dir}` +
+    `scene: ${sceneSummary(scene)}${o.refine ? ' | refined first' : ''} | out ${dir}` +
     (removed.length ? ` | removed ${removed.length} temporary file${removed.length > 1 ? 's' : ''} of killed runs` : ''));
 
   const abort = new AbortController();
@@ -125,7 +130,7 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
         log(`${tag}: ${state}`);
         continue;
       }
-      const r = await runItem(e, dir, key, { core, sim, settings, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene });
+      const r = await runItem(e, dir, key, { core, sim, settings, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene, refine: o.refine === true });
       if (r.kind === 'skipped') summary.skipped++;
       else if (r.kind === 'tracked') summary.tracked++;
       else if (r.kind === 'failed') summary.failed++;
@@ -156,7 +161,7 @@ function itemState(e: ManifestEntry, dir: string, key: RunKey): string {
 
 interface ItemContext {
   core: Core; sim: Sim; settings: Partial<TrackSettings>; workers: number; shard: string;
-  quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null;
+  quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null; refine: boolean;
 }
 
 type ItemResult = { kind: 'skipped' | 'tracked' | 'failed'; line: string } | { kind: 'stopped' };
@@ -203,7 +208,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   let session;
   try {
     const motion = readMotion(bytes, basename(e.abs));
-    session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene });
+    session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene, refine: c.refine });
   } catch (err) {
     if (c.signal.aborted) return { kind: 'stopped' };
     return fail(inputSha256, err);
@@ -270,6 +275,7 @@ export function registerBatch(program: Command): void {
     .option('--frames <A:B>', 'frame range at 30 Hz of every input, inclusive (default: all)')
     .option('--list', 'list the inputs of this shard and whether each is complete; track nothing')
     .option('--quiet', 'no progress bar')
+    .option('--refine', 'refine each input\'s tracked frames kinematically before tracking (seed Sec. 1.5; docs/scenes.md)')
     .option('--scene <scene>', `one scene for every input: ${PRESET_NAMES.join(', ')} or a terrain mesh (.obj, .glb, .gltf); default the flat ground`)
     .action(async (manifest: string, o: BatchOptions) => {
       const s = await runBatch(manifest, o);
