@@ -16,10 +16,9 @@ import { RECORD, TARGET_DOF, type Character, type CostWeights } from '../engine/
 import { readMotion } from '../motion/index';
 import { mirrorMotion } from '../motion/mirror';
 import { readNpy, writeNpy } from '../motion/npy';
-import { resample } from '../motion/process';
 import type { ReferenceMotion } from '../motion/types';
 import type { SamplerPool } from '../tracking/pool';
-import { FRAME_RATE, controlStepTargets, makeReference, type TrackingReference } from '../tracking/reference';
+import { at30Hz, controlStepTargets, makeReference, type TrackingReference } from '../tracking/reference';
 import { STATE_DIM, START_NOISE, hashWords, noisyStartState, stateVector } from './state';
 
 export const PSEUDO_GT_FORMAT = 'mocon-pseudo-gt/1';
@@ -86,7 +85,7 @@ function readClipMotion(c: ClipInput): { bytes: Uint8Array; motion: ReferenceMot
 export function scanClips(inputs: readonly ClipInput[]): Clip[] {
   return inputs.map((c) => {
     const { bytes, motion } = readClipMotion(c);
-    const frames = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion.frames : resample(motion, FRAME_RATE).frames;
+    const frames = at30Hz(motion).frames;
     return { ...c, sha256: sha256Hex(bytes), frames };
   });
 }

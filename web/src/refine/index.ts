@@ -8,11 +8,11 @@
 import shipped from '../../../models/pose-prior.json';
 import { Scene, type Character, type Core, type CoreModule, type SceneSdf, type Sim } from '../engine/core';
 import { fkAll } from '../motion/fk';
-import { resample, trim } from '../motion/process';
+import { trim } from '../motion/process';
 import { axisAngleFromQuat } from '../motion/rotation';
 import { POSE_WIDTH, type ReferenceMotion } from '../motion/types';
 import { sceneSdf, type SceneInput } from '../scene/index';
-import { clearances, FRAME_RATE, liftOntoGround, poseToQpos } from '../tracking/reference';
+import { at30Hz, clearances, FRAME_RATE, liftOntoGround, poseToQpos } from '../tracking/reference';
 import { parsePosePrior, PRIOR_DIM, type PosePrior } from './prior';
 
 export { parsePosePrior, PosePriorError, POSE_PRIOR_FORMAT, PRIOR_JOINTS, type PosePrior } from './prior';
@@ -197,6 +197,8 @@ function rootExtent(q: Float64Array, nq: number): [number, number, number, numbe
   return b;
 }
 
+type Posed = ReturnType<typeof posed>;
+
 /** A character in the scene (or on the flat ground), its simulation and the scene's SDF over the clip; free() releases all. */
 function posed(core: Core, motion: ReferenceMotion, opts: Pick<RefineOptions, 'scene' | 'joints'>) {
   const joints = opts.joints ? Array.from(opts.joints) : null;
@@ -238,13 +240,17 @@ export function groundOnScene(core: Core, motion: ReferenceMotion, opts: Pick<Re
   checkMotion(motion);
   const p = posed(core, motion, opts);
   try {
-    const shift = liftOntoGround(p.sim, p.qpos, p.nq, p.sdf, clearance);
-    const trans = motion.trans.slice();
-    for (let f = 0; f < motion.frames; f++) trans[3 * f + 2] += shift;
-    return { ...motion, trans, meta: { ...motion.meta, steps: [...motion.meta.steps, { op: 'ground', offset: [0, 0, shift] }] } };
+    return lifted(motion, liftOntoGround(p.sim, p.qpos, p.nq, p.sdf, clearance));
   } finally {
     p.free();
   }
+}
+
+/** The motion moved up by `shift` metres, the step recorded. */
+function lifted(motion: ReferenceMotion, shift: number): ReferenceMotion {
+  const trans = motion.trans.slice();
+  for (let f = 0; f < motion.frames; f++) trans[3 * f + 2] += shift;
+  return { ...motion, trans, meta: { ...motion.meta, steps: [...motion.meta.steps, { op: 'ground', offset: [0, 0, shift] }] } };
 }
 
 /** Refines a motion (resampled to 30 Hz first) in a scene; see RefineResult. */
@@ -253,10 +259,18 @@ export function refineMotion(core: Core, motion: ReferenceMotion, opts: RefineOp
   const stages = opts.stages ?? TABLE4_STAGES;
   if (stages.length < 1) throw new RefineError('stages', 'at least one stage');
   const t0 = performance.now();
-  const m30 = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
+  const m30 = at30Hz(motion);
   const p = posed(core, m30, opts);
+  try {
+    return refinePosed(core, p, m30, p.qpos, stages, opts, t0);
+  } finally {
+    p.free();
+  }
+}
+
+/** The refinement of `m30` (30 Hz), posed as `input` on p's character, in p's scene. */
+function refinePosed(core: Core, p: Posed, m30: ReferenceMotion, input: Float64Array, stages: readonly RefineStage[], opts: RefineOptions, t0: number): RefineResult {
   const { character, sim, nq, sdf, joints } = p;
-  const input = p.qpos;
   let refiner: Refiner | undefined;
   try {
     refiner = new Refiner(core, character, opts.prior ?? shippedPosePrior(), nq);
@@ -281,7 +295,6 @@ export function refineMotion(core: Core, motion: ReferenceMotion, opts: RefineOp
     };
   } finally {
     refiner?.free();
-    p.free();
   }
 }
 
@@ -304,14 +317,24 @@ export interface RangeRefinement {
  */
 export function refineRange(core: Core, motion: ReferenceMotion, first: number, last: number, opts: RefineOptions = {}): RangeRefinement {
   checkMotion(motion);
-  const m30 = groundOnScene(core, Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE), opts);
+  const stages = opts.stages ?? TABLE4_STAGES;
+  if (stages.length < 1) throw new RefineError('stages', 'at least one stage');
+  const t0 = performance.now();
+  const m30 = at30Hz(motion);
   const a = Math.max(0, Math.floor(first));
   const b = Math.min(m30.frames - 1, Number.isFinite(last) ? Math.floor(last) : m30.frames - 1);
   if (!(b > a)) throw new RefineError('frames', `at least two frames in [${first}, ${last}] of a ${m30.frames}-frame clip at 30 Hz`);
-  const result = refineMotion(core, trim(m30, a, b + 1), opts);
-  const trans = m30.trans.slice();
-  const poses = m30.poses.slice();
-  trans.set(result.motion.trans, 3 * a);
-  poses.set(result.motion.poses, POSE_WIDTH * a);
-  return { motion: { ...m30, trans, poses }, result, first: a, last: b };
+  // one character, simulation and scene SDF for both the ground and the refinement
+  const p = posed(core, m30, opts);
+  try {
+    const grounded = lifted(m30, liftOntoGround(p.sim, p.qpos, p.nq, p.sdf));
+    const result = refinePosed(core, p, trim(grounded, a, b + 1), p.qpos.subarray(a * p.nq, (b + 1) * p.nq), stages, opts, t0);
+    const trans = grounded.trans.slice();
+    const poses = grounded.poses.slice();
+    trans.set(result.motion.trans, 3 * a);
+    poses.set(result.motion.poses, POSE_WIDTH * a);
+    return { motion: { ...grounded, trans, poses }, result, first: a, last: b };
+  } finally {
+    p.free();
+  }
 }

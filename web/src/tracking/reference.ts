@@ -14,6 +14,11 @@ import {
 import type { ReferenceMotion } from '../motion/types';
 
 export const FRAME_RATE = 30;
+
+/** The motion at the tracker's 30 Hz (itself when it is already). */
+export function at30Hz(motion: ReferenceMotion): ReferenceMotion {
+  return Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
+}
 export const CONTROL_STEPS = 8; // 240 Hz / 30 Hz
 
 export interface TrackingReference {
@@ -95,7 +100,7 @@ export function liftOntoGround(sim: Sim, qpos: Float64Array, nq: number, sdf?: S
  * `sdf` (docs/scenes.md) the scene.
  */
 export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim, sdf?: SceneSdf | null): TrackingReference {
-  const m30 = Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
+  const m30 = at30Hz(motion);
   const desc = character.description;
   const { nq, nv } = desc;
   const frames = m30.frames;
