@@ -96,7 +96,8 @@ test('timeline: space, arrows, Home/End, loop and stop at the end; screenshot ex
   const png = readFileSync(path);
   await testInfo.attach('screenshot-export', { body: png, contentType: 'image/png' });
   const stats = await pngStats(page, png);
-  const size = await page.locator('#view canvas').evaluate((c: HTMLCanvasElement) => [c.width, c.height]);
+  // as large as the drawing buffer the render worker reported with its last frame
+  const size = (await page.locator('#view').getAttribute('data-size'))!.split('x').map(Number);
   expect([stats.width, stats.height]).toEqual(size);
   expect(stats.variance).toBeGreaterThan(100);
   expect(problems).toEqual([]);
@@ -195,7 +196,8 @@ test('timeline speed: frames advanced per second of (the page\'s fake) time foll
     await page.selectOption('#tl-speed', speed);
     await page.locator('#tl-scrub').fill('0');
     await expect(page.locator('#tl-frame')).toHaveText(`1 / ${n}`);
-    await page.clock.pauseAt(Date.now() + 60_000);
+    // the page's fake clock, not this process' (it ran ahead by each runFor)
+    await page.clock.pauseAt((await page.evaluate(() => Date.now())) + 1000);
     await page.click('#tl-play');
     await page.clock.runFor(400);
     const advanced = (await shownFrame(page)) - 1;
@@ -203,4 +205,32 @@ test('timeline speed: frames advanced per second of (the page\'s fake) time foll
     expect(Math.abs(advanced - frames)).toBeLessThanOrEqual(1); // the first animation frame has no time step
     await page.clock.resume();
   }
+});
+
+test('camera: a drag on the view orbits it (pointer events forwarded to the render worker), the page does not scroll', async ({ page }, testInfo) => {
+  test.setTimeout(120_000);
+  const problems = watchProblems(page);
+  await openWithClip(page, 30);
+  if ((await page.locator('#tl-play').getAttribute('aria-pressed')) === 'true') await page.click('#tl-play');
+  await page.locator('#tl-scrub').fill('0');
+  const before = await canvasStill(page);
+  const beforeAgain = await canvasStill(page); // the idle character still moves a little
+  const framesBefore = Number(await page.locator('#view').getAttribute('data-frames'));
+  // a horizontal drag in an empty part of the view (no panel over it)
+  const box = (await page.locator('#view canvas').boundingBox())!;
+  const y = box.y + box.height * 0.75;
+  await page.mouse.move(box.x + box.width * 0.55, y);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; i++) await page.mouse.move(box.x + box.width * (0.55 + 0.02 * i), y);
+  await page.mouse.up();
+  await page.mouse.wheel(0, 300);
+  await page.waitForTimeout(1500); // OrbitControls' damping settles
+  const after = await canvasStill(page, testInfo.outputPath('orbited.png'));
+  const noise = await pngDiff(page, before, beforeAgain);
+  const change = await pngDiff(page, before, after);
+  console.log(`camera drag + wheel: ${(100 * change).toFixed(2)} % of pixels changed (same view twice: ${(100 * noise).toFixed(2)} %), ` +
+    `${Number(await page.locator('#view').getAttribute('data-frames')) - framesBefore} frames drawn`);
+  expect(change).toBeGreaterThan(Math.max(0.05, 5 * noise));
+  expect(await page.evaluate(() => [window.scrollX, window.scrollY])).toEqual([0, 0]);
+  expect(problems).toEqual([]);
 });

@@ -7,7 +7,7 @@ import { resolve } from 'node:path';
 
 import { expect, test } from '@playwright/test';
 
-import { bvhHead, cliDemoHash, dropFile, pngStats, watchProblems } from './helpers';
+import { bvhHead, cliDemoHash, contextLost, dropFile, pngStats, watchProblems } from './helpers';
 
 const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
 
@@ -80,8 +80,7 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await page.screenshot({ path: testInfo.outputPath('result-page.png') });
   await testInfo.attach('result-view', { body: shot, contentType: 'image/png' });
   expect((await pngStats(page, shot)).variance).toBeGreaterThan(100);
-  const lost = await canvas.evaluate((c: HTMLCanvasElement) => (c.getContext('webgl2') ?? c.getContext('webgl'))?.isContextLost() ?? true);
-  expect(lost).toBe(false);
+  expect(await contextLost(page)).toBe('false');
 
   // The shared link, opened in a fresh page, restores demo, settings, seed and runs to the same hash.
   const link = await page.locator('#share-url').inputValue();

@@ -6,7 +6,7 @@
 import { expect, test, type Page } from '@playwright/test';
 
 import { writeNpy } from '../../web/src/motion/npy';
-import { dropFile, pngDiff, watchProblems } from './helpers';
+import { dropFile, pngDiff, viewSettled, watchProblems } from './helpers';
 import { SYNTHETIC_VERTICES, syntheticSmplModel } from './synthetic-smpl';
 
 /** The canvas alone, panels hidden, the timeline paused at frame 1. */
@@ -16,7 +16,7 @@ async function still(page: Page, path?: string): Promise<Buffer> {
   await page.evaluate(() => {
     for (const id of ['panel', 'results', 'timeline']) document.getElementById(id)!.style.visibility = 'hidden';
   });
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await viewSettled(page);
   const shot = await page.locator('#view canvas').screenshot({ path });
   await page.evaluate(() => {
     for (const id of ['panel', 'results', 'timeline']) document.getElementById(id)!.style.visibility = '';

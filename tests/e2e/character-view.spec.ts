@@ -3,7 +3,7 @@
 // stays at standing height, and nothing fails on the way.
 import { expect, test } from '@playwright/test';
 
-import { pngStats } from './helpers';
+import { contextLost, pngStats } from './helpers';
 
 test('the character stands on the grid, simulated live, and the canvas renders', async ({ page }, testInfo) => {
   test.setTimeout(90_000); // waits for one 10 s restart of the demo on top of the start-up
@@ -40,7 +40,9 @@ test('the character stands on the grid, simulated live, and the canvas renders',
   // hidden) for the pixel checks.
   await page.screenshot({ path: testInfo.outputPath('page.png') });
   await page.locator('#panel').evaluate((el: HTMLElement) => (el.style.visibility = 'hidden'));
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  // (never settled: the live demo sends new poses every frame) a newer frame than now
+  const drawn = Number(await page.locator('#view').getAttribute('data-frames'));
+  await expect.poll(async () => Number(await page.locator('#view').getAttribute('data-frames'))).toBeGreaterThan(drawn);
   const shot = await canvas.screenshot({ path: testInfo.outputPath('character-view.png') });
   await page.locator('#panel').evaluate((el: HTMLElement) => (el.style.visibility = ''));
   await testInfo.attach('character-view', { body: shot, contentType: 'image/png' });
@@ -72,8 +74,7 @@ test('the character stands on the grid, simulated live, and the canvas renders',
   const pelvisAfter = Number((await page.locator('#pelvis-height').textContent())!.replace(/[^\d.]/g, ''));
   expect(pelvisAfter).toBeGreaterThan(0.9);
 
-  const contextLost = await canvas.evaluate((c: HTMLCanvasElement) => (c.getContext('webgl2') ?? c.getContext('webgl'))?.isContextLost() ?? true);
-  expect(contextLost).toBe(false);
+  expect(await contextLost(page)).toBe('false');
   await expect(page.locator('#engine-error')).toBeHidden();
   expect(problems).toEqual([]);
 });

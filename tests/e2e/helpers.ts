@@ -5,7 +5,7 @@ import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 
-import type { Page } from '@playwright/test';
+import { expect, type Page } from '@playwright/test';
 
 export interface TrackInputs {
   samples: string;
@@ -110,11 +110,25 @@ export function bvhHead(bvh: string, frames: number): string {
   return `${head}MOTION\nFrames: ${data.length}\n${frameTime}\n${data.join('\n')}\n`;
 }
 
+/**
+ * Waits until the render worker has drawn every change the page sent it
+ * (the view's data-settled), then two more page frames for the compositor.
+ */
+export async function viewSettled(page: Page): Promise<void> {
+  await expect(page.locator('#view')).toHaveAttribute('data-settled', 'true', { timeout: 20_000 });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
+/** Whether the render worker's WebGL context is lost, as it reported with its last frame. */
+export async function contextLost(page: Page): Promise<string | null> {
+  return page.locator('#view').getAttribute('data-context-lost');
+}
+
 /** Hides the panels for a frame so a canvas screenshot shows the scene alone; returns the PNG. */
 export async function canvasStill(page: Page, path?: string): Promise<Buffer> {
   const ids = ['panel', 'results', 'timeline', 'cost-legend'];
   await page.evaluate((list) => list.forEach((id) => (document.getElementById(id)!.style.visibility = 'hidden')), ids);
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await viewSettled(page);
   const shot = await page.locator('#view canvas').screenshot({ path });
   await page.evaluate((list) => list.forEach((id) => (document.getElementById(id)!.style.visibility = '')), ids);
   return shot;

@@ -1,14 +1,16 @@
 // How busy the page's own thread is while tracking, and with what: the
-// browser's long tasks (PerformanceObserver 'longtask'), the renders and the
-// page's handlers (the app's performance.measure entries "mocon:render" and
-// "mocon:<message type>"). Headless Chromium renders WebGL in software
-// (SwiftShader), so drawing a frame costs far more here than on a GPU. To
-// split the page's own work from drawing, the same run is repeated in one
-// test with the 3D view shrunk to a few pixels (drawing then costs almost
-// nothing; the page's work is the same). Nothing here asserts a duration
-// (they depend on the machine and its load); the assertions are on counts:
-// the scene renders only when something changed, at most once per tracked
-// frame, and the page does not render while nothing changes.
+// browser's long tasks (PerformanceObserver 'longtask'), the page's handlers
+// (the app's performance.measure entries "mocon:<message type>") and the
+// renders, which happen in the render worker and are mirrored on the page as
+// "mocon:render" (from issuing the frame to the GPU finishing it). Headless
+// Chromium renders WebGL in software (SwiftShader), so drawing costs far
+// more CPU here than on a GPU; to split the page's own work from drawing,
+// the same run is repeated in one test with the 3D view shrunk to a few
+// pixels. Each long task is listed with the page's measured work it holds.
+// Nothing here asserts a duration (they depend on the machine and its
+// load); the assertions are on counts: the scene renders only when
+// something changed, at most once per tracked frame, and not at all while
+// nothing changes.
 import { expect, test, type Page } from '@playwright/test';
 
 import { watchProblems } from './helpers';
@@ -17,7 +19,7 @@ const FRAMES = 24;
 const settings = { samples: '100', saved: '10', seed: '3', frames: `0:${FRAMES}` };
 
 interface Span { name: string; start: number; duration: number }
-interface Phase { label: string; seconds: number; renders: Span[]; own: Span[]; tasks: Span[] }
+interface Phase { label: string; t0: number; seconds: number; renders: Span[]; own: Span[]; tasks: Span[] }
 
 async function trackAndMeasure(page: Page, label: string): Promise<Phase> {
   const t0 = await page.evaluate(() => performance.now());
@@ -33,7 +35,7 @@ async function trackAndMeasure(page: Page, label: string): Promise<Phase> {
   const end = measures.find((m) => m.name === 'mocon:done' && m.start >= t0)!.start;
   const inRun = (s: Span): boolean => s.start >= t0 && s.start < end;
   return {
-    label, seconds: (end - t0) / 1000,
+    label, t0, seconds: (end - t0) / 1000,
     renders: measures.filter((m) => m.name === 'mocon:render' && inRun(m)),
     own: measures.filter((m) => m.name !== 'mocon:render' && inRun(m)),
     tasks: longTasks.filter(inRun),
@@ -50,9 +52,11 @@ function report(p: Phase): string {
   const withRender = p.tasks.filter((t) => p.renders.some((r) => overlaps(t, r))).length;
   return [
     `${p.label}: ${FRAMES} frames tracked in ${p.seconds.toFixed(1)} s`,
-    `  long tasks ${p.tasks.length}, ${sum(p.tasks).toFixed(0)} ms in all (${((100 * sum(p.tasks)) / (1000 * p.seconds)).toFixed(0)} % of the run), max ${max(p.tasks).toFixed(0)} ms; ${withRender} of them hold a render`,
-    `  renders ${p.renders.length} (three.js render calls ${sum(p.renders).toFixed(0)} ms in all, max ${max(p.renders).toFixed(0)} ms)`,
+    `  long tasks ${p.tasks.length}, ${sum(p.tasks).toFixed(0)} ms in all (${((100 * sum(p.tasks)) / (1000 * p.seconds)).toFixed(0)} % of the run), max ${max(p.tasks).toFixed(0)} ms; ${withRender} of them overlap a render`,
+    `  renders ${p.renders.length} in the render worker (issued → GPU done: ${sum(p.renders).toFixed(0)} ms in all, max ${max(p.renders).toFixed(0)} ms)`,
     `  page's own work ${sum(p.own).toFixed(0)} ms in all: ${[...byType].map(([k, v]) => `${k.slice(6)} ×${v.length} max ${max(v).toFixed(1)} ms`).join(', ')}`,
+    ...p.tasks.map((t) => `  long task at ${((t.start - p.t0) / 1000).toFixed(2)} s, ${t.duration.toFixed(0)} ms, holding: ${
+      p.own.filter((m) => overlaps(t, m)).map((m) => `${m.name.slice(6)} ${m.duration.toFixed(1)} ms`).join(', ') || 'none of the page\'s measured work'}`),
   ].join('\n');
 }
 

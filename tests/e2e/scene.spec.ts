@@ -4,7 +4,7 @@
 // readable error that keeps the scene in use.
 import { expect, test, type Page } from '@playwright/test';
 
-import { cliDemoHash, dropFile, pngDiff, watchProblems } from './helpers';
+import { cliDemoHash, dropFile, pngDiff, viewSettled, watchProblems } from './helpers';
 
 const settings = { samples: '32', saved: '4', seed: '3', frames: '0:9' };
 
@@ -19,8 +19,8 @@ async function openDemo(page: Page, fragment = ''): Promise<void> {
 async function still(page: Page, path?: string): Promise<Buffer> {
   if ((await page.locator('#tl-play').getAttribute('aria-pressed')) === 'true') await page.click('#tl-play');
   await page.locator('#tl-scrub').fill('0');
-  await page.waitForTimeout(300); // a few animation frames: the render after the change
   await page.evaluate(() => document.querySelectorAll<HTMLElement>('.overlay').forEach((e) => (e.style.visibility = 'hidden')));
+  await viewSettled(page);
   try {
     return await page.locator('#view canvas').screenshot({ path });
   } finally {

@@ -2,9 +2,9 @@
 // worker), the current motion as a ghost, tracking in the tracker worker
 // (sampler pool nested in it) with its candidates drawn live, then the
 // result solid with plots, metrics, export and a shareable link.
-// Everything heavy (parsing, posing, tracking, metrics, writing files) runs
-// in Workers; this thread only wires the panels (web/src/ui) and the scene
-// (web/src/view).
+// Everything heavy (parsing, posing, tracking, metrics, writing files,
+// drawing the 3D view) runs in Workers; this thread only wires the panels
+// (web/src/ui) and tells the render worker what to show (web/src/view).
 import { isSmplModelFile } from './motion/smpl-model';
 import type { MotionFormat } from './motion/types';
 import { BodyPanel } from './ui/body-model';
@@ -18,12 +18,9 @@ import { SettingsForm, trackSettings } from './ui/settings';
 import { decodeShare, encodeShare, type ShareState } from './ui/share-link';
 import { ScenePanel } from './ui/scene-panel';
 import { Timeline } from './ui/timeline';
-import { readSceneMesh, SCENE_MESH_EXTENSIONS } from './scene/mesh-file';
-import { CharacterMesh } from './view/character-mesh';
-import { SceneView } from './view/scene';
-import { SceneMesh } from './view/scene-mesh';
-import { SkinnedBody } from './view/skinned-body';
-import { MAX_CANDIDATES, MAX_SAVED_DRAWN, MotionStage } from './view/stage';
+import { SCENE_MESH_EXTENSIONS } from './scene/mesh-file';
+import { ViewClient } from './view/client';
+import { MAX_CANDIDATES, MAX_SAVED_DRAWN, type ViewCommand } from './view/commands';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
 import type { CharacterDescription } from './engine/core';
 import type { DemoMessage } from './workers/character-demo.worker';
@@ -42,15 +39,17 @@ function showEngineError(message: string): void {
 }
 const messages = new MessageList($('messages'));
 
-function createView(): SceneView | null {
+function createView(): ViewClient | null {
   try {
-    const view = new SceneView($('view'));
-    view.canvas.addEventListener('webglcontextlost', (ev) => {
-      ev.preventDefault();
-      showEngineError('The 3D view lost its WebGL context (GPU reset or too many pages using WebGL); reload the page.');
-    });
     // Not started yet: the first render waits for the first motion (startView).
-    return view;
+    return new ViewClient($('view'), (message, fatal) => {
+      if (!fatal) {
+        messages.show(message);
+        return;
+      }
+      button('export-screenshot').disabled = true;
+      showEngineError(message);
+    });
   } catch (e) {
     showEngineError(`3D view unavailable: ${errorText(e)}. The simulation still runs; WebGL is needed to draw it.`);
     return null;
@@ -58,16 +57,12 @@ function createView(): SceneView | null {
 }
 
 const view = createView();
-// The render loop starts once the first motion has loaded or failed to. A
-// frame drawn before that shows an empty ground, and here (software WebGL)
-// its commit holds the page's thread for half a second, which delays the
-// tracker worker's start and so the demo: measured, the worker thread began
-// 1.18 s after navigation behind that frame.
+/** Changes what the 3D view shows (drawn in the render worker). */
+const show = (c: ViewCommand, transfer: Transferable[] = []): void => view?.send(c, transfer);
+// The view draws once the first motion has loaded or failed to. A frame
+// drawn before that shows an empty ground and takes a core (software WebGL
+// here) from the tracker worker starting up, so the demo would come later.
 const startView = (): void => view?.start();
-const stage = new MotionStage();
-view?.world.add(stage.group);
-const sceneMesh = new SceneMesh();
-view?.world.add(sceneMesh.group);
 const scenePanel = new ScenePanel((source) => loadScene(source));
 const timeline = new Timeline();
 const plots = new Plots($('plots'));
@@ -79,37 +74,38 @@ const candidatesShown = (): number => Math.min(MAX_CANDIDATES, Math.max(0, Math.
 
 // ---- the idle character (character-demo worker) ----
 
-let idle: CharacterMesh | null = null;
-let pendingIdle: Float64Array | null = null; // latest poses, applied at the next frame
+let idleShown = false;
+let pendingIdle: Float64Array | null = null; // latest poses, sent at the next frame
 let pelvis = 1; // body index of the root link, from the description
 
 // During tracking the latest frame's candidates are drawn at most every
-// CANDIDATES_INTERVAL_MS: each draw is a render, the page's costliest work.
+// CANDIDATES_INTERVAL_MS, and never more often than every two frame times:
+// with WebGL in software (no GPU) a frame costs the GPU process 100–800 ms
+// of CPU here, which the samplers and the page's thread would go without.
 const CANDIDATES_INTERVAL_MS = 200;
 let pendingCandidates: Extract<TrackerMessage, { type: 'candidates' }> | null = null;
 let candidatesShownAt = -Infinity;
 
 function drawCandidates(now: number): void {
-  if (pendingCandidates === null || now - candidatesShownAt < CANDIDATES_INTERVAL_MS) return;
+  const interval = Math.max(CANDIDATES_INTERVAL_MS, 2 * (view?.lastFrameMs ?? 0));
+  if (pendingCandidates === null || now - candidatesShownAt < interval) return;
   const m = pendingCandidates;
   pendingCandidates = null;
   candidatesShownAt = now;
   timeline.seek(m.frame);
-  stage.showCandidates(m.frame, m.poses, m.costs, candidatesShown());
-  legend.show(m, candidatesShown());
-  view?.invalidate();
+  legend.show(m, candidatesShown()); // before the arrays move to the render worker
+  show({ type: 'candidates', frame: m.frame, poses: m.poses, costs: m.costs, bodies: candidatesShown() }, [m.poses.buffer, m.costs.buffer]);
 }
 
 // The first interactive frame: the first render showing the loaded motion
 // (the demo, or a link's clip) with Track available. Marked from navigation
-// start as the performance mark "mocon:first-interactive" (the e2e budget is 3 s).
+// start, when the render worker reports that frame, as the performance mark
+// "mocon:first-interactive" (the e2e budget is 3 s).
 let firstInteractive = false;
 function noteFirstInteractive(): void {
   if (firstInteractive || current.frames === 0) return;
   firstInteractive = true;
-  view?.invalidate(); // this frame renders
-  // Runs after this frame's render, which follows the callbacks synchronously.
-  queueMicrotask(() => ($('first-frame').textContent = `${fmt(performance.mark('mocon:first-interactive').startTime)} ms`));
+  view?.afterDrawn(() => ($('first-frame').textContent = `${fmt(performance.mark('mocon:first-interactive').startTime)} ms`));
 }
 
 view?.addFrameCallback((_t, dt) => {
@@ -117,12 +113,11 @@ view?.addFrameCallback((_t, dt) => {
   timeline.tick(dt);
   drawCandidates(t0);
   noteFirstInteractive();
+  if (pendingIdle !== null && idleShown) {
+    show({ type: 'idle-poses', poses: pendingIdle }, [pendingIdle.buffer]);
+    pendingIdle = null;
+  }
   performance.measure('mocon:frame-update', { start: t0, end: performance.now() });
-  if (idle === null || pendingIdle === null) return;
-  if (!idle.group.visible) return; // hidden: its poses wait, no render needed
-  idle.setPoses(pendingIdle);
-  view?.invalidate();
-  pendingIdle = null;
 });
 
 // The idle simulation runs only while its character is on show: during
@@ -151,16 +146,8 @@ function onDemoMessage(ev: MessageEvent<DemoMessage>): void {
         `Restarts every ${msg.resetPeriod} s of simulated time.`;
       caption.hidden = false;
       pelvis = Math.max(0, msg.description.bodies.findIndex((b) => b.parent === 0));
-      if (view) {
-        try {
-          idle?.dispose();
-          idle = new CharacterMesh(msg.description);
-          updateIdleVisible();
-          view.world.add(idle.group);
-        } catch (e) {
-          showEngineError(`Cannot draw the character: ${errorText(e)}`);
-        }
-      }
+      show({ type: 'idle', description: msg.description });
+      updateIdleVisible();
       break;
     }
     case 'poses':
@@ -193,14 +180,16 @@ let description: CharacterDescription | null = null;
 let loadId = 0;
 let afterLoad: (() => void) | null = null;
 let tracking = false;
+let hasResult = false;
 let trackerWorker: Worker | null = null;
 
 // The idle default character stands in only while nothing else shows the
 // physical character (no result, no candidates, no shape-specific body).
 function updateIdleVisible(): void {
   // (its simulation stands on the flat ground: in another scene it would float or sink)
-  const on = !stage.hasResult && !tracking && body.active === null && scenePanel.scene === null;
-  if (idle) idle.group.visible = on;
+  const on = !hasResult && !tracking && body.active === null && scenePanel.scene === null;
+  if (on !== idleShown) show({ type: 'idle-visible', on });
+  idleShown = on;
   if (on) startIdleDemo();
   else stopIdleDemo();
 }
@@ -213,7 +202,6 @@ function tracker(): Worker {
     // the page's own work per message must stay far below a long task.
     const t0 = performance.now();
     onTrackerMessage(e.data);
-    if (e.data.type !== 'progress' && e.data.type !== 'candidates' && e.data.type !== 'file') view?.invalidate();
     performance.measure(`mocon:${e.data.type}`, { start: t0, end: performance.now() });
   };
   w.onerror = (e) => {
@@ -268,9 +256,13 @@ function loadScene(source: SceneSource, then: () => void = () => loadMotion(pend
   pendingScene = { source, then };
 }
 
-/** A dropped or picked terrain mesh: parsed here (three.js's loaders), a failed parse changes nothing. */
+/** A dropped or picked terrain mesh: parsed in the render worker (three.js's loaders), a failed parse changes nothing. */
 function loadSceneFile(f: DroppedFile): void {
-  readSceneMesh(f.bytes, f.name).then(
+  if (view === null) {
+    messages.show(`Scene not loaded, the current scene (${scenePanel.label}) stays: ${f.name}: scene files are read by the 3D view, which is unavailable`);
+    return;
+  }
+  view.readSceneFile(f.name, f.bytes).then(
     (mesh) => loadScene({ kind: 'mesh', name: f.name, mesh }),
     (e: unknown) => messages.show(`Scene not loaded, the current scene (${scenePanel.label}) stays: ${errorText(e)}`),
   );
@@ -310,8 +302,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       clearResult();
       description = m.description;
       startView();
-      stage.setReference(m.description, m.poses);
-      view?.precompile(stage.group);
+      show({ type: 'reference', description: m.description, poses: m.poses }, [m.poses.buffer]);
       timeline.setLength(m.frames);
       timeline.start();
       updateShareLink();
@@ -348,8 +339,9 @@ function onTrackerMessage(m: TrackerMessage): void {
       );
       $('track-hash').textContent = m.hash;
       $('track-hash').title = `reference hash ${m.referenceHash}`;
-      if (m.referencePoses && description) stage.setReference(description, m.referencePoses); // the refined reference
-      stage.setResult(m.poses, m.first);
+      if (m.referencePoses && description) show({ type: 'reference', description, poses: m.referencePoses }, [m.referencePoses.buffer]); // the refined reference
+      show({ type: 'result', poses: m.poses, first: m.first }, [m.poses.buffer]);
+      hasResult = true;
       updateIdleVisible();
       timeline.setLength(m.frames, m.failedFrames);
       $('results').hidden = false;
@@ -367,14 +359,8 @@ function onTrackerMessage(m: TrackerMessage): void {
       if (m.id !== modelId) return;
       $('motion-status').textContent = '';
       body.show({ name: m.name, betas: m.betas, joints: Array.from(m.joints) }, m.vertices, m.mesh !== null);
-      try {
-        stage.setSkin(m.mesh && view ? new SkinnedBody(m.description, m.mesh) : null);
-      } catch (e) {
-        stage.setSkin(null);
-        messages.show(`${m.name}: the skinned mesh cannot be drawn: ${errorText(e)}`);
-      }
-      stage.setSkinVisible(body.meshOn);
-      view?.precompile(stage.group);
+      show({ type: 'skin', skin: m.mesh && { name: m.name, description: m.description, mesh: m.mesh } });
+      show({ type: 'skin-visible', on: body.meshOn });
       updateIdleVisible();
       loadMotion(current.source); // the reference and ghost of the new body; the motion stays
       return;
@@ -389,8 +375,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       const { source, then } = pendingScene;
       pendingScene = null;
       scenePanel.applied(source, m.scene);
-      sceneMesh.show(m.drawing);
-      view?.setGroundHeight(m.drawing?.floorZ ?? 0);
+      show({ type: 'scene', drawing: m.drawing });
       applyGhostBeside();
       updateIdleVisible();
       updateShareLink();
@@ -411,7 +396,8 @@ function onTrackerMessage(m: TrackerMessage): void {
 }
 
 function clearResult(): void {
-  stage.clearResult();
+  show({ type: 'clear-result' });
+  hasResult = false;
   updateIdleVisible();
   plots.clear();
   $('results').hidden = true;
@@ -425,7 +411,7 @@ function endTracking(status: string): void {
   body.setEnabled(true);
   scenePanel.setEnabled(true);
   updateIdleVisible();
-  stage.clearCandidates();
+  show({ type: 'clear-candidates' });
   legend.hide();
   $('track-status').textContent = status;
   button('track-start').disabled = false;
@@ -476,20 +462,18 @@ function startTracking(): void {
 });
 button('track-cancel').addEventListener('click', () => send({ type: 'cancel' }));
 
-const exportPanel = new ExportPanel((format: MotionFormat) => send({ type: 'export', format }), view, (msg) => messages.show(msg));
+const exportPanel = new ExportPanel((format: MotionFormat) => send({ type: 'export', format }), view && (() => view.screenshot()), (msg) => messages.show(msg));
 
 // ---- timeline, view toggles ----
 
 timeline.onFrame((f) => {
-  stage.showFrame(f);
+  show({ type: 'frame', f });
   plots.setFrame(f);
-  view?.invalidate();
 });
 const ghostBeside = input('ghost-beside');
 // In a scene the ghost is overlaid: moved beside, it would float over or sink into the scene's steps.
 function applyGhostBeside(): void {
-  stage.setGhostBeside(ghostBeside.checked && scenePanel.scene === null);
-  view?.invalidate();
+  show({ type: 'ghost-beside', on: ghostBeside.checked && scenePanel.scene === null });
 }
 ghostBeside.addEventListener('change', applyGhostBeside);
 applyGhostBeside();
@@ -498,14 +482,11 @@ applyGhostBeside();
 
 const body = new BodyPanel({
   onBetas: () => body.active && loadBodyModel(body.active.name, null),
-  onMesh: (on) => {
-    stage.setSkinVisible(on);
-    view?.invalidate();
-  },
+  onMesh: (on) => show({ type: 'skin-visible', on }),
   onDefault: () => {
     if (tracking) return;
     body.show(null, 0, false);
-    stage.setSkin(null);
+    show({ type: 'skin', skin: null });
     updateIdleVisible();
     loadMotion(current.source);
   },
@@ -581,9 +562,6 @@ openFromLink();
 window.addEventListener('pagehide', () => {
   stopIdleDemo();
   trackerWorker?.terminate();
-  idle?.dispose();
-  stage.dispose();
-  sceneMesh.dispose();
   plots.clear();
   view?.dispose();
 });

@@ -1,15 +1,14 @@
-// The one three.js scene of the app: renderer, camera + OrbitControls,
-// lights, ground grid, resize handling, an explicit update/render loop and
-// disposal of every GPU resource it holds. It renders on demand: only after
-// invalidate() (or a camera move), since a render is the costliest thing the
-// page's thread does (headless Chromium's software WebGL: tens of ms each).
+// The one three.js scene of the app: renderer, camera, lights, ground grid
+// and disposal of every GPU resource it holds. It knows no DOM: it draws into
+// the render worker's OffscreenCanvas (web/src/view/host.ts). It renders on demand, only after a change,
+// since a render is the costliest drawing work (headless Chromium's software
+// WebGL: tens of ms each).
 //
 // Frames: three.js is y-up, the simulation (MuJoCo) is z-up, metres. The
 // conversion happens here and only here: anything built in simulation
 // coordinates goes under `scene.world` (see createSimulationFrame), never
 // into the three.js scene directly.
 import * as THREE from 'three';
-import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 /**
  * The simulation frame inside the three.js scene: a Group rotated −90° about
@@ -25,23 +24,13 @@ export function createSimulationFrame(): THREE.Group {
   return frame;
 }
 
-export interface SceneOptions {
-  /** camera target in three.js coordinates (y-up), default (0, 0.8, 0) */
-  target?: THREE.Vector3;
-  /** camera position in three.js coordinates, default front-right, 4.2 m from the target */
-  cameraPosition?: THREE.Vector3;
-  /** ground grid half-extent in metres, default 5 */
-  groundHalfSize?: number;
-}
-
-/** Called once per animation frame before rendering; t in seconds. */
-export type FrameCallback = (t: number, dt: number) => void;
+/** The default camera: front-right of the character, 4.2 m from its middle. */
+export const DEFAULT_CAMERA = { position: [1.9, 1.55, 3.7] as const, target: [0, 0.8, 0] as const, fov: 40, near: 0.05, far: 100 };
 
 export class SceneView {
   readonly renderer: THREE.WebGLRenderer;
   readonly scene = new THREE.Scene();
   readonly camera: THREE.PerspectiveCamera;
-  readonly controls: OrbitControls;
   /** parent of everything given in simulation coordinates (z-up) */
   readonly world = createSimulationFrame();
   /** number of frames rendered so far */
@@ -49,100 +38,57 @@ export class SceneView {
   /** the ground plane and its grids (three.js y = simulation z), moved by setGroundHeight */
   private readonly ground = new THREE.Group();
   private dirty = true;
-
-  private readonly resizeObserver: ResizeObserver;
-  private readonly onFrame: FrameCallback[] = [];
-  private rafId = 0;
-  private lastTime = -1;
   private disposed = false;
 
-  constructor(
-    private readonly container: HTMLElement,
-    options: SceneOptions = {},
-  ) {
-    // Throws with the browser's reason if WebGL is unavailable; the caller shows it.
-    this.renderer = new THREE.WebGLRenderer({ antialias: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+  /**
+   * Draws into `canvas`: in the app an OffscreenCanvas in the render worker
+   * (web/src/workers/render.worker.ts), so nothing here touches the DOM.
+   */
+  constructor(readonly canvas: HTMLCanvasElement | OffscreenCanvas, groundHalfSize = 5) {
+    // Throws with the browser's reason if WebGL is unavailable; the caller reports it.
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
     this.renderer.shadowMap.enabled = true;
     this.renderer.shadowMap.type = THREE.PCFShadowMap;
-    this.renderer.domElement.classList.add('scene-canvas');
-    container.appendChild(this.renderer.domElement);
 
     this.scene.background = new THREE.Color(0xeef1f5);
     this.scene.fog = new THREE.Fog(0xeef1f5, 8, 18);
 
-    this.camera = new THREE.PerspectiveCamera(40, 1, 0.05, 100);
-    this.camera.position.copy(options.cameraPosition ?? new THREE.Vector3(1.9, 1.55, 3.7));
-    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.target.copy(options.target ?? new THREE.Vector3(0, 0.8, 0));
-    this.controls.enableDamping = true;
-    this.controls.maxPolarAngle = Math.PI / 2 - 0.02; // stay above the ground
-    this.controls.minDistance = 0.5;
-    this.controls.maxDistance = 15;
-    this.controls.update();
-    this.controls.addEventListener('change', () => this.invalidate());
+    const c = DEFAULT_CAMERA;
+    this.camera = new THREE.PerspectiveCamera(c.fov, 1, c.near, c.far);
+    this.camera.position.set(...c.position);
+    this.camera.lookAt(...c.target);
 
     this.addLights();
-    this.addGround(options.groundHalfSize ?? 5);
+    this.addGround(groundHalfSize);
     this.scene.add(this.ground, this.world);
-
-    this.resizeObserver = new ResizeObserver(() => this.resize());
-    this.resizeObserver.observe(container);
-    this.resize();
   }
 
-  get canvas(): HTMLCanvasElement {
-    return this.renderer.domElement;
-  }
-
-  /** Registers a callback run at the start of every frame; returns its remover. */
-  addFrameCallback(cb: FrameCallback): () => void {
-    this.onFrame.push(cb);
-    return () => {
-      const i = this.onFrame.indexOf(cb);
-      if (i >= 0) this.onFrame.splice(i, 1);
-    };
-  }
-
-  /** Starts the requestAnimationFrame loop (idempotent). */
-  start(): void {
-    if (this.rafId !== 0 || this.disposed) return;
-    const loop = (ms: number): void => {
-      this.rafId = requestAnimationFrame(loop);
-      this.update(ms / 1000);
-    };
-    this.rafId = requestAnimationFrame(loop);
-  }
-
-  stop(): void {
-    if (this.rafId !== 0) cancelAnimationFrame(this.rafId);
-    this.rafId = 0;
-    this.lastTime = -1;
-  }
-
-  /** Something shown changed: render at the next frame. */
+  /** Something shown changed: the next renderIfChanged() renders. */
   invalidate(): void {
     this.dirty = true;
   }
 
-  /** One frame: callbacks, controls, and a render if something changed. */
-  update(t = performance.now() / 1000): void {
-    if (this.disposed) return;
-    const dt = this.lastTime < 0 ? 0 : t - this.lastTime;
-    this.lastTime = t;
-    for (const cb of this.onFrame) cb(t, dt);
-    this.controls.update(); // damping: dispatches 'change' while the camera still moves
-    if (this.dirty) this.renderNow();
+  get changed(): boolean {
+    return this.dirty && !this.disposed;
   }
 
-  /** Renders now, changed or not (stills: the canvas is read in the same task). Measured as "mocon:render". */
+  /** Renders if something changed since the last render; returns whether it did. */
+  renderIfChanged(): boolean {
+    if (!this.changed) return false;
+    this.renderNow();
+    return true;
+  }
+
+  /** Renders now, changed or not (stills: the canvas is read in the same task). */
   renderNow(): void {
     if (this.disposed) return;
     this.dirty = false;
-    const t0 = performance.now();
     this.renderer.render(this.scene, this.camera);
-    performance.measure('mocon:render', { start: t0, end: performance.now() });
     this.frames++;
+  }
+
+  get contextLost(): boolean {
+    return this.renderer.getContext().isContextLost();
   }
 
   /**
@@ -171,26 +117,24 @@ export class SceneView {
     this.invalidate();
   }
 
-  resize(): void {
-    const w = Math.max(1, this.container.clientWidth);
-    const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setSize(w, h, false); // the canvas' CSS size follows the container
+  /** The drawing buffer follows the page's element: CSS pixels and the page's pixel ratio. */
+  resize(width: number, height: number, pixelRatio: number): void {
+    const w = Math.max(1, Math.round(width));
+    const h = Math.max(1, Math.round(height));
+    this.renderer.setPixelRatio(Math.min(pixelRatio, 2));
+    this.renderer.setSize(w, h, false); // no style: the page sizes its element
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.invalidate();
   }
 
-  /** Stops the loop and frees the renderer and every geometry, material and texture in the scene. */
+  /** Frees the renderer and every geometry, material and texture in the scene. */
   dispose(): void {
     if (this.disposed) return;
-    this.stop();
     this.disposed = true;
-    this.resizeObserver.disconnect();
-    this.controls.dispose();
     this.scene.traverse((obj) => disposeObject(obj));
     this.scene.clear();
     this.renderer.dispose();
-    this.renderer.domElement.remove();
   }
 
   private addLights(): void {

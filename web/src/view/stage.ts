@@ -7,16 +7,13 @@ import * as THREE from 'three';
 
 import type { CharacterDescription } from '../engine/core';
 import { CandidateView } from './candidates';
+import { MAX_CANDIDATES, MAX_SAVED_DRAWN } from './commands';
 import { CharacterMesh } from './character-mesh';
 import type { SkinnedBody } from './skinned-body';
 
 /** Offset of the ghost in "beside" mode (m, simulation x). */
 const BESIDE = 1.0;
 const GHOST_COLOR = 0xf0a030;
-/** Most lowest-cost rollouts drawn as bodies (the "top N" setting's maximum). */
-export const MAX_CANDIDATES = 20;
-/** Most saved states the tracker worker poses and sends per frame (drawn as stick figures). */
-export const MAX_SAVED_DRAWN = 64;
 
 export class MotionStage {
   readonly group = new THREE.Group();
