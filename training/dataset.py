@@ -51,8 +51,13 @@ def read_unit(path):
     for k, d in ARRAYS.items():
         if arrays[k].shape != (n, d):
             raise DataError(f"{path}: array '{k}' has shape {arrays[k].shape}, expected ({n}, {d})")
-    if not np.all(arrays["std"] > 0):
-        raise DataError(f"{path}: array 'std' must be positive")
+    std = arrays["std"]
+    # 0 only on an axis Table 3 fixes, and then in every row (CMA-ES does not search it)
+    zero = std == 0
+    mixed = [i for i in range(std.shape[1]) if zero[:, i].any() and not zero[:, i].all()]
+    if not np.all(np.isfinite(std) & (std >= 0)) or mixed:
+        raise DataError(f"{path}: array 'std' must be positive, or 0 in every row of a fixed axis"
+                        f"{f' (axis {mixed[0]} mixes both)' if mixed else ''}")
     return arrays, meta["key"]
 
 

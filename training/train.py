@@ -42,6 +42,11 @@ def tensors(d):
     return {k: torch.from_numpy(d[k]) for k in ("state", "reference_prev", "reference", "mean", "std")}
 
 
+def free_axes(t):
+    """Axes CMA-ES searched: Table 3 fixes some (knee z, neck y and z, head z), and there its std is 0."""
+    return t["std"].amax(0) > 0
+
+
 def set_normalisation(model, t):
     with torch.no_grad():
         f = features(t["state"], t["reference_prev"], t["reference"])
@@ -49,9 +54,12 @@ def set_normalisation(model, t):
         model.feature_std.copy_(f.std(0).clamp_min(STD_FLOOR))
         model.mean_mean.copy_(t["mean"].mean(0))
         model.mean_std.copy_(t["mean"].std(0).clamp_min(STD_FLOOR))
-        ls = torch.log(t["std"])
-        model.log_std_mean.copy_(ls.mean(0))
-        model.log_std_std.copy_(ls.std(0).clamp_min(STD_FLOOR))
+        free = free_axes(t)
+        ls = torch.log(t["std"][:, free])
+        model.log_std_mean.zero_()
+        model.log_std_std.fill_(1.0)
+        model.log_std_mean[free] = ls.mean(0)
+        model.log_std_std[free] = ls.std(0).clamp_min(STD_FLOOR)
 
 
 def pretrain_loss(model, b):
@@ -61,9 +69,14 @@ def pretrain_loss(model, b):
 
 
 def kl_loss(model, b):
-    """KL(N(CMA-ES mean, std) || N(mu, sigma)) per coordinate, averaged; radians."""
+    """KL(N(CMA-ES mean, std) || N(mu, sigma)) per coordinate, averaged over the free axes; radians.
+
+    On a fixed axis CMA-ES's Gaussian has no width (the KL is undefined); the
+    sampler pins that axis whatever the prior says (Table 3's bounds).
+    """
     mu, sigma = model(b["state"], b["reference_prev"], b["reference"])
-    m, s = b["mean"], b["std"]
+    f = model.free_axes
+    m, s, mu, sigma = b["mean"][:, f], b["std"][:, f], mu[:, f], sigma[:, f]
     return (torch.log(sigma / s) + (s * s + (m - mu) ** 2) / (2 * sigma * sigma) - 0.5).mean()
 
 
@@ -129,6 +142,8 @@ def train(cfg, root=ROOT):
 
     m = cfg["model"]
     model = Prior(m["width"], m["encoder_layers"], m["decoder_layers"], m["leaky_slope"], m["log_std_min"], m["log_std_max"])
+    model.free_axes = free_axes(t_train)  # not a weight: the losses' mask, kept in the checkpoint below
+    print(f"free axes: {int(model.free_axes.sum())} of {len(model.free_axes)}", flush=True)
     set_normalisation(model, t_train)
     gen = torch.Generator().manual_seed(cfg["seed"])
     history = []
@@ -142,6 +157,7 @@ def train(cfg, root=ROOT):
     probe_rows = torch.randperm(len(t_val["mean"]), generator=gen)[:256]
     ckpt = {
         "config": cfg, "state_dict": model.state_dict(), "history": history, "kept_epochs": kept,
+        "free_axes": model.free_axes.nonzero().flatten().tolist(),
         "data": {"train": f_train, "val": f_val, "counts": {"train": n_train, "val": n_val}},
         "final": {"train": evaluate(model, t_train), "val": evaluate(model, t_val)},
         "baseline_val_mean_mse": float((t_val["mean"] ** 2).mean()),

@@ -106,5 +106,23 @@ def test_bad_data_files_are_errors_naming_them(trained, tmp_path):
     np.savez(bad, **z)
     with pytest.raises(DataError, match=r"bad.npz: array 'std' has shape \(\d+, 50\), expected"):
         read_unit(str(bad))
+    z = dict(np.load(good))
+    z["std"] = z["std"].copy()
+    z["std"][0, 0] = 0.0  # one row, a searched axis: not a fixed axis
+    np.savez(bad, **z)
+    with pytest.raises(DataError, match=r"bad.npz: array 'std' must be positive, or 0 in every row of a fixed axis \(axis 0 mixes both\)"):
+        read_unit(str(bad))
     with pytest.raises(DataError, match="nothing/\\*.npz: no pseudo-gt files match"):
         load_split(["nothing/*.npz"], str(tmp_path), 25)
+
+
+def test_axes_table3_fixes_are_not_searched_and_not_in_the_kl(trained):
+    # Table 3 gives zero width to knee z (both), lower neck y and z, upper neck z:
+    # CMA-ES keeps them at 0 with std 0, and the KL is taken over the other 46
+    d, ckpt = trained
+    data, _, _ = load_split(["train/*.npz"], str(d), 25)
+    fixed = sorted(set(range(51)) - set(ckpt["free_axes"]))
+    assert len(ckpt["free_axes"]) == 46, fixed
+    assert np.all(data["std"][:, fixed] == 0) and np.all(data["mean"][:, fixed] == 0)
+    assert np.all(data["std"][:, ckpt["free_axes"]] > 0)
+    assert all(np.isfinite(row["val"]["kl"]) for row in ckpt["history"])

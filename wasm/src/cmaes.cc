@@ -52,8 +52,18 @@ void jacobi_eigen(int n, double* a, double* d, double* v) {
 }  // namespace
 
 Cmaes::Cmaes(const CmaesOptions& opt, const double* x0, double sigma0, const double* lower, const double* upper)
-    : n_(opt.dim), max_resamples_(opt.max_resamples), seed_(opt.seed), sigma_(sigma0) {
-  const double n = n_;
+    : dim_(opt.dim), max_resamples_(opt.max_resamples), seed_(opt.seed), sigma_(sigma0) {
+  bounded_ = lower && upper;
+  full_mean_.assign(x0, x0 + dim_);
+  for (int i = 0; i < dim_; i++) {
+    if (!bounded_ || upper[i] > lower[i]) {
+      free_.push_back(i);
+    } else {
+      full_mean_[i] = lower[i];  // pinned
+    }
+  }
+  n_ = (int)free_.size();
+  const double n = std::max(n_, 1);
   lambda_ = opt.population > 0 ? opt.population : 4 + (int)std::floor(3 * std::log(n));
   mu_ = lambda_ / 2;
   w_.resize(mu_);
@@ -72,17 +82,21 @@ Cmaes::Cmaes(const CmaesOptions& opt, const double* x0, double sigma0, const dou
   cmu_ = std::min(1 - c1_, 2 * (mueff_ - 2 + 1 / mueff_) / ((n + 2) * (n + 2) + mueff_));
   chi_n_ = std::sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n));
 
-  m_.assign(x0, x0 + n_);
+  m_.resize(n_);
+  for (int i = 0; i < n_; i++) m_[i] = x0[free_[i]];
   ps_.assign(n_, 0.0);
   pc_.assign(n_, 0.0);
   C_.assign((size_t)n_ * n_, 0.0);
   B_.assign((size_t)n_ * n_, 0.0);
   D_.assign(n_, 1.0);
   for (int i = 0; i < n_; i++) C_[i * n_ + i] = B_[i * n_ + i] = 1;
-  if (lower && upper) {
-    bounded_ = true;
-    lo_.assign(lower, lower + n_);
-    hi_.assign(upper, upper + n_);
+  if (bounded_) {
+    lo_.resize(n_);
+    hi_.resize(n_);
+    for (int i = 0; i < n_; i++) {
+      lo_[i] = lower[free_[i]];
+      hi_[i] = upper[free_[i]];
+    }
   }
   z_.assign((size_t)lambda_ * n_, 0.0);
   y_.assign((size_t)lambda_ * n_, 0.0);
@@ -91,7 +105,7 @@ Cmaes::Cmaes(const CmaesOptions& opt, const double* x0, double sigma0, const dou
   yw_.assign(n_, 0.0);
   tmp_.assign((size_t)n_ * n_, 0.0);
   old_m_.assign(n_, 0.0);
-  best_x_ = m_;
+  best_x_ = full_mean_;
   best_f_ = std::numeric_limits<double>::infinity();
 }
 
@@ -122,10 +136,13 @@ void Cmaes::Ask(double* xs) {
           x[i] = std::min(std::max(x[i], lo_[i]), hi_[i]);
           y[i] = (x[i] - m_[i]) / sigma_;
         }
+        clamped_++;
         break;
       }
     }
-    std::copy(x, x + n_, xs + (size_t)k * n_);
+    double* out = xs + (size_t)k * dim_;
+    std::copy(full_mean_.begin(), full_mean_.end(), out);  // fixed axes at their value
+    for (int i = 0; i < n_; i++) out[free_[i]] = x[i];
   }
 }
 
@@ -135,7 +152,11 @@ void Cmaes::Tell(const double* fitness) {
   std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) { return fitness[a] < fitness[b]; });
   if (fitness[order_[0]] < best_f_) {
     best_f_ = fitness[order_[0]];
-    std::copy(x_.begin() + (size_t)order_[0] * n_, x_.begin() + (size_t)(order_[0] + 1) * n_, best_x_.begin());
+    for (int i = 0; i < n_; i++) best_x_[free_[i]] = x_[(size_t)order_[0] * n_ + i];
+  }
+  if (n_ == 0) {  // every axis fixed: nothing to adapt
+    gen_++;
+    return;
   }
   // weighted mean step y_w, new mean
   std::fill(yw_.begin(), yw_.end(), 0.0);
@@ -144,7 +165,10 @@ void Cmaes::Tell(const double* fitness) {
     for (int i = 0; i < n_; i++) yw_[i] += w_[r] * y[i];
   }
   old_m_ = m_;
-  for (int i = 0; i < n_; i++) m_[i] += sigma_ * yw_[i];
+  for (int i = 0; i < n_; i++) {
+    m_[i] += sigma_ * yw_[i];
+    full_mean_[free_[i]] = m_[i];
+  }
 
   // step-size path: C^-1/2 y_w = B D^-1 B^T y_w
   double* t = tmp_.data();
@@ -192,7 +216,8 @@ void Cmaes::UpdateEigen() {
 }
 
 void Cmaes::StdDev(double* out) const {
-  for (int i = 0; i < n_; i++) out[i] = sigma_ * std::sqrt(C_[i * n_ + i]);
+  std::fill(out, out + dim_, 0.0);  // fixed axes do not vary
+  for (int i = 0; i < n_; i++) out[free_[i]] = sigma_ * std::sqrt(C_[i * n_ + i]);
 }
 
 }  // namespace mocon

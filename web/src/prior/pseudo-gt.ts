@@ -162,7 +162,7 @@ export const LAYOUT: Record<string, string> = {
   reference: 'P x 114: reference (data) state at frame t + 1, the CMA-ES target, same layout',
   reference_prev: 'P x 114: reference state at frame t (state without noise)',
   mean: 'P x 51: final CMA-ES mean of the target-pose offset (axis-angle per joint, PD target = slerped reference o exp(offset))',
-  std: 'P x 51: final CMA-ES per-coordinate standard deviation (sigma * sqrt(diag C))',
+  std: 'P x 51: final CMA-ES per-coordinate standard deviation (sigma * sqrt(diag C)); 0 on the axes Table 3 fixes (not searched)',
   best: 'P x 51: best offset found (inside Table 3)',
   cost: 'P: tracking cost of best',
   cost_zero: 'P: tracking cost of offset 0 from the same start state',
