@@ -1,6 +1,7 @@
 // Errors are readable messages in the page, and change nothing: a motion file
 // with an unsupported field, and Workers that fail (the tracker worker at
-// start-up, a sampler worker during a run, the idle-demo engine worker).
+// start-up, a sampler worker during a run, the idle-demo engine worker, the
+// render worker).
 // Worker failures are injected by serving a script that throws in place of
 // the worker's bundle.
 import { spawn } from 'node:child_process';
@@ -87,4 +88,16 @@ test('an engine worker that cannot start is shown in the page', async ({ page, c
   await page.goto('/');
   await expect(page.locator('#engine-error')).toContainText(/Engine worker failed: .*injected failure of character-demo\.worker/, { timeout: 20_000 });
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 }); // the tracker worker is unaffected
+});
+
+test('a render worker that cannot start is shown in the page; loading and tracking go on without the view', async ({ page, context }) => {
+  test.setTimeout(90_000);
+  await breakWorker(context, 'render.worker');
+  await page.goto('/');
+  await expect(page.locator('#engine-error')).toContainText(/3D view worker failed: .*injected failure of render\.worker/, { timeout: 20_000 });
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await expect(page.locator('#export-screenshot')).toBeDisabled();
+  for (const [k, v] of Object.entries({ samples: '24', saved: '4', seed: '3', frames: '0:3' })) await page.fill(`#track-${k}`, v);
+  await page.click('#track-start');
+  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 60_000 });
 });
