@@ -31,9 +31,10 @@ async function trackAndMeasure(page: Page, label: string): Promise<Phase> {
       .map((m) => ({ name: m.name, start: m.startTime, duration: m.duration })),
     longTasks: (window as unknown as { longTasks: { start: number; duration: number }[] }).longTasks.map((t) => ({ name: 'longtask', ...t })),
   }));
-  // the run: from Track to the result arriving
-  const end = measures.find((m) => m.name === 'mocon:done' && m.start >= t0)!.start;
-  const inRun = (s: Span): boolean => s.start >= t0 && s.start < end;
+  // the run: from Track to the result shown (the 'done' handler included)
+  const done = measures.find((m) => m.name === 'mocon:done' && m.start >= t0)!;
+  const end = done.start + done.duration;
+  const inRun = (s: Span): boolean => s.start >= t0 && s.start <= end;
   return {
     label, t0, seconds: (end - t0) / 1000,
     renders: measures.filter((m) => m.name === 'mocon:render' && inRun(m)),

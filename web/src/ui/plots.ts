@@ -35,15 +35,20 @@ export class Plots {
   private plots: uPlot[] = [];
   private frame = 0;
   private failed: number[] = [];
+  private build = 0;
 
   constructor(private readonly container: HTMLElement) {}
 
+  /** Builds the plots one per task: all five at once held the page's thread for 30–40 ms. */
   show(series: ResultSeries, frames: number, failed: number[]): void {
     this.clear();
+    const build = this.build;
     this.failed = failed;
     const x = Float64Array.from({ length: frames }, (_, i) => i);
     const width = Math.max(200, this.container.clientWidth - 8);
-    for (const spec of SPECS) {
+    const next = (i: number): void => {
+      if (build !== this.build || i >= SPECS.length) return; // cleared, or done
+      const spec = SPECS[i];
       const div = document.createElement('div');
       div.className = 'plot';
       this.container.append(div);
@@ -58,7 +63,9 @@ export class Plots {
         hooks: { draw: [(u) => this.decorate(u)] },
       }, data, div);
       this.plots.push(plot);
-    }
+      setTimeout(() => next(i + 1), 0);
+    };
+    next(0);
   }
 
   /** Moves the cursor line to a frame (redraws without rebuilding paths). */
@@ -68,6 +75,7 @@ export class Plots {
   }
 
   clear(): void {
+    this.build++; // plots still to be built are not
     for (const p of this.plots) p.destroy();
     this.plots = [];
     this.container.replaceChildren();
