@@ -333,6 +333,8 @@ function onTrackerMessage(m: TrackerMessage): void {
       pendingCandidates = m; // drawn by the next animation frame (drawCandidates)
       return;
     case 'done': {
+      // first: with a result shown, ending the run must not start the idle demo's worker
+      hasResult = true;
       endTracking(
         `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}`}: ` +
           `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s`,
@@ -341,8 +343,6 @@ function onTrackerMessage(m: TrackerMessage): void {
       $('track-hash').title = `reference hash ${m.referenceHash}`;
       if (m.referencePoses && description) show({ type: 'reference', description, poses: m.referencePoses }, [m.referencePoses.buffer]); // the refined reference
       show({ type: 'result', poses: m.poses, first: m.first }, [m.poses.buffer]);
-      hasResult = true;
-      updateIdleVisible();
       timeline.setLength(m.frames, m.failedFrames);
       $('results').hidden = false;
       plots.show(m.series, m.frames, m.failedFrames);

@@ -31,6 +31,8 @@ export class CostLegend {
   private readonly canvas = $('cost-legend-plot') as HTMLCanvasElement;
   private readonly text = $('cost-legend-text');
   private readonly ctx: CanvasRenderingContext2D;
+  /** the colour scale, drawn once: a colour per pixel column was most of a redraw's 1–12 ms */
+  private readonly strip = document.createElement('canvas');
 
   constructor(private readonly costBound: number) {
     const dpr = Math.min(2, window.devicePixelRatio || 1);
@@ -40,6 +42,13 @@ export class CostLegend {
     this.canvas.style.height = `${H}px`;
     this.ctx = this.canvas.getContext('2d')!;
     this.ctx.scale(dpr, dpr);
+    this.strip.width = W - 8;
+    this.strip.height = 1;
+    const sctx = this.strip.getContext('2d')!;
+    for (let i = 0; i < W - 8; i++) {
+      sctx.fillStyle = hsl(COST_LO * (COST_HI / COST_LO) ** (i / (W - 8)));
+      sctx.fillRect(i, 0, 1, 1);
+    }
     this.box.hidden = true;
   }
 
@@ -58,10 +67,7 @@ export class CostLegend {
     });
     ctx.fillStyle = '#1d2433';
     for (let i = 0; i < Math.min(bodies, f.costs.length); i++) ctx.fillRect(x(f.costs[i]) - 0.5, 0, 1, 5);
-    for (let i = 0; i < W - 8; i++) {
-      ctx.fillStyle = hsl(COST_LO * (COST_HI / COST_LO) ** (i / (W - 8)));
-      ctx.fillRect(4 + i, STRIP_Y, 1, 5);
-    }
+    ctx.drawImage(this.strip, 4, STRIP_Y, W - 8, 5);
     ctx.strokeStyle = '#b00020';
     ctx.setLineDash([3, 2]);
     ctx.beginPath();

@@ -65,7 +65,7 @@ export class Plots {
       this.plots.push(plot);
       setTimeout(() => next(i + 1), 0);
     };
-    next(0);
+    setTimeout(() => next(0), 0);
   }
 
   /** Moves the cursor line to a frame (redraws without rebuilding paths). */
