@@ -216,6 +216,8 @@ test('camera: a drag on the view orbits it (pointer events forwarded to the rend
   const before = await canvasStill(page);
   const beforeAgain = await canvasStill(page); // the idle character still moves a little
   const framesBefore = Number(await page.locator('#view').getAttribute('data-frames'));
+  // the controls' cursor, set in the render worker, shows on the page's canvas
+  await expect(page.locator('#view canvas')).toHaveCSS('cursor', 'grab');
   // a horizontal drag in an empty part of the view (no panel over it)
   const box = (await page.locator('#view canvas').boundingBox())!;
   const y = box.y + box.height * 0.75;

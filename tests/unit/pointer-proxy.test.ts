@@ -60,6 +60,19 @@ describe('PointerProxy + OrbitControls', () => {
     expect(new Vector3().subVectors(controls.target, target).y).toBeCloseTo(0, 6); // sideways, camera level
   });
 
+  it('the cursor the controls set reaches the page: grab, grabbing while dragged, grab again', () => {
+    const cursors: string[] = [];
+    const element = new PointerProxy((c) => cursors.push(c));
+    element.setSize(800, 600);
+    const controls = new OrbitControls(new PerspectiveCamera(), element as unknown as HTMLElement);
+    controls.cursorStyle = 'grab';
+    element.dispatch(at('pointerdown', 400, 300));
+    element.dispatch(at('pointermove', 420, 300));
+    element.dispatch(at('pointerup', 420, 300));
+    expect(cursors).toEqual(['grab', 'grabbing', 'grab']);
+    expect(element.style.touchAction).toBe('none');
+  });
+
   it('listeners are removed on dispose: events after it move nothing', () => {
     const { camera, element, controls } = rig();
     controls.dispose();

@@ -144,6 +144,9 @@ export class ViewClient {
       case 'scene-file':
         this.reply(e.id, e.mesh, e.message);
         return;
+      case 'cursor':
+        this.canvas.style.cursor = e.cursor;
+        return;
       case 'error':
         this.onError(e.message, e.fatal);
         return;

@@ -68,5 +68,7 @@ export type ViewEvent =
   | { type: 'screenshot'; id: number; png: Blob | null; message: string }
   /** mesh null: the file could not be used, message says why */
   | { type: 'scene-file'; id: number; mesh: TriangleMesh | null; message: string }
+  /** the cursor the camera controls ask for over the canvas */
+  | { type: 'cursor'; cursor: string }
   /** fatal: the view cannot draw at all (no WebGL, context lost) */
   | { type: 'error'; message: string; fatal: boolean };

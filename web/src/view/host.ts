@@ -30,8 +30,8 @@ const nextFrame: (cb: () => void) => void = typeof requestAnimationFrame === 'fu
 export class ViewHost {
   private view: SceneView | null = null;
   private controls: OrbitControls | null = null;
-  /** the page's canvas as the controls see it: its size and its forwarded events */
-  private readonly element = new PointerProxy();
+  /** the page's canvas as the controls see it: its size, its forwarded events, its cursor */
+  private readonly element = new PointerProxy((cursor) => this.emit({ type: 'cursor', cursor }));
   private readonly stage = new MotionStage();
   private readonly sceneMesh = new SceneMesh();
   private idle: CharacterMesh | null = null;
@@ -168,6 +168,7 @@ export class ViewHost {
     const controls = new OrbitControls(view.camera, this.element as unknown as HTMLElement);
     controls.target.set(...DEFAULT_CAMERA.target);
     controls.enableDamping = true;
+    controls.cursorStyle = 'grab'; // the view can be dragged: "grab", "grabbing" while it is
     controls.maxPolarAngle = Math.PI / 2 - 0.02; // stay above the ground
     controls.minDistance = 0.5;
     controls.maxDistance = 15;

@@ -1,7 +1,8 @@
 // Camera controls across the thread boundary: the page forwards the canvas'
 // pointer and wheel events (the fields OrbitControls reads), and in the
 // render worker a stand-in element replays them to OrbitControls, which
-// runs there beside the camera. So the page needs no three.js at all.
+// runs there beside the camera; the cursor it sets ("grab", "grabbing")
+// goes back to the page. So the page needs no three.js at all.
 
 /** The fields of a pointer or wheel event that OrbitControls reads. */
 export interface ForwardedEvent {
@@ -56,7 +57,23 @@ type Listener = (e: ForwardedEvent & { preventDefault(): void }) => void;
  * Capture and style act on the page's element, so here they do nothing.
  */
 export class PointerProxy {
-  readonly style: Record<string, string> = {};
+  /** onCursor: the page's canvas shows this cursor */
+  constructor(private readonly onCursor: (cursor: string) => void = () => {}) {}
+
+  /** what the controls set on their element's style: the cursor reaches the page, the rest is the page's own CSS */
+  readonly style = ((proxy: PointerProxy) => ({
+    touchAction: 'none',
+    get cursor(): string {
+      return proxy.cursor;
+    },
+    set cursor(c: string) {
+      if (c === proxy.cursor) return;
+      proxy.cursor = c;
+      proxy.onCursor(c);
+    },
+  }))(this);
+
+  private cursor = 'auto';
   clientWidth = 1;
   clientHeight = 1;
   private readonly listeners = new Map<string, Set<Listener>>();
