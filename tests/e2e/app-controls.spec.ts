@@ -67,24 +67,21 @@ test('timeline: space, arrows, Home/End, loop and stop at the end; screenshot ex
   await page.locator('#tl-loop').check();
   await page.selectOption('#tl-speed', '2');
   await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+  // Every frame shown from the key press on, recorded in the page: at 2× a
+  // loop takes 0.5 s, too short to sample the counter from here.
+  await page.evaluate(() => {
+    const w = window as unknown as { shown: number[] };
+    w.shown = [];
+    const counter = document.getElementById('tl-frame')!;
+    new MutationObserver(() => w.shown.push(Number(counter.textContent!.split(' / ')[0])))
+      .observe(counter, { childList: true, characterData: true, subtree: true });
+  });
   await page.keyboard.press('Space');
   await expect(play).toHaveAttribute('aria-pressed', 'true');
-  expect(await shownFrame(page)).toBeLessThan(n);
-  const wrapped = await page.evaluate(() => new Promise<boolean>((done) => {
-    const counter = document.getElementById('tl-frame')!;
-    let last = 0;
-    const obs = new MutationObserver(() => {
-      const f = Number(counter.textContent!.split(' / ')[0]);
-      if (f < last) {
-        obs.disconnect();
-        done(true);
-      }
-      last = f;
-    });
-    obs.observe(counter, { childList: true, characterData: true, subtree: true });
-    setTimeout(() => done(false), 20_000);
-  }));
-  expect(wrapped).toBe(true);
+  const shown = (): Promise<number[]> => page.evaluate(() => (window as unknown as { shown: number[] }).shown);
+  // wrapped past the end: a frame lower than the one before it
+  await expect.poll(async () => (await shown()).some((f, i, all) => i > 0 && f < all[i - 1]), { timeout: 20_000 }).toBe(true);
+  expect((await shown())[0]).toBeLessThanOrEqual(3); // restarted at the beginning, not on the last frame
   await page.keyboard.press('Space');
   await expect(play).toHaveAttribute('aria-pressed', 'false');
 
