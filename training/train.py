@@ -54,7 +54,7 @@ def set_normalisation(model, t):
         model.feature_std.copy_(f.std(0).clamp_min(STD_FLOOR))
         model.mean_mean.copy_(t["mean"].mean(0))
         model.mean_std.copy_(t["mean"].std(0).clamp_min(STD_FLOOR))
-        free = free_axes(t)
+        free = model.free_axes
         ls = torch.log(t["std"][:, free])
         model.log_std_mean.zero_()
         model.log_std_std.fill_(1.0)

@@ -1,7 +1,7 @@
 // Export: the tracked motion as .npz / .json / .bvh (written in the tracker
 // worker) and a screenshot of the 3D view.
 import type { MotionFormat } from '../motion/types';
-import { button, download } from './dom';
+import { button, download, errorText } from './dom';
 
 export const EXPORT_FORMATS: MotionFormat[] = ['npz', 'json', 'bvh'];
 
@@ -17,7 +17,7 @@ export class ExportPanel {
     shot.addEventListener('click', () => {
       screenshot?.().then(
         (png) => download(png, `mocon-${new Date().toISOString().replace(/[:.]/g, '-')}.png`, 'image/png'),
-        (e: unknown) => onError(`screenshot: ${e instanceof Error ? e.message : String(e)}`),
+        (e: unknown) => onError(`screenshot: ${errorText(e)}`),
       );
     });
   }

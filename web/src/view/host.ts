@@ -12,6 +12,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 import { readSceneMesh } from '../scene/mesh-file';
+import { errorText } from '../ui/dom';
 import { awaited, MAX_CANDIDATES, type ViewCommand, type ViewEvent } from './commands';
 import { CharacterMesh } from './character-mesh';
 import { PointerProxy } from './pointer-proxy';
@@ -19,8 +20,6 @@ import { DEFAULT_CAMERA, SceneView } from './scene';
 import { SceneMesh } from './scene-mesh';
 import { SkinnedBody } from './skinned-body';
 import { MotionStage } from './stage';
-
-const errorText = (e: unknown): string => (e instanceof Error ? e.message : String(e));
 
 // Workers get animation frames in Chromium and Firefox; elsewhere a 60 Hz timer.
 const nextFrame: (cb: () => void) => void = typeof requestAnimationFrame === 'function'
@@ -83,12 +82,10 @@ export class ViewHost {
         return;
       case 'reference':
         stage.setReference(c.description, c.poses);
-        this.updateIdle();
         view.precompile(stage.group);
         break;
       case 'result':
         stage.setResult(c.poses, c.first);
-        this.updateIdle();
         break;
       case 'clear-result':
         stage.clearResult();
@@ -105,15 +102,13 @@ export class ViewHost {
       case 'ghost-beside':
         stage.setGhostBeside(c.on);
         break;
-      case 'skin':
-        try {
-          stage.setSkin(c.skin && new SkinnedBody(c.skin.description, c.skin.mesh));
-        } catch (e) {
-          stage.setSkin(null);
-          throw new Error(`${c.skin?.name}: the skinned mesh cannot be drawn: ${errorText(e)}`);
-        }
+      case 'skin': {
+        stage.setSkin(null); // a mesh that cannot be drawn leaves none
+        const skin = c.skin;
+        if (skin) stage.setSkin(drawable(`${skin.name}: the skinned mesh cannot be drawn`, () => new SkinnedBody(skin.description, skin.mesh)));
         view.precompile(stage.group);
         break;
+      }
       case 'skin-visible':
         stage.setSkinVisible(c.on);
         break;
@@ -124,11 +119,7 @@ export class ViewHost {
       case 'idle':
         this.idle?.dispose();
         this.idle = null;
-        try {
-          this.idle = new CharacterMesh(c.description);
-        } catch (e) {
-          throw new Error(`Cannot draw the character: ${errorText(e)}`);
-        }
+        this.idle = drawable('Cannot draw the character', () => new CharacterMesh(c.description));
         view.world.add(this.idle.group);
         this.updateIdle();
         break;
@@ -238,6 +229,15 @@ export class ViewHost {
 }
 
 const tmpSize = new THREE.Vector2();
+
+/** make(), or an error saying what could not be drawn and why (reported to the page by handle). */
+function drawable<T>(what: string, make: () => T): T {
+  try {
+    return make();
+  } catch (e) {
+    throw new Error(`${what}: ${errorText(e)}`);
+  }
+}
 
 /** Resolves when the GPU has run every command issued so far (WebGL 2 fence; polled, never blocking). */
 function gpuDone(gl: WebGLRenderingContext | WebGL2RenderingContext): Promise<void> {
