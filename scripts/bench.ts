@@ -172,6 +172,8 @@ async function main(): Promise<void> {
     '',
     'Made by `npm run bench` (scripts/bench.ts). Figures of one run on this machine;',
     'what the issues hold us to are the ratios, measured in the same run.',
+    'Tracking quality (success rates and errors per clip, method and sample budget,',
+    'and the lift-leg table) is made by `npm run eval` and lives in [eval.md](eval.md).',
     '',
     `- date: ${new Date().toISOString().slice(0, 10)}`,
     `- machine: ${cpus().length} × ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`,

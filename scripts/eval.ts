@@ -19,12 +19,13 @@ import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
 import { resample, trim } from '../web/src/motion/process';
-import type { ReferenceMotion } from '../web/src/motion/types';
+import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
 import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
 import { evaluateTracking } from '../web/src/tracking/evaluate';
 import { parseMethods, METHOD_LABELS, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
+import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, resultHash } from '../web/src/tracking/tracker';
 import { liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
@@ -34,7 +35,8 @@ interface ClipDef {
   description: string;
   /** default 30 Hz frame range [first, last] */
   frames: [number, number];
-  load: () => ReferenceMotion;
+  /** `com`: the tracking character's centre of mass, for motions made to balance it */
+  load: (com: CentreOfMass) => ReferenceMotion;
 }
 
 const motionFile = (name: string): string => resolve(repoRoot, '.cache/motion', name);
@@ -59,7 +61,7 @@ const LIFT_LEG_CLIP: ClipDef = {
   name: 'lift-leg',
   description: `lift leg made from demo frame ${LIFT_LEG.demoFrame} and keyframes (web/src/motion/lift-leg.ts)`,
   frames: [0, Math.round(LIFT_LEG.keyframes[LIFT_LEG.keyframes.length - 1].t * LIFT_LEG.fps)],
-  load: () => liftLegFromBvh(readFileSync(motionFile('Boxing_Toes.bvh'), 'utf8')),
+  load: (com) => liftLegFromBvh(readFileSync(motionFile('Boxing_Toes.bvh'), 'utf8'), com),
 };
 
 const MAIN = { begin: '<!-- eval:begin (scripts/eval.ts) -->', end: '<!-- eval:end -->' };
@@ -137,7 +139,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
   const runs: Run[] = [];
   try {
     for (const clip of o.clips) {
-      const motion = clip.load();
+      const motion = clip.load(centreOfMassOf(character, sim));
       const [first, last] = o.frames ?? clip.frames;
       for (const spec of o.methods) {
         const m = loaded.find((x) => x.name === spec.name)!;

@@ -56,6 +56,21 @@ describe('wasm core', () => {
     sim.free();
   });
 
+  it('gives the centre of mass of the current qpos', () => {
+    // 1 kg at x = 0 and 3 kg at x = 1, both at z = 1 (a free body each): the centre is at x = 0.75
+    const sim = core.loadXml(`<mujoco><option gravity="0 0 0"/><worldbody>
+      <body pos="0 0 1"><freejoint/><geom type="sphere" size="0.1" mass="1"/></body>
+      <body pos="1 0 1"><freejoint/><geom type="sphere" size="0.1" mass="3"/></body>
+    </worldbody></mujoco>`);
+    const c = sim.centreOfMass();
+    [0.75, 0, 1].forEach((v, i) => expect(c[i]).toBeCloseTo(v, 12));
+    const state = sim.getState();
+    state[1 + 7] += 2; // the 3 kg body's x
+    sim.setState(state);
+    expect(sim.centreOfMass()[0]).toBeCloseTo(0.75 + 1.5, 12);
+    sim.free();
+  });
+
   it('gives a readable error for broken MJCF and keeps working', () => {
     expect(() => core.loadXml('<mujoco><worldbody><body></mujoco>')).toThrow(EngineError);
     expect(() => core.loadXml('<mujoco><worldbody><body></mujoco>')).toThrow(/MJCF: .*(XML|Error)/i);

@@ -136,6 +136,9 @@ void mc_sim_pd_torques(const mc_sim* sim, double* out);
 // current qpos, world geoms excluded: the true lowest body point.
 double mc_sim_lowest_point(mc_sim* sim);
 
+// Centre of mass of the whole model for the current qpos (3 doubles, world).
+void mc_sim_com(mc_sim* sim, double* out);
+
 // ---- sampler: sampling-based control, one 30 Hz frame at a time (Sec. 1.4) ----
 
 typedef struct mc_sampler mc_sampler;

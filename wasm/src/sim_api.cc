@@ -131,6 +131,12 @@ void mc_sim_body_poses(mc_sim* sim, double* out) {
 
 int mc_sim_ncon(const mc_sim* sim) { return sim->d->ncon; }
 
+void mc_sim_com(mc_sim* sim, double* out) {
+  mj_kinematics(sim->m, sim->d);
+  mj_comPos(sim->m, sim->d);
+  mju_copy3(out, sim->d->subtree_com);  // body 0's subtree is the whole model
+}
+
 double mc_sim_lowest_point(mc_sim* sim) {
   const mjModel* m = sim->m;
   mjData* d = sim->d;

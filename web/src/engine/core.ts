@@ -36,6 +36,7 @@ export interface CoreModule {
   _mc_sim_control_step(sim: number, n: number): number;
   _mc_sim_pd_torques(sim: number, out: number): void;
   _mc_sim_lowest_point(sim: number): number;
+  _mc_sim_com(sim: number, out: number): void;
   _mc_sampler_create(ch: number, maxStarts: number, maxKeep: number): number;
   _mc_sampler_free(s: number): void;
   _mc_sampler_record_size(s: number): number;
@@ -310,6 +311,13 @@ export class Sim {
   /** Lowest world z of the body's geometry for the current qpos. */
   lowestPoint(): number {
     return this.core.mod._mc_sim_lowest_point(this.live);
+  }
+
+  /** Centre of mass of the whole body for the current qpos (world, metres). */
+  centreOfMass(): [number, number, number] {
+    this.core.mod._mc_sim_com(this.live, this.targetBuf);
+    const c = this.heapCopy(this.targetBuf, 3);
+    return [c[0], c[1], c[2]];
   }
 
   ncon(): number {

@@ -1,16 +1,24 @@
 // The lift-leg reference of the seed's Table 5 (Sec. 2), made by the project:
 // one real standing frame of the demo data (both feet on the ground) held
-// still, then keyframes: shift the weight onto the right foot, raise the left
-// leg (hip and knee flexion), hold it, lower it, shift back, stand. Between
+// still, then keyframes: shift the weight onto one foot, raise the other leg
+// (hip and knee flexion), hold it, lower it, shift back, stand. Between
 // keyframes the weights ease with smootherstep (C2: no velocity or
-// acceleration jumps at the keyframes). The weight shift leans the whole
-// body about the right ankle until the pelvis is above the middle of the
-// right foot, and turns the right ankle back, so the right foot does not move
-// at all (docs/eval.md, "Lift leg").
+// acceleration jumps at the keyframes).
+//
+// The weight shift moves the pelvis sideways (its orientation and the upper
+// body unchanged) until the character's centre of mass is above the middle
+// of the standing foot, both feet staying where they are (two-bone IK on
+// each leg); only then does the other foot leave the floor, and while the
+// leg rises the pelvis keeps moving so the centre of mass stays above the
+// standing foot. A body on one foot with its centre of mass anywhere else falls
+// whatever the controller does (docs/eval.md, "Lift leg").
 import { demoMotion } from './demo';
 import { fkPose } from './fk';
-import { quatBetween, quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, quatRotate, quatSlerp, writeAxisAngleAt, type Quat, type Vec3 } from './rotation';
-import type { ReferenceMotion } from './types';
+import {
+  cross, dot, norm, quatBetween, quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, quatRotate,
+  sub, writeAxisAngleAt, type Quat, type Vec3,
+} from './rotation';
+import type { CentreOfMass, ReferenceMotion } from './types';
 
 /** SMPL joints of the two legs. */
 export const LEG = {
@@ -21,7 +29,7 @@ export const LEG = {
 export interface LiftLegKeyframe {
   /** seconds */
   t: number;
-  /** 0: as in the standing frame, 1: pelvis above the middle of the standing foot */
+  /** 0: as in the standing frame, 1: centre of mass above the middle of the standing foot */
   shift: number;
   /** 0: leg down, 1: hipFlexion and kneeFlexion */
   lift: number;
@@ -41,20 +49,21 @@ export interface LiftLegSpec {
 }
 
 /**
- * Demo frame 432 (Boxing_Toes.bvh source frame 1640): both feet flat and
- * still (toe joints 3.2 and 1.1 cm up, every foot joint slower than 4 cm/s),
- * feet 46 cm apart. 4 s at 30 Hz (121 frames).
+ * Demo frame 447 (Boxing_Toes.bvh source frame 1690): both feet flat and
+ * still (toe-base joints 3.1 and 2.0 cm up, every foot joint slower than
+ * 8 cm/s), ankles 26 cm apart, the weight mostly on the left foot, so the
+ * right leg is the one raised. 4 s at 30 Hz (121 frames).
  */
 export const LIFT_LEG: LiftLegSpec = {
-  demoFrame: 432,
-  lifted: 'left',
+  demoFrame: 447,
+  lifted: 'right',
   hipFlexion: (60 * Math.PI) / 180,
   kneeFlexion: (70 * Math.PI) / 180,
   fps: 30,
   keyframes: [
     { t: 0, shift: 0, lift: 0 },    // stand
-    { t: 0.2, shift: 0, lift: 0 },  // weight onto the right foot
-    { t: 1.1, shift: 1, lift: 0 },  // raise the left leg
+    { t: 0.2, shift: 0, lift: 0 },  // weight onto the left foot
+    { t: 1.1, shift: 1, lift: 0 },  // raise the right leg
     { t: 1.9, shift: 1, lift: 1 },  // hold
     { t: 2.3, shift: 1, lift: 1 },  // lower
     { t: 3.1, shift: 1, lift: 0 },  // weight back onto both feet
@@ -77,56 +86,115 @@ export function keyframeWeights(keys: readonly LiftLegKeyframe[], t: number): { 
   return { shift: a.shift + s * (b.shift - a.shift), lift: a.lift + s * (b.lift - a.lift) };
 }
 
+type Leg = (typeof LEG)['left' | 'right'];
+
+/**
+ * Two-bone IK in place on `pose` (at root translation `trans`): hip and knee
+ * turn so the ankle is at `ankle`, the ankle so the foot has world rotation
+ * `foot`. The knee bends in its current plane; the hip turns by the smallest
+ * rotation, so the knee keeps pointing where it did. A target out of reach
+ * leaves the leg straight, pointing at it.
+ */
+export function legIk(pose: Float64Array, trans: Readonly<Vec3>, leg: Leg, ankle: Readonly<Vec3>, foot: Readonly<Quat>): void {
+  const { positions: x, rotations: R } = fkPose(pose, 0, trans, 0);
+  const at = (j: number): Vec3 => [x[3 * j], x[3 * j + 1], x[3 * j + 2]];
+  const H = at(leg.hip);
+  const K = at(leg.knee);
+  const A = at(leg.ankle);
+  const thigh = sub(K, H);
+  const shank = sub(A, K);
+  const l1 = norm(thigh);
+  const l2 = norm(shank);
+  const d = Math.min(Math.max(norm(sub(ankle, H)), Math.abs(l1 - l2) + 1e-6), (l1 + l2) * (1 - 1e-9));
+  // knee: from the current interior angle to the one that puts the ankle at distance d
+  const interior = Math.acos(Math.min(1, Math.max(-1, -dot(thigh, shank) / (l1 * l2))));
+  const wanted = Math.acos(Math.min(1, Math.max(-1, (l1 * l1 + l2 * l2 - d * d) / (2 * l1 * l2))));
+  let n = cross(thigh, shank);
+  if (norm(n) < 1e-9) n = quatRotate(R[leg.hip], [1, 0, 0]); // straight leg: bend about the thigh's lateral axis
+  const bend = quatFromAxisAngleParts(n, interior - wanted);
+  const knee = quatMul(bend, R[leg.knee]);
+  const A1 = quatRotate(bend, shank);
+  // hip: the smallest turn that points hip → ankle at the target
+  const turn = quatBetween([thigh[0] + A1[0], thigh[1] + A1[1], thigh[2] + A1[2]], sub(ankle, H));
+  const hip = quatMul(turn, R[leg.hip]);
+  const kneeWorld = quatMul(turn, knee);
+  writeAxisAngleAt(quatMul(quatConj(R[0]), hip), pose, 3 * leg.hip);
+  writeAxisAngleAt(quatMul(quatConj(hip), kneeWorld), pose, 3 * leg.knee);
+  writeAxisAngleAt(quatMul(quatConj(kneeWorld), foot), pose, 3 * leg.ankle);
+}
+
+/** How straight the planted leg may get: hip–ankle distance over thigh + shank (a knee bent about 28°). */
+const REACH = 0.97;
+
+/** Fixed-point iterations of the pelvis position per frame: the pelvis moves by the centre of mass's error (to 0.1 mm in 8). */
+const BALANCE_ITERATIONS = 8;
+
 /**
  * The lift-leg motion from one frame of `demo` (a 30 Hz motion): frames
- * 0 … fps × the last keyframe's time.
+ * 0 … fps × the last keyframe's time. `com` is the tracking character's
+ * centre of mass.
  */
-export function liftLegMotion(demo: ReferenceMotion, spec: LiftLegSpec = LIFT_LEG): ReferenceMotion {
+export function liftLegMotion(demo: ReferenceMotion, com: CentreOfMass, spec: LiftLegSpec = LIFT_LEG): ReferenceMotion {
   const f0 = spec.demoFrame;
   if (!(Number.isInteger(f0) && f0 >= 0 && f0 < demo.frames)) throw new Error(`lift leg: frame ${f0} is not in the ${demo.frames}-frame motion`);
   const keys = spec.keyframes;
   for (let i = 1; i < keys.length; i++) if (!(keys[i].t > keys[i - 1].t)) throw new Error('lift leg: keyframe times must increase');
   const lifted = LEG[spec.lifted];
   const stand = LEG[spec.lifted === 'left' ? 'right' : 'left'];
-  const pose0 = demo.poses.slice(72 * f0, 72 * f0 + 72);
-  const trans0 = demo.trans.slice(3 * f0, 3 * f0 + 3);
+  const pose0 = Float64Array.from(demo.poses.subarray(72 * f0, 72 * f0 + 72));
+  const trans0: Vec3 = [demo.trans[3 * f0], demo.trans[3 * f0 + 1], demo.trans[3 * f0 + 2]];
   const fk0 = fkPose(pose0, 0, trans0, 0);
   const p = (j: number): Vec3 => [fk0.positions[3 * j], fk0.positions[3 * j + 1], fk0.positions[3 * j + 2]];
+  // where the feet stay: both ankles, with their world rotations
+  const feet = [stand, lifted].map((leg) => ({ leg, ankle: p(leg.ankle), foot: fk0.rotations[leg.ankle] }));
+  // the planted lifted leg may straighten to REACH of its length (then the pelvis goes down)
+  const reach = Math.max(norm(sub(p(lifted.ankle), p(lifted.hip))),
+    REACH * (norm(sub(p(lifted.knee), p(lifted.hip))) + norm(sub(p(lifted.ankle), p(lifted.knee)))));
+  const com0 = com(pose0, trans0);
+  const S: Vec3 = [(p(stand.ankle)[0] + p(stand.foot)[0]) / 2, (p(stand.ankle)[1] + p(stand.foot)[1]) / 2, 0];
+  const hipFlex = (w: number): Quat => quatFromAxisAngleParts([1, 0, 0], -w * spec.hipFlexion); // negative about x lifts the thigh forward
+  const kneeFlex = (w: number): Quat => quatFromAxisAngleParts([1, 0, 0], w * spec.kneeFlexion);
 
-  // the full weight shift: a rotation about the standing ankle P that brings
-  // the pelvis above the middle S of the standing foot (ankle to foot joint)
-  const P = p(stand.ankle);
-  const pelvis = p(0);
-  const foot = p(stand.foot);
-  const S: Vec3 = [(P[0] + foot[0]) / 2, (P[1] + foot[1]) / 2, 0];
-  const v: Vec3 = [pelvis[0] - P[0], pelvis[1] - P[1], pelvis[2] - P[2]];
-  const reach = Math.hypot(v[0], v[1], v[2]);
-  const dx = S[0] - P[0];
-  const dy = S[1] - P[1];
-  const lean = quatBetween(v, [dx, dy, Math.sqrt(Math.max(0, reach * reach - dx * dx - dy * dy))]);
+  // One frame's pose for a pelvis offset (x, y) from the standing frame: the
+  // pelvis as low as the planted lifted leg needs, both legs solved onto
+  // their feet, then the lifted leg's flexion on top.
+  const poseAt = (offset: readonly number[], lift: number, pose: Float64Array): Vec3 => {
+    pose.set(pose0);
+    const hip0 = p(lifted.hip);
+    const h: Vec3 = [hip0[0] + offset[0], hip0[1] + offset[1], hip0[2]];
+    const a = p(lifted.ankle);
+    const horizontal = Math.hypot(h[0] - a[0], h[1] - a[1]);
+    const drop = Math.min(0, a[2] + Math.sqrt(Math.max(0, reach * reach - horizontal * horizontal)) - h[2]);
+    const trans: Vec3 = [trans0[0] + offset[0], trans0[1] + offset[1], trans0[2] + drop];
+    for (const f of feet) legIk(pose, trans, f.leg, f.ankle, f.foot);
+    writeAxisAngleAt(quatMul(hipFlex(lift), quatFromAxisAngleAt(pose, 3 * lifted.hip)), pose, 3 * lifted.hip);
+    writeAxisAngleAt(quatMul(kneeFlex(lift), quatFromAxisAngleAt(pose, 3 * lifted.knee)), pose, 3 * lifted.knee);
+    return trans;
+  };
 
   const frames = Math.round(keys[keys.length - 1].t * spec.fps) + 1;
   const poses = new Float64Array(72 * frames);
   const trans = new Float64Array(3 * frames);
-  const standingKnee = fk0.rotations[stand.knee];
-  const standingAnkle = fk0.rotations[stand.ankle];
+  const pose = new Float64Array(72);
+  const offset = [0, 0];
   for (let f = 0; f < frames; f++) {
     const w = keyframeWeights(keys, f / spec.fps);
-    const pose = pose0.slice();
-    const A = quatSlerp([1, 0, 0, 0], lean, w.shift);
-    // root: rotate the pelvis (position and orientation) about P
-    writeAxisAngleAt(quatMul(A, quatFromAxisAngleAt(pose0, 0)), pose, 0);
-    const r = rotateAbout(A, pelvis, P);
-    for (let a = 0; a < 3; a++) trans[3 * f + a] = trans0[a] + r[a] - pelvis[a];
-    // standing ankle: the knee turned with A, so turn the ankle back: the foot keeps its world rotation
-    const knee = quatMul(A, standingKnee);
-    writeAxisAngleAt(quatMul(quatConj(knee), standingAnkle), pose, 3 * stand.ankle);
-    // lifted leg: hip flexion in the pelvis frame (negative about x lifts the thigh forward), knee flexion in the thigh frame
-    const hip = quatFromAxisAngleParts([1, 0, 0], -w.lift * spec.hipFlexion);
-    writeAxisAngleAt(quatMul(hip, quatFromAxisAngleAt(pose0, 3 * lifted.hip)), pose, 3 * lifted.hip);
-    const kn = quatFromAxisAngleParts([1, 0, 0], w.lift * spec.kneeFlexion);
-    writeAxisAngleAt(quatMul(kn, quatFromAxisAngleAt(pose0, 3 * lifted.knee)), pose, 3 * lifted.knee);
+    const target = [com0[0] + w.shift * (S[0] - com0[0]), com0[1] + w.shift * (S[1] - com0[1])];
+    let t: Vec3 = trans0;
+    if (w.shift === 0 && w.lift === 0) {
+      // the standing frame itself, bit for bit
+      offset[0] = offset[1] = 0;
+      pose.set(pose0);
+    } else {
+      for (let it = 0; it < BALANCE_ITERATIONS; it++) {
+        const c = com(pose, poseAt(offset, w.lift, pose));
+        offset[0] += target[0] - c[0];
+        offset[1] += target[1] - c[1];
+      }
+      t = poseAt(offset, w.lift, pose);
+    }
     poses.set(pose, 72 * f);
+    trans.set(t, 3 * f);
   }
   return {
     fps: spec.fps, frames, trans, poses,
@@ -138,12 +206,7 @@ export function liftLegMotion(demo: ReferenceMotion, spec: LiftLegSpec = LIFT_LE
   };
 }
 
-function rotateAbout(q: Quat, x: Vec3, about: Vec3): Vec3 {
-  const d = quatRotate(q, [x[0] - about[0], x[1] - about[1], x[2] - about[2]]);
-  return [about[0] + d[0], about[1] + d[1], about[2] + d[2]];
-}
-
 /** The lift-leg motion from the Boxing_Toes.bvh text. */
-export function liftLegFromBvh(bvhText: string): ReferenceMotion {
-  return liftLegMotion(demoMotion(bvhText));
+export function liftLegFromBvh(bvhText: string, com: CentreOfMass): ReferenceMotion {
+  return liftLegMotion(demoMotion(bvhText), com);
 }

@@ -63,3 +63,10 @@ export const UNIT_METRES: Record<LengthUnit, number> = {
   inch: 0.0254,
   cmu: 0.0254 / 0.45,
 };
+
+/**
+ * Centre of mass (world) of the physical character in an SMPL pose (72
+ * axis-angle values) at root translation `trans`; the engine makes one
+ * (tracking/reference.ts centreOfMassOf) for motions that must balance that body.
+ */
+export type CentreOfMass = (pose: Float64Array, trans: readonly [number, number, number]) => [number, number, number];

@@ -11,7 +11,7 @@ import { resample } from '../motion/process';
 import {
   quatConj, quatFromAxisAngleAt, quatMul, quatSlerp, axisAngleFromQuat, type Quat,
 } from '../motion/rotation';
-import type { ReferenceMotion } from '../motion/types';
+import type { CentreOfMass, ReferenceMotion } from '../motion/types';
 
 export const FRAME_RATE = 30;
 
@@ -59,6 +59,18 @@ export function poseToQpos(
   out[qOff + 2] = trans[tOff + 2] + pelvisRest[2] + zShift;
   out.set(quatFromAxisAngleAt(poses, pOff), qOff + 3);
   for (const j of desc.joints) out.set(quatFromAxisAngleAt(poses, pOff + 3 * j.smpl), qOff + j.qposadr);
+}
+
+/** The character's centre of mass for an SMPL pose, from `sim` (a simulation of `character`). */
+export function centreOfMassOf(character: Character, sim: Sim): CentreOfMass {
+  const desc = character.description;
+  const pelvisRest = Array.from(character.restJoints.subarray(0, 3));
+  const state = new Float64Array(sim.dims.state);
+  return (pose, trans) => {
+    poseToQpos(desc, pelvisRest, pose, 0, trans, 0, 0, state, 1);
+    sim.setState(state);
+    return sim.centreOfMass();
+  };
 }
 
 /**
