@@ -150,8 +150,10 @@ describe('lift-leg motion', () => {
     expect(keyframeWeights(keys, 1.5).lift).toBeCloseTo(0.5, 12); // smootherstep is symmetric
   });
 
-  it('refuses a frame outside the demo and keyframes out of order', () => {
+  it('refuses a frame outside the demo, keyframes out of order and a centre of mass that is not finite', () => {
     expect(() => liftLegMotion(demo, com, { ...LIFT_LEG, demoFrame: 10_000 })).toThrow(/frame 10000 is not in the 450-frame motion/);
     expect(() => liftLegMotion(demo, com, { ...LIFT_LEG, keyframes: [{ t: 1, shift: 0, lift: 0 }, { t: 0.5, shift: 0, lift: 0 }] })).toThrow(/must increase/);
+    const broken: CentreOfMass = () => [NaN, NaN, NaN];
+    expect(() => liftLegMotion(demo, broken)).toThrow(/centre of mass is not finite at frame 7/); // frames 0–6 are the standing frame
   });
 });

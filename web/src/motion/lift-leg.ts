@@ -151,20 +151,20 @@ export function liftLegMotion(demo: ReferenceMotion, com: CentreOfMass, spec: Li
   const reach = Math.max(norm(sub(p(lifted.ankle), p(lifted.hip))),
     REACH * (norm(sub(p(lifted.knee), p(lifted.hip))) + norm(sub(p(lifted.ankle), p(lifted.knee)))));
   const com0 = com(pose0, trans0);
-  const S: Vec3 = [(p(stand.ankle)[0] + p(stand.foot)[0]) / 2, (p(stand.ankle)[1] + p(stand.foot)[1]) / 2, 0];
+  // the middle of the standing foot (ankle to toe-base joint), horizontally
+  const S = [0, 1].map((a) => (p(stand.ankle)[a] + p(stand.foot)[a]) / 2);
   const hipFlex = (w: number): Quat => quatFromAxisAngleParts([1, 0, 0], -w * spec.hipFlexion); // negative about x lifts the thigh forward
   const kneeFlex = (w: number): Quat => quatFromAxisAngleParts([1, 0, 0], w * spec.kneeFlexion);
 
   // One frame's pose for a pelvis offset (x, y) from the standing frame: the
   // pelvis as low as the planted lifted leg needs, both legs solved onto
   // their feet, then the lifted leg's flexion on top.
+  const hip0 = p(lifted.hip);
+  const ankle0 = p(lifted.ankle);
   const poseAt = (offset: readonly number[], lift: number, pose: Float64Array): Vec3 => {
     pose.set(pose0);
-    const hip0 = p(lifted.hip);
-    const h: Vec3 = [hip0[0] + offset[0], hip0[1] + offset[1], hip0[2]];
-    const a = p(lifted.ankle);
-    const horizontal = Math.hypot(h[0] - a[0], h[1] - a[1]);
-    const drop = Math.min(0, a[2] + Math.sqrt(Math.max(0, reach * reach - horizontal * horizontal)) - h[2]);
+    const horizontal = Math.hypot(hip0[0] + offset[0] - ankle0[0], hip0[1] + offset[1] - ankle0[1]);
+    const drop = Math.min(0, ankle0[2] + Math.sqrt(Math.max(0, reach * reach - horizontal * horizontal)) - hip0[2]);
     const trans: Vec3 = [trans0[0] + offset[0], trans0[1] + offset[1], trans0[2] + drop];
     for (const f of feet) legIk(pose, trans, f.leg, f.ankle, f.foot);
     writeAxisAngleAt(quatMul(hipFlex(lift), quatFromAxisAngleAt(pose, 3 * lifted.hip)), pose, 3 * lifted.hip);
@@ -188,6 +188,7 @@ export function liftLegMotion(demo: ReferenceMotion, com: CentreOfMass, spec: Li
     } else {
       for (let it = 0; it < BALANCE_ITERATIONS; it++) {
         const c = com(pose, poseAt(offset, w.lift, pose));
+        if (!(Number.isFinite(c[0]) && Number.isFinite(c[1]))) throw new Error(`lift leg: the centre of mass is not finite at frame ${f}`);
         offset[0] += target[0] - c[0];
         offset[1] += target[1] - c[1];
       }

@@ -61,7 +61,7 @@ export function poseToQpos(
   for (const j of desc.joints) out.set(quatFromAxisAngleAt(poses, pOff + 3 * j.smpl), qOff + j.qposadr);
 }
 
-/** The character's centre of mass for an SMPL pose, from `sim` (a simulation of `character`). */
+/** The character's centre of mass for an SMPL pose, from `sim` (a simulation of `character`, whose state each call overwrites). */
 export function centreOfMassOf(character: Character, sim: Sim): CentreOfMass {
   const desc = character.description;
   const pelvisRest = Array.from(character.restJoints.subarray(0, 3));
