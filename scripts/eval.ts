@@ -6,6 +6,7 @@
 //   npm run eval -- --quick             every method once on a few frames (npm test), into .cache/eval-quick/
 //   npm run eval -- --lift-leg          lift leg, every method at N = 1000, 100 seeds
 //   npm run eval -- --clips demo --methods gaussian,cmaes --samples 1000,250 --seeds 3 --frames 0:149 --workers 2
+//   npm run eval -- --lift-leg --gain-scale 2 --weights root=5,com=200,balance=5000   (experiments: docs/tracking.md)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -13,7 +14,7 @@ import { availableParallelism, cpus } from 'node:os';
 import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
-import type { Core } from '../web/src/engine/core';
+import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
@@ -27,7 +28,7 @@ import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-n
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
-import { DEFAULT_SETTINGS, resultHash } from '../web/src/tracking/tracker';
+import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
 import { liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
@@ -77,6 +78,9 @@ interface Options {
   workers: number;
   outBase: string;
   prior: string;
+  /** the tracking character's options and the cost weights (defaults: Table 1 gains, DEFAULT_WEIGHTS) */
+  character: CharacterOptions;
+  weights: CostWeights;
   command: string;
 }
 
@@ -84,6 +88,27 @@ function intArg(name: string, v: string): number {
   const n = Number(v);
   if (!Number.isInteger(n) || n < 1) throw new Error(`--${name}: expected a positive integer, got '${v}'`);
   return n;
+}
+
+function gainScaleArg(v: string | undefined): CharacterOptions {
+  if (v === undefined) return {};
+  const g = Number(v);
+  if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${v}'`);
+  return { gainScale: g };
+}
+
+// "root=5,com=200": the named weights replace DEFAULT_WEIGHTS' ones
+function weightsArg(v: string | undefined): CostWeights {
+  const w = { ...DEFAULT_WEIGHTS };
+  if (v === undefined) return w;
+  for (const part of v.split(',')) {
+    const m = /^\s*(\w+)\s*=\s*([^\s]+)\s*$/.exec(part);
+    if (!m || !(m[1] in w)) throw new Error(`--weights: expected NAME=VALUE,… with NAME one of ${Object.keys(w).join(', ')}, got '${part}'`);
+    const x = Number(m[2]);
+    if (!(x >= 0 && Number.isFinite(x))) throw new Error(`--weights: ${m[1]} must be a finite number >= 0, got '${m[2]}'`);
+    w[m[1] as keyof CostWeights] = x;
+  }
+  return w;
 }
 
 export function parseOptions(argv: string[]): Options {
@@ -100,6 +125,8 @@ export function parseOptions(argv: string[]): Options {
       workers: { type: 'string' },
       prior: { type: 'string' },
       out: { type: 'string' },
+      'gain-scale': { type: 'string' },
+      weights: { type: 'string' },
     },
   });
   const quick = a.quick ?? false;
@@ -125,7 +152,9 @@ export function parseOptions(argv: string[]): Options {
   const outBase = resolve(repoRoot, a.out ?? (quick ? '.cache/eval-quick/eval' : 'docs/eval'));
   const prior = resolve(a.prior ?? DEFAULT_PRIOR);
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, command };
+  const character = gainScaleArg(a['gain-scale']);
+  const weights = weightsArg(a.weights);
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, character, weights, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -146,7 +175,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
         if (!m.available) continue;
         for (const samples of spec.budgets) {
           for (let seed = 1; seed <= o.seeds; seed++) {
-            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, seed, first, last }, m.hooks);
+            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, seed, first, last }, { ...m.hooks, options: o.character, weights: o.weights });
             const r = evaluateTracking(result, reference, sim);
             const run: Run = {
               clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames,
@@ -183,6 +212,8 @@ function header(o: Options, seconds: number): string[] {
     '|---|---|---|',
     ...o.clips.map((c) => `| ${c.name} | ${c.description} | ${frames(c)} |`),
     '',
+    `Character: Table 1 gains × ${o.character.gainScale ?? 1}; cost weights ${Object.entries(o.weights).map(([k, v]) => `${k} ${v}`).join(', ')}${JSON.stringify(o.weights) === JSON.stringify(DEFAULT_WEIGHTS) ? ' (the defaults)' : ''}.`,
+    '',
     'Methods: ' + o.methods.map((m) => `${m.name} = ${METHOD_LABELS[m.name]} (N = ${m.budgets.join(', ')})`).join('; ') + '.',
     '',
   ];
@@ -213,8 +244,8 @@ async function main(): Promise<void> {
   mkdirSync(dirname(mdPath), { recursive: true });
   const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
   writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
-  const { methods, clips, frames, workers, seeds, command } = o;
-  writeFileSync(jsonPath, JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, seconds, unavailable, runs }, null, 1) + '\n');
+  const { methods, clips, frames, workers, seeds, command, character, weights } = o;
+  writeFileSync(jsonPath, JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, character, weights, seconds, unavailable, runs }, null, 1) + '\n');
   process.stdout.write(section + `\n\nwritten to ${mdPath} and ${jsonPath}\n`);
 }
 

@@ -6,6 +6,7 @@ import { describe, expect, it } from 'vitest';
 
 import { groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
 import { parseOptions } from '../../scripts/eval';
+import { DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
 const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3 };
 function run(clip: string, method: Run['method'], samples: number, seed: number, success: boolean): Run {
@@ -86,7 +87,22 @@ describe('eval options', () => {
     expect(parseOptions(['--lift-leg', '--seeds', '3', '--samples', '250']).command).toBe('npm run eval -- --lift-leg --seeds 3 --samples 250');
   });
 
+  it('--gain-scale and --weights set the tracking character and the cost; the defaults are Table 1 and DEFAULT_WEIGHTS', () => {
+    const d = parseOptions([]);
+    expect(d.character).toEqual({});
+    expect(d.weights).toEqual(DEFAULT_WEIGHTS);
+    const o = parseOptions(['--lift-leg', '--gain-scale', '2', '--weights', 'root=5, com=200,balance=5000']);
+    expect(o.character).toEqual({ gainScale: 2 });
+    expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
+    expect(o.command).toBe('npm run eval -- --lift-leg --gain-scale 2 --weights root=5, com=200,balance=5000');
+  });
+
   it('names a bad option', () => {
+    expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: expected a number in \(0, 10\], got '0'/);
+    expect(() => parseOptions(['--gain-scale', 'x'])).toThrow(/--gain-scale/);
+    expect(() => parseOptions(['--weights', 'mass=3'])).toThrow(/--weights: expected NAME=VALUE,… with NAME one of pose, root, effector, balance, com, got 'mass=3'/);
+    expect(() => parseOptions(['--weights', 'com=-1'])).toThrow(/--weights: com must be a finite number >= 0/);
+    expect(() => parseOptions(['--weights', 'com'])).toThrow(/--weights: expected NAME=VALUE/);
     expect(() => parseOptions(['--clips', 'demo,nope'])).toThrow(/--clips: unknown clip 'nope' \(expected demo, 01_01\)/);
     expect(() => parseOptions(['--lift-leg', '--clips', 'demo'])).toThrow(/--clips does not apply/);
     expect(() => parseOptions(['--frames', '10:5'])).toThrow(/--frames: expected A:B with A < B/);

@@ -1,7 +1,7 @@
 // One tracking run from a motion to its physical result, the same steps in
 // the Node CLI and the browser's tracker worker (so equal inputs give equal
 // hashes): default character, reference on its ground, pool, tracker.
-import { Scene, type Character, type Core, type Sim } from '../engine/core';
+import { Scene, type Character, type CharacterOptions, type Core, type Sim } from '../engine/core';
 import { sceneSdf, type SceneInput } from '../scene/index';
 import type { ReferenceMotion } from '../motion/types';
 import { refineRange, type RefineResult } from '../refine/index';
@@ -23,6 +23,8 @@ export interface SessionHooks extends TrackHooks {
   scene?: SceneInput | null;
   /** refine the tracked frames kinematically first (seed Sec. 1.5, web/src/refine): the reference is then the refined motion */
   refine?: boolean;
+  /** options of the tracking character (docs/character.md); default Table 1 and 2 */
+  options?: CharacterOptions;
 }
 
 /** x-y rectangle the pelvis covers over the clip. */
@@ -60,7 +62,7 @@ export async function trackMotion(
   const s = { ...DEFAULT_SETTINGS, ...settings };
   const joints = hooks.joints ? Array.from(hooks.joints) : null;
   const scene = hooks.scene ? Scene.create(core, hooks.scene.description) : undefined;
-  const character = core.buildCharacter(joints ?? undefined, {}, scene);
+  const character = core.buildCharacter(joints ?? undefined, hooks.options ?? {}, scene);
   try {
     const refined = hooks.refine ? refineRange(core, motion, s.first, s.last, { scene: hooks.scene, joints }) : null;
     const sim = character.simulate();
@@ -70,7 +72,7 @@ export async function trackMotion(
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);
     }
     const pool = await SamplerPool.create(workers, spawn, {
-      type: 'init', joints, options: {}, maxStarts: s.saved, maxKeep: s.saved, weights: hooks.weights ?? DEFAULT_WEIGHTS,
+      type: 'init', joints, options: hooks.options ?? {}, maxStarts: s.saved, maxKeep: s.saved, weights: hooks.weights ?? DEFAULT_WEIGHTS,
       scene: hooks.scene ? Array.from(hooks.scene.description) : null,
     });
     try {
