@@ -102,7 +102,7 @@ function weightsArg(v: string | undefined): CostWeights {
   const w = { ...DEFAULT_WEIGHTS };
   if (v === undefined) return w;
   for (const part of v.split(',')) {
-    const m = /^\s*(\w+)\s*=\s*([^\s]+)\s*$/.exec(part);
+    const m = /^\s*(\w+)\s*=\s*(\S+)\s*$/.exec(part);
     if (!m || !(m[1] in w)) throw new Error(`--weights: expected NAME=VALUE,… with NAME one of ${Object.keys(w).join(', ')}, got '${part}'`);
     const x = Number(m[2]);
     if (!(x >= 0 && Number.isFinite(x))) throw new Error(`--weights: ${m[1]} must be a finite number >= 0, got '${m[2]}'`);
@@ -200,6 +200,12 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
   return runs;
 }
 
+function characterLine(o: Options): string {
+  const names = Object.keys(o.weights) as (keyof CostWeights)[];
+  const isDefault = names.every((k) => o.weights[k] === DEFAULT_WEIGHTS[k]);
+  return `Character: Table 1 gains × ${o.character.gainScale ?? 1}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
+}
+
 function header(o: Options, seconds: number): string[] {
   const frames = (c: ClipDef): string => {
     const [a, b] = o.frames ?? c.frames;
@@ -212,7 +218,7 @@ function header(o: Options, seconds: number): string[] {
     '|---|---|---|',
     ...o.clips.map((c) => `| ${c.name} | ${c.description} | ${frames(c)} |`),
     '',
-    `Character: Table 1 gains × ${o.character.gainScale ?? 1}; cost weights ${Object.entries(o.weights).map(([k, v]) => `${k} ${v}`).join(', ')}${JSON.stringify(o.weights) === JSON.stringify(DEFAULT_WEIGHTS) ? ' (the defaults)' : ''}.`,
+    characterLine(o),
     '',
     'Methods: ' + o.methods.map((m) => `${m.name} = ${METHOD_LABELS[m.name]} (N = ${m.budgets.join(', ')})`).join('; ') + '.',
     '',

@@ -14,7 +14,7 @@ import { readMotion } from '../../web/src/motion/index';
 import { SamplerPool, type WorkerPort } from '../../web/src/tracking/pool';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
-import { trackMotion } from '../../web/src/tracking/session';
+import { trackMotion, type SessionHooks } from '../../web/src/tracking/session';
 import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
 
 const boxing = resolve(repoRoot, '.cache/motion/Boxing_Toes.bvh');
@@ -53,7 +53,7 @@ describe('tracker determinism', () => {
   it('tracks with the character options and weights of the session (gain scale 2): the same bits on 1 and 2 workers, not the default run', async () => {
     const motion = demoMotion(readFileSync(boxing, 'utf8'));
     const hooks = { options: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, com: 200 } };
-    const run = async (workers: number, h: typeof hooks | object): Promise<string> =>
+    const run = async (workers: number, h: SessionHooks): Promise<string> =>
       resultHash((await trackMotion(core, motion, spawnNodeWorker, workers, small, h)).result);
     const scaled = await run(1, hooks);
     expect(await run(2, hooks)).toBe(scaled);
