@@ -20,6 +20,8 @@ export interface Run {
   seed: number;
   success: boolean;
   failedFrames: number[];
+  /** first frame whose pelvis is 0.35 m below the reference's (firstFall); null if none */
+  fellAt: number | null;
   frames: number;
   seconds: number;
   /** rollouts simulated over the run (retries included) */
@@ -73,6 +75,9 @@ export function rateText(outcomes: readonly boolean[]): string {
   return `${sr.successes}/${sr.trials} = ${pc(sr.rate)} % (${pc(sr.ci95.low)}–${pc(sr.ci95.high)} %)`;
 }
 
+/** "4/5": runs that never fell, of all (a run can fail on its cost bound and still stand) */
+const withoutFall = (rs: readonly Run[]): string => `${rs.filter((r) => r.fellAt === null).length}/${rs.length}`;
+
 function failedText(r: Run): string {
   if (r.success) return 'success';
   return `failed at ${r.failedFrames.slice(0, 4).join(', ')}${r.failedFrames.length > 4 ? ', …' : ''}`;
@@ -89,13 +94,13 @@ export function trackingTables(runs: readonly Run[], unavailable: readonly Unava
   lines.push(
     '### Success and accuracy',
     '',
-    '| clip | method | samples | success rate (95 % CI) | MPJPE mm | PA-MPJPE mm | global MPJPE mm | accel error mm/frame² | rollouts per frame | samples/s | s per run |',
-    '|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|',
+    '| clip | method | samples | success rate (95 % CI) | runs without a fall | MPJPE mm | PA-MPJPE mm | global MPJPE mm | accel error mm/frame² | rollouts per frame | samples/s | s per run |',
+    '|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|',
   );
   for (const g of groups) {
     const rs = g.runs;
     lines.push(
-      `| ${g.clip} | ${g.method} | ${g.samples} | ${rateText(rs.map((r) => r.success))} | ${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ` +
+      `| ${g.clip} | ${g.method} | ${g.samples} | ${rateText(rs.map((r) => r.success))} | ${withoutFall(rs)} | ${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ` +
         `${fmt(mean(rs.map((r) => r.paMpjpeMm)))} | ${fmt(mean(rs.map((r) => r.globalMpjpeMm)))} | ${fmt(meanOf(rs.map((r) => r.accelErrorMmPerFrame2)), 2)} | ` +
         `${fmt(mean(rs.map((r) => r.rollouts / Math.max(1, r.frames - 1))), 0)} | ${fmt(mean(rs.map((r) => r.samplesPerSecond)), 0)} | ${fmt(mean(rs.map((r) => r.seconds)), 0)} |`,
     );
@@ -124,10 +129,10 @@ export function trackingTables(runs: readonly Run[], unavailable: readonly Unava
 
 /** One row per run. */
 export function runsTable(runs: readonly Run[]): string[] {
-  const lines = ['### Runs', '', '| clip | method | samples | seed | result | MPJPE mm | max penetration mm | retries | rollouts | s | result hash |', '|---|---|---:|---:|---|---:|---:|---:|---:|---:|---|'];
+  const lines = ['### Runs', '', '| clip | method | samples | seed | result | fell at | MPJPE mm | max penetration mm | retries | rollouts | s | result hash |', '|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|'];
   for (const r of runs) {
     lines.push(
-      `| ${r.clip} | ${r.method} | ${r.samples} | ${r.seed} | ${failedText(r)} | ${fmt(r.mpjpeMm)} | ${fmt(r.output.penetrationMaxMm)} | ${r.retries} | ${r.rollouts} | ${fmt(r.seconds, 0)} | \`${r.hash.slice(0, 16)}\` |`,
+      `| ${r.clip} | ${r.method} | ${r.samples} | ${r.seed} | ${failedText(r)} | ${r.fellAt ?? '–'} | ${fmt(r.mpjpeMm)} | ${fmt(r.output.penetrationMaxMm)} | ${r.retries} | ${r.rollouts} | ${fmt(r.seconds, 0)} | \`${r.hash.slice(0, 16)}\` |`,
     );
   }
   return lines;
@@ -142,18 +147,18 @@ export const TABLE5: readonly { method: MethodName; paper: string; rate: number 
 
 /** Our lift-leg success rates beside the paper's, one row per method and budget. */
 export function liftLegTable(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
-  const lines = ['| method (ours) | paper\'s counterpart | paper: success rate | samples | ours: success rate (95 % CI) | MPJPE mm | s per run |', '|---|---|---:|---:|---|---:|---:|'];
+  const lines = ['| method (ours) | paper\'s counterpart | paper: success rate | samples | ours: success rate (95 % CI) | runs without a fall | MPJPE mm | s per run |', '|---|---|---:|---:|---|---:|---:|---:|'];
   for (const row of TABLE5) {
     const paper = `${row.paper} | ${(100 * row.rate).toFixed(0)} %`;
     const u = unavailable.find((x) => x.method === row.method);
     if (u) {
-      lines.push(`| ${row.method} | ${paper} | – | not run: ${u.reason} | – | – |`);
+      lines.push(`| ${row.method} | ${paper} | – | not run: ${u.reason} | – | – | – |`);
       continue;
     }
     const groups = groupRuns(runs.filter((r) => r.method === row.method));
-    if (groups.length === 0) lines.push(`| ${row.method} | ${paper} | – | not asked for (--methods) | – | – |`);
+    if (groups.length === 0) lines.push(`| ${row.method} | ${paper} | – | not asked for (--methods) | – | – | – |`);
     for (const g of groups) {
-      lines.push(`| ${row.method} | ${paper} | ${g.samples} | ${rateText(g.runs.map((r) => r.success))} | ${fmt(mean(g.runs.map((r) => r.mpjpeMm)))} | ${fmt(mean(g.runs.map((r) => r.seconds)), 0)} |`);
+      lines.push(`| ${row.method} | ${paper} | ${g.samples} | ${rateText(g.runs.map((r) => r.success))} | ${withoutFall(g.runs)} | ${fmt(mean(g.runs.map((r) => r.mpjpeMm)))} | ${fmt(mean(g.runs.map((r) => r.seconds)), 0)} |`);
     }
   }
   return lines;

@@ -7,6 +7,7 @@
 //   npm run eval -- --lift-leg          lift leg, every method at N = 1000, 100 seeds
 //   npm run eval -- --clips demo --methods gaussian,cmaes --samples 1000,250 --seeds 3 --frames 0:149 --workers 2
 //   npm run eval -- --lift-leg --gain-scale 2 --weights root=5,com=200,balance=5000   (experiments: docs/tracking.md)
+//   npm run eval -- --clips demo --methods gaussian --seeds 5 --cost-bound off   (only falls fail a frame)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -22,7 +23,7 @@ import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
 import { resample, trim } from '../web/src/motion/process';
 import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
 import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
-import { evaluateTracking } from '../web/src/tracking/evaluate';
+import { evaluateTracking, firstFall } from '../web/src/tracking/evaluate';
 import { parseMethods, METHOD_LABELS, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
@@ -81,6 +82,8 @@ interface Options {
   /** the tracking character's options and the cost weights (defaults: Table 1 gains, DEFAULT_WEIGHTS) */
   character: CharacterOptions;
   weights: CostWeights;
+  /** a frame whose best cost is above this fails (Infinity: only falls fail) */
+  costBound: number;
   command: string;
 }
 
@@ -95,6 +98,15 @@ function gainScaleArg(v: string | undefined): CharacterOptions {
   const g = Number(v);
   if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${v}'`);
   return { gainScale: g };
+}
+
+// "off": only a fall fails a frame (for telling falls from drift, docs/tracking.md)
+function costBoundArg(v: string | undefined): number {
+  if (v === undefined) return DEFAULT_SETTINGS.costBound;
+  if (v === 'off') return Infinity;
+  const b = Number(v);
+  if (!(b > 0 && Number.isFinite(b))) throw new Error(`--cost-bound: expected a number > 0 or 'off', got '${v}'`);
+  return b;
 }
 
 // "root=5,com=200": the named weights replace DEFAULT_WEIGHTS' ones
@@ -127,6 +139,7 @@ export function parseOptions(argv: string[]): Options {
       out: { type: 'string' },
       'gain-scale': { type: 'string' },
       weights: { type: 'string' },
+      'cost-bound': { type: 'string' },
     },
   });
   const quick = a.quick ?? false;
@@ -154,7 +167,8 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const character = gainScaleArg(a['gain-scale']);
   const weights = weightsArg(a.weights);
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, character, weights, command };
+  const costBound = costBoundArg(a['cost-bound']);
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, character, weights, costBound, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -175,10 +189,10 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
         if (!m.available) continue;
         for (const samples of spec.budgets) {
           for (let seed = 1; seed <= o.seeds; seed++) {
-            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, seed, first, last }, { ...m.hooks, options: o.character, weights: o.weights });
+            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, seed, first, last, costBound: o.costBound }, { ...m.hooks, options: o.character, weights: o.weights });
             const r = evaluateTracking(result, reference, sim);
             const run: Run = {
-              clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames,
+              clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, reference),
               frames: result.frames, seconds: result.stats.seconds, rollouts: result.stats.samplesEvaluated,
               samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds, retries: result.stats.retries, hash: await resultHash(result),
               mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
@@ -186,7 +200,8 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
             };
             runs.push(run);
             process.stderr.write(
-              `${clip.name} ${spec.name} N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}`}, ` +
+              `${clip.name} ${spec.name} N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}`}` +
+                `${run.fellAt === null ? '' : ` (fell at ${run.fellAt})`}, ` +
                 `MPJPE ${run.mpjpeMm.toFixed(1)} mm, ${(run.rollouts / (run.frames - 1)).toFixed(0)} rollouts/frame, ${run.seconds.toFixed(1)} s\n`,
             );
           }
@@ -206,6 +221,14 @@ function characterLine(o: Options): string {
   return `Character: Table 1 gains × ${o.character.gainScale ?? 1}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
 }
 
+function failureLine(o: Options): string {
+  const { fallDrop, rollback, retries } = DEFAULT_SETTINGS;
+  const when = Number.isFinite(o.costBound)
+    ? `when the pelvis is ${fallDrop} m below the reference's (a fall) or its best cost is above ${o.costBound}`
+    : `only when the pelvis is ${fallDrop} m below the reference's (a fall; cost bound off)`;
+  return `A frame fails ${when}; then ${rollback} frames back and up to ${retries} retries, each with twice the samples of the one before.`;
+}
+
 function header(o: Options, seconds: number): string[] {
   const frames = (c: ClipDef): string => {
     const [a, b] = o.frames ?? c.frames;
@@ -219,6 +242,8 @@ function header(o: Options, seconds: number): string[] {
     ...o.clips.map((c) => `| ${c.name} | ${c.description} | ${frames(c)} |`),
     '',
     characterLine(o),
+    '',
+    failureLine(o),
     '',
     'Methods: ' + o.methods.map((m) => `${m.name} = ${METHOD_LABELS[m.name]} (N = ${m.budgets.join(', ')})`).join('; ') + '.',
     '',
@@ -251,7 +276,8 @@ async function main(): Promise<void> {
   const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
   writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
   const { methods, clips, frames, workers, seeds, command, character, weights } = o;
-  writeFileSync(jsonPath, JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, character, weights, seconds, unavailable, runs }, null, 1) + '\n');
+  const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
+  writeFileSync(jsonPath, JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, character, weights, costBound, seconds, unavailable, runs }, null, 1) + '\n');
   process.stdout.write(section + `\n\nwritten to ${mdPath} and ${jsonPath}\n`);
 }
 

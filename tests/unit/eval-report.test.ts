@@ -6,12 +6,12 @@ import { describe, expect, it } from 'vitest';
 
 import { groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
 import { parseOptions } from '../../scripts/eval';
-import { DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
+import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
 const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3 };
 function run(clip: string, method: Run['method'], samples: number, seed: number, success: boolean): Run {
   return {
-    clip, method, samples, seed, success, failedFrames: success ? [] : [12, 13], frames: 31, seconds: 10, rollouts: 30 * samples,
+    clip, method, samples, seed, success, failedFrames: success ? [] : [12, 13], fellAt: success || seed === 2 ? null : 14, frames: 31, seconds: 10, rollouts: 30 * samples,
     samplesPerSecond: 3 * samples, retries: success ? 0 : 2, hash: 'ab'.repeat(32), mpjpeMm: 40 + seed, paMpjpeMm: 30, globalMpjpeMm: 50,
     accelErrorMmPerFrame2: seed === 1 ? null : 4, output: plaus, input: { ...plaus, penetrationMaxMm: 0 },
   };
@@ -37,19 +37,21 @@ describe('eval tables', () => {
   it('has one success row and an input and output row per group, a row per run, and says what was not run', () => {
     const md = trackingTables(runs, [{ method: 'prior', reason: 'models/prior.onnx not found' }]).join('\n');
     expect(md).toContain('**prior (learned prior (Neural MoCon)) was not run: models/prior.onnx not found.**');
-    expect(md).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 41.5 | 30.0 | 50.0 | 4.00 | 1000 | 3000 | 10 |');
+    expect(md).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 2/2 | 41.5 | 30.0 | 50.0 | 4.00 | 1000 | 3000 | 10 |');
+    expect(md).toContain('| 01_01 | gaussian | 1000 | 0/1 = 0 % (0–79 %) | 0/1 |');
     expect(md.match(/\| demo \| gaussian \| 1000 \| (input|output) \|/g)).toHaveLength(2);
-    expect(md).toContain('| 01_01 | gaussian | 1000 | 1 | failed at 12, 13 | 41.0 | 5.0 | 2 | 30000 | 10 |');
+    expect(md).toContain('| 01_01 | gaussian | 1000 | 1 | failed at 12, 13 | 14 | 41.0 | 5.0 | 2 | 30000 | 10 |');
+    expect(md).toContain('| demo | gaussian | 1000 | 2 | failed at 12, 13 | – | 42.0 |');
     expect(md.match(/^\| (demo|01_01) \| \w+ \| \d+ \| \d \| /gm)).toHaveLength(runs.length);
   });
 
   it('puts the lift-leg rates beside the paper\'s 97 / 90 / 83 %', () => {
     const lift = [run('lift-leg', 'gaussian', 1000, 1, true), run('lift-leg', 'gaussian', 1000, 2, true), run('lift-leg', 'cmaes', 1000, 1, false)];
     const md = liftLegTable(lift, [{ method: 'prior', reason: 'models/prior.onnx not found' }]).join('\n');
-    expect(md).toContain('| prior | Neural MoCon | 97 % | – | not run: models/prior.onnx not found | – | – |');
-    expect(md).toContain('| cmaes | Liu et al. 2015 | 90 % | 1000 | 0/1 = 0 % (0–79 %) | 41.0 | 10 |');
-    expect(md).toContain('| gaussian | Liu et al. 2010 | 83 % | 1000 | 2/2 = 100 % (34–100 %) | 41.5 | 10 |');
-    expect(liftLegTable([], []).join('\n')).toContain('| gaussian | Liu et al. 2010 | 83 % | – | not asked for (--methods) | – | – |');
+    expect(md).toContain('| prior | Neural MoCon | 97 % | – | not run: models/prior.onnx not found | – | – | – |');
+    expect(md).toContain('| cmaes | Liu et al. 2015 | 90 % | 1000 | 0/1 = 0 % (0–79 %) | 0/1 | 41.0 | 10 |');
+    expect(md).toContain('| gaussian | Liu et al. 2010 | 83 % | 1000 | 2/2 = 100 % (34–100 %) | 2/2 | 41.5 | 10 |');
+    expect(liftLegTable([], []).join('\n')).toContain('| gaussian | Liu et al. 2010 | 83 % | – | not asked for (--methods) | – | – | – |');
   });
 
   it('replaces its own section of docs/eval.md and leaves the rest, or appends it', () => {
@@ -97,12 +99,21 @@ describe('eval options', () => {
     expect(o.command).toBe('npm run eval -- --lift-leg --gain-scale 2 --weights root=5, com=200,balance=5000');
   });
 
+  it('--cost-bound sets the failure bound, or turns it off so that only falls fail; the default is the tracker\'s', () => {
+    expect(parseOptions([]).costBound).toBe(DEFAULT_SETTINGS.costBound);
+    expect(parseOptions(['--cost-bound', '60']).costBound).toBe(60);
+    expect(parseOptions(['--cost-bound', 'off']).costBound).toBe(Infinity);
+  });
+
   it('names a bad option', () => {
     expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: expected a number in \(0, 10\], got '0'/);
     expect(() => parseOptions(['--gain-scale', 'x'])).toThrow(/--gain-scale/);
     expect(() => parseOptions(['--weights', 'mass=3'])).toThrow(/--weights: expected NAME=VALUE,… with NAME one of pose, root, effector, balance, com, got 'mass=3'/);
     expect(() => parseOptions(['--weights', 'com=-1'])).toThrow(/--weights: com must be a finite number >= 0/);
     expect(() => parseOptions(['--weights', 'com'])).toThrow(/--weights: expected NAME=VALUE/);
+    expect(() => parseOptions(['--cost-bound', '0'])).toThrow(/--cost-bound: expected a number > 0 or 'off', got '0'/);
+    expect(() => parseOptions(['--cost-bound', 'none'])).toThrow(/--cost-bound/);
+    expect(() => parseOptions(['--cost-bound', 'Infinity'])).toThrow(/--cost-bound/);
     expect(() => parseOptions(['--clips', 'demo,nope'])).toThrow(/--clips: unknown clip 'nope' \(expected demo, 01_01\)/);
     expect(() => parseOptions(['--lift-leg', '--clips', 'demo'])).toThrow(/--clips does not apply/);
     expect(() => parseOptions(['--frames', '10:5'])).toThrow(/--frames: expected A:B with A < B/);
