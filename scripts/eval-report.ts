@@ -20,7 +20,7 @@ export interface Run {
   seed: number;
   success: boolean;
   failedFrames: number[];
-  /** first frame whose pelvis is 0.35 m below the reference's (firstFall); null if none */
+  /** first frame whose pelvis is more than the run's fall drop (0.35 m) below the reference's (firstFall); null if none */
   fellAt: number | null;
   frames: number;
   seconds: number;

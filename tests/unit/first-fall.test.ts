@@ -15,7 +15,8 @@ function qposWithPelvis(z: number[]): Float64Array {
   return q;
 }
 const reference = (z: number[]) => ({ nq: NQ, frames: z.length, qpos: qposWithPelvis(z) }) as unknown as TrackingReference;
-const output = (z: number[], first = 0) => ({ nq: NQ, first, frames: z.length, qpos: qposWithPelvis(z) }) as unknown as PhysicalMotion;
+const output = (z: number[], first = 0, fallDrop = 0.35) =>
+  ({ nq: NQ, first, frames: z.length, qpos: qposWithPelvis(z), settings: { fallDrop } }) as unknown as PhysicalMotion;
 
 describe('firstFall', () => {
   const ref = reference([0.9, 0.9, 0.8, 0.8, 0.9, 0.9]);
@@ -28,8 +29,10 @@ describe('firstFall', () => {
     expect(firstFall(output([0.9, 0.8, 0.44, 0.2, 0.1, 0.1]), ref)).toBe(2);
   });
 
-  it('compares output frame f with reference frame first + f, and takes another drop', () => {
+  it('compares output frame f with reference frame first + f, with the run\'s own fall drop or another', () => {
     expect(firstFall(output([0.8, 0.8, 0.5], 2), ref)).toBe(2);
+    expect(firstFall(output([0.8, 0.65, 0.85], 2, 0.1), ref)).toBe(1);
     expect(firstFall(output([0.8, 0.65, 0.85], 2), ref, 0.1)).toBe(1);
+    expect(firstFall(output([0.8, 0.65, 0.85], 2), ref)).toBeNull();
   });
 });

@@ -8,7 +8,7 @@ import { fkAll } from '../motion/fk';
 import type { ReferenceMotion } from '../motion/types';
 import { physicalToReference } from './export';
 import { clearances, type TrackingReference } from './reference';
-import { DEFAULT_SETTINGS, type PhysicalMotion } from './tracker';
+import type { PhysicalMotion } from './tracker';
 
 /** Lowest body point per frame of the result and of its reference span, on z = 0. */
 export function lowestPoints(result: PhysicalMotion, ref: TrackingReference, sim: Sim): { output: Float64Array; reference: Float64Array } {
@@ -45,11 +45,11 @@ export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference,
 
 /**
  * The first frame (index into the result) whose pelvis is more than `drop`
- * below the reference's: the tracker's own fall test, applied to the output,
- * so that a run that failed on its cost bound but kept standing is told
- * apart from one that fell. null: it never fell.
+ * (the run's own `fallDrop`) below the reference's: the tracker's fall test
+ * applied to the output, so that a run that failed on its cost bound but
+ * kept standing is told apart from one that fell. null: it never fell.
  */
-export function firstFall(result: PhysicalMotion, ref: TrackingReference, drop = DEFAULT_SETTINGS.fallDrop): number | null {
+export function firstFall(result: PhysicalMotion, ref: TrackingReference, drop = result.settings.fallDrop): number | null {
   for (let f = 0; f < result.frames; f++) {
     if (result.qpos[f * result.nq + 2] < ref.qpos[(result.first + f) * ref.nq + 2] - drop) return f;
   }
