@@ -3,6 +3,7 @@
 // only on its cost bound.
 import { describe, expect, it } from 'vitest';
 
+import { fallText } from '../../web/src/cli/track';
 import { firstFall } from '../../web/src/tracking/evaluate';
 import type { TrackingReference } from '../../web/src/tracking/reference';
 import type { PhysicalMotion } from '../../web/src/tracking/tracker';
@@ -34,5 +35,13 @@ describe('firstFall', () => {
     expect(firstFall(output([0.8, 0.65, 0.85], 2, 0.1), ref)).toBe(1);
     expect(firstFall(output([0.8, 0.65, 0.85], 2), ref, 0.1)).toBe(1);
     expect(firstFall(output([0.8, 0.65, 0.85], 2), ref)).toBeNull();
+  });
+});
+
+describe('mocon track\'s summary of a failed run', () => {
+  const ref = reference([0.9, 0.9, 0.9]);
+  it('says where it fell, or that it failed on its cost and did not fall', () => {
+    expect(fallText(output([0.9, 0.5, 0.3]), ref)).toBe('; fell at 1');
+    expect(fallText(output([0.9, 0.8, 0.8]), ref)).toBe(' (cost above the bound; it did not fall)');
   });
 });
