@@ -34,9 +34,11 @@ test('frames that fail are listed and marked on the timeline, the result still s
   // this test is about how failures are shown, not about the prior
   await page.uncheck('#track-prior');
   await page.click('#track-start');
-  await expect(page.locator('#track-status')).toHaveText(/^failed at frames [\d, ]+: \d+ frames in/, { timeout: 150_000 });
+  // after the failed frames: where the character fell, or that it failed on its cost and did not fall
+  const line = /^failed at frames ([\d, ]+) \((fell at \d+|cost above the bound; it did not fall)\): \d+ frames in/;
+  await expect(page.locator('#track-status')).toHaveText(line, { timeout: 150_000 });
   const status = (await page.locator('#track-status').textContent())!;
-  const failed = /^failed at frames ([\d, ]+):/.exec(status)![1].split(', ').map(Number);
+  const failed = line.exec(status)![1].split(', ').map(Number);
   console.log(status);
   expect(failed.length).toBeGreaterThan(0);
   for (const f of failed) expect(f).toBeGreaterThanOrEqual(LEAP_AT - 1); // nothing fails before the leap

@@ -3,8 +3,7 @@
 // only on its cost bound.
 import { describe, expect, it } from 'vitest';
 
-import { fallText } from '../../web/src/cli/track';
-import { firstFall } from '../../web/src/tracking/evaluate';
+import { fallNote, firstFall } from '../../web/src/tracking/evaluate';
 import type { TrackingReference } from '../../web/src/tracking/reference';
 import type { PhysicalMotion } from '../../web/src/tracking/tracker';
 
@@ -38,10 +37,10 @@ describe('firstFall', () => {
   });
 });
 
-describe('mocon track\'s summary of a failed run', () => {
+describe('the summary of a failed run (mocon track, the app)', () => {
   const ref = reference([0.9, 0.9, 0.9]);
   it('says where it fell, or that it failed on its cost and did not fall', () => {
-    expect(fallText(output([0.9, 0.5, 0.3]), ref)).toBe('; fell at 1');
-    expect(fallText(output([0.9, 0.8, 0.8]), ref)).toBe(' (cost above the bound; it did not fall)');
+    expect(fallNote(firstFall(output([0.9, 0.5, 0.3]), ref))).toBe(' (fell at 1)');
+    expect(fallNote(firstFall(output([0.9, 0.8, 0.8]), ref))).toBe(' (cost above the bound; it did not fall)');
   });
 });

@@ -190,7 +190,7 @@ describe('mocon track (CLI)', () => {
     // 20 samples from 2 saved states cannot hold the demo for 2 s
     // (a failed run exits with code 3)
     await expect(run('node', [cli, 'track', boxing, '--out', join(dir, 'fell.npz'), '--samples', '20', '--saved', '2', '--frames', '0:60', '--workers', '2', '--quiet', '--no-prior']))
-      .rejects.toMatchObject({ code: 3, stderr: expect.stringMatching(/^FAILED: 61 frames, failed at [\d, …]+; fell at \d+ \|/m) });
+      .rejects.toMatchObject({ code: 3, stderr: expect.stringMatching(/^FAILED: 61 frames, failed at [\d, …]+ \(fell at \d+\) \|/m) });
   });
 
   it('fails clearly on bad arguments', async () => {

@@ -22,6 +22,7 @@ import { SCENE_MESH_EXTENSIONS } from './scene/mesh-file';
 import { ViewClient } from './view/client';
 import { MAX_CANDIDATES, MAX_SAVED_DRAWN, type ViewCommand } from './view/commands';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
+import { fallNote } from './tracking/evaluate';
 import type { CharacterDescription } from './engine/core';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
@@ -336,7 +337,7 @@ function onTrackerMessage(m: TrackerMessage): void {
       // first: with a result shown, ending the run must not start the idle demo's worker
       hasResult = true;
       endTracking(
-        `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}`}: ` +
+        `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}${fallNote(m.fellAt)}`}: ` +
           `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s`,
       );
       $('track-hash').textContent = m.hash;

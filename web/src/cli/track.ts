@@ -12,9 +12,8 @@ import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion } from '../motion/index';
 import { encodeResult } from '../tracking/export';
-import { firstFall } from '../tracking/evaluate';
+import { fallNote, firstFall } from '../tracking/evaluate';
 import { spawnNodeWorker } from '../tracking/pool-node';
-import type { TrackingReference } from '../tracking/reference';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
@@ -119,19 +118,13 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const s = result.stats;
   log(
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
-      (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallText(result, ref)}` : '') +
+      (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(firstFall(result, ref))}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
       ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}` +
       (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
       `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
   return { result, hash };
-}
-
-/** A frame fails on a fall or on its cost bound: the summary says which. */
-export function fallText(result: PhysicalMotion, ref: TrackingReference): string {
-  const f = firstFall(result, ref);
-  return f === null ? ' (cost above the bound; it did not fall)' : `; fell at ${f}`;
 }
 
 /** The tracker options `track` and `batch` share (checked by trackSettings). */

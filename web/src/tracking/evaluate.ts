@@ -55,3 +55,8 @@ export function firstFall(result: PhysicalMotion, ref: TrackingReference, drop =
   }
   return null;
 }
+
+/** What a failed run's summary adds after its failed frames (CLI and app): where it fell, or that it did not. */
+export function fallNote(fellAt: number | null): string {
+  return fellAt === null ? ' (cost above the bound; it did not fall)' : ` (fell at ${fellAt})`;
+}

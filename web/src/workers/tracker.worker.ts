@@ -20,7 +20,7 @@ import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
 import { readMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
 import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
-import { evaluateTracking, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
+import { evaluateTracking, firstFall, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
 import type { TrackingReference } from '../tracking/reference';
@@ -85,6 +85,8 @@ export type TrackerMessage =
   }
   | {
     type: 'done'; hash: string; referenceHash: string; success: boolean; cancelled: boolean; frames: number; failedFrames: number[];
+    /** first result frame whose pelvis fell below the reference's by the fall drop (firstFall); null: it did not fall */
+    fellAt: number | null;
     seconds: number; samplesPerSecond: number; qpos: Float64Array; nq: number;
     /** first reference frame of the result */
     first: number;
@@ -232,7 +234,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     const referencePoses = refinement ? posesOf(sim, reference.qpos, reference.nq, reference.frames) : null;
     post({
       type: 'done', hash, referenceHash, success: result.success, cancelled: result.cancelled, frames: result.frames,
-      failedFrames: result.failedFrames, seconds: s.seconds, samplesPerSecond: s.samplesEvaluated / s.seconds,
+      failedFrames: result.failedFrames, fellAt: firstFall(result, reference), seconds: s.seconds, samplesPerSecond: s.samplesEvaluated / s.seconds,
       qpos, nq: result.nq, first: result.first, poses, referencePoses, series, report,
     }, [qpos.buffer, poses.buffer, ...(referencePoses ? [referencePoses.buffer] : []), series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer,
       series.lowestInput.buffer, series.lowestOutput.buffer]);
