@@ -23,7 +23,7 @@ import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
 import { resample, trim } from '../web/src/motion/process';
 import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
 import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
-import { evaluateTracking, firstFall } from '../web/src/tracking/evaluate';
+import { evaluateTracking, fallNote, firstFall } from '../web/src/tracking/evaluate';
 import { parseMethods, METHOD_LABELS, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
@@ -200,8 +200,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
             };
             runs.push(run);
             process.stderr.write(
-              `${clip.name} ${spec.name} N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}`}` +
-                `${run.fellAt === null ? '' : ` (fell at ${run.fellAt})`}, ` +
+              `${clip.name} ${spec.name} N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}${fallNote(run.fellAt)}`}, ` +
                 `MPJPE ${run.mpjpeMm.toFixed(1)} mm, ${(run.rollouts / (run.frames - 1)).toFixed(0)} rollouts/frame, ${run.seconds.toFixed(1)} s\n`,
             );
           }
