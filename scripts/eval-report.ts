@@ -2,7 +2,7 @@
 // they can be tested: runs grouped by clip × method × sample budget, success
 // rates with their Wilson intervals, the lift-leg table beside the seed's
 // Table 5, and the sections of docs/eval.md they replace.
-import { successRate } from '../web/src/metrics/index';
+import { BALANCE_TOLERANCE, successRate } from '../web/src/metrics/index';
 import { METHOD_LABELS, type MethodName } from '../web/src/tracking/methods';
 
 export interface Plausibility {
@@ -11,6 +11,8 @@ export interface Plausibility {
   floatingMeanMm: number | null;
   skating: number | null;
   jitter: number | null;
+  /** share of the frames needing support whose centre of pressure is off it (metrics balance); null: none needed */
+  unbalanced: number | null;
 }
 
 export interface Run {
@@ -109,17 +111,18 @@ export function trackingTables(runs: readonly Run[], unavailable: readonly Unava
     '',
     '### Physical plausibility, input vs output',
     '',
-    'Lowest point of the character\'s geometry per frame (the input posed kinematically on the same body); means over runs, max over runs for the max.',
+    'Lowest point of the character\'s geometry per frame (the input posed kinematically on the same body); means over runs, max over runs for the max. ' +
+      `Unbalanced: share of the frames whose centre of pressure (zero-moment point, from inverse dynamics on the character) is more than ${BALANCE_TOLERANCE * 100} cm off the body's support ([metrics.md](metrics.md)).`,
     '',
-    '| clip | method | samples | motion | penetration mean / max mm | floating mean mm | foot skating | jitter mm/frame² |',
-    '|---|---|---:|---|---|---:|---:|---:|',
+    '| clip | method | samples | motion | penetration mean / max mm | floating mean mm | foot skating | jitter mm/frame² | unbalanced |',
+    '|---|---|---:|---|---|---:|---:|---:|---:|',
   );
   for (const g of groups) {
     for (const which of ['input', 'output'] as const) {
       const p = g.runs.map((r) => r[which]);
       lines.push(
         `| ${g.clip} | ${g.method} | ${g.samples} | ${which} | ${fmt(mean(p.map((x) => x.penetrationMeanMm)))} / ${fmt(Math.max(...p.map((x) => x.penetrationMaxMm)))} | ` +
-          `${fmt(meanOf(p.map((x) => x.floatingMeanMm)))} | ${fmt(meanOf(p.map((x) => x.skating)), 3)} | ${fmt(meanOf(p.map((x) => x.jitter)), 2)} |`,
+          `${fmt(meanOf(p.map((x) => x.floatingMeanMm)))} | ${fmt(meanOf(p.map((x) => x.skating)), 3)} | ${fmt(meanOf(p.map((x) => x.jitter)), 2)} | ${fmt(meanOf(p.map((x) => x.unbalanced)), 3)} |`,
       );
     }
   }

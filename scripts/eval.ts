@@ -173,7 +173,7 @@ export function parseOptions(argv: string[]): Options {
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
   penetrationMeanMm: p.penetration.meanMm, penetrationMaxMm: p.penetration.maxMm, floatingMeanMm: p.floating.meanMm,
-  skating: p.footSkating?.ratio ?? null, jitter: p.jitterMmPerFrame2,
+  skating: p.footSkating?.ratio ?? null, jitter: p.jitterMmPerFrame2, unbalanced: p.balance?.ratio ?? null,
 });
 
 async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<Run[]> {

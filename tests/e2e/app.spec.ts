@@ -55,10 +55,10 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await expect(page.locator('#metrics caption')).toContainText('30 frames at 30 Hz');
   await expect(page.locator('#metrics thead th')).toHaveText(['', 'input', 'output']);
   const rows = page.locator('#metrics tbody tr');
-  await expect(rows).toHaveCount(7);
-  for (let i = 0; i < 4; i++) {
+  await expect(rows).toHaveCount(8);
+  for (let i = 0; i < 5; i++) {
     const cells = await rows.nth(i).locator('td').allTextContents();
-    expect(cells[0]).toMatch(/^(floor penetration|floating|foot sliding|jitter)/);
+    expect(cells[0]).toMatch(/^(floor penetration|floating|foot sliding|jitter|unbalanced frames)/);
     for (const c of cells.slice(1)) expect(c).toMatch(/^-?\d/);
   }
   await expect(page.locator('#tl-frame')).toHaveText(/^\d+ \/ 30$/);

@@ -186,11 +186,16 @@ describe('mocon track (CLI)', () => {
     expect(m.fps).toBe(30);
   });
 
-  it('says where a failed run fell', async () => {
+  it('says where a failed run fell, and in how many frames its input is unbalanced', async () => {
     // 20 samples from 2 saved states cannot hold the demo for 2 s
     // (a failed run exits with code 3)
-    await expect(run('node', [cli, 'track', boxing, '--out', join(dir, 'fell.npz'), '--samples', '20', '--saved', '2', '--frames', '0:60', '--workers', '2', '--quiet', '--no-prior']))
-      .rejects.toMatchObject({ code: 3, stderr: expect.stringMatching(/^FAILED: 61 frames, failed at [\d, …]+ \(fell at \d+\) \|/m) });
+    const failed = await run('node', [cli, 'track', boxing, '--out', join(dir, 'fell.npz'), '--samples', '20', '--saved', '2', '--frames', '0:60', '--workers', '2', '--quiet', '--no-prior'])
+      .then(() => null, (e: { code: number; stderr: string }) => e);
+    expect(failed?.code).toBe(3);
+    expect(failed?.stderr).toMatch(/^FAILED: 61 frames, failed at [\d, …]+ \(fell at \d+\) \|/m);
+    // the raw file is grounded by its last frames, where the boxer lies on
+    // the floor, so its standing start floats ~10 cm: nothing can carry it
+    expect(failed?.stderr).toMatch(/^input balance: unbalanced in 61 of 61 frames \(the centre of pressure they need is over 5 cm off the support, 61 of them with no body point within 3 cm of the floor: /m);
   });
 
   it('fails clearly on bad arguments', async () => {

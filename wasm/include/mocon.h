@@ -139,6 +139,23 @@ double mc_sim_lowest_point(mc_sim* sim);
 // Centre of mass of the whole model for the current qpos (3 doubles, world).
 void mc_sim_com(mc_sim* sim, double* out);
 
+// Dynamic balance (the zero-moment-point test) of the current qpos and qvel
+// with the acceleration qacc (nv doubles), on a flat floor at z = 0: the
+// ground wrench the motion needs (inverse dynamics, contacts off) and where
+// its centre of pressure lies against the support, the convex hull of the
+// body's contact points within `height` of the floor. out, MC_BALANCE_COUNT
+// doubles: see the enum. Returns -1 (out unchanged) if qacc or height is not
+// finite or the model's first joint is not a free root.
+enum {
+  MC_BALANCE_WEIGHT_SHARE = 0,  // vertical ground force needed / body weight
+  MC_BALANCE_COP_X,             // centre of pressure on z = 0, world
+  MC_BALANCE_COP_Y,
+  MC_BALANCE_OUTSIDE,           // its distance from the support (m): 0 on it; +inf: no support;
+                                // NaN: less than a tenth of the weight is needed (a hop)
+  MC_BALANCE_COUNT
+};
+int mc_sim_balance(mc_sim* sim, const double* qacc, double height, double* out);
+
 // ---- sampler: sampling-based control, one 30 Hz frame at a time (Sec. 1.4) ----
 
 typedef struct mc_sampler mc_sampler;

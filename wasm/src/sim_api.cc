@@ -6,6 +6,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "balance.h"
+#include "contact_points.h"
 #include "mocon.h"
 #include "mocon_error.h"
 #include "sampler.h"
@@ -157,6 +159,29 @@ double mc_sim_lowest_point(mc_sim* sim) {
     lowest = std::fmin(lowest, z);
   }
   return lowest;
+}
+
+int mc_sim_balance(mc_sim* sim, const double* qacc, double height, double* out) {
+  return mocon::guarded<int>(-1, [&]() {
+    const mjModel* m = sim->m;
+    if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE) {
+      return mocon::fail<int>(-1, "mc_sim_balance: the model's first joint is not a free root");
+    }
+    for (int i = 0; i < m->nv; i++) {
+      if (!std::isfinite(qacc[i])) {
+        return mocon::fail<int>(-1, "mc_sim_balance: qacc " + std::to_string(i) + " of " + std::to_string(m->nv) +
+                                        " is not finite");
+      }
+    }
+    if (!std::isfinite(height)) return mocon::fail<int>(-1, "mc_sim_balance: height is not finite");
+    const mocon::Balance b = mocon::frame_balance(sim->m, sim->d, qacc, mocon::contact_points(m), height);
+    out[MC_BALANCE_WEIGHT_SHARE] = b.weight_share;
+    out[MC_BALANCE_COP_X] = b.cop[0];
+    out[MC_BALANCE_COP_Y] = b.cop[1];
+    out[MC_BALANCE_OUTSIDE] = b.outside;
+    mocon::clear_error();
+    return 0;
+  });
 }
 
 const char* mc_sim_body_name(const mc_sim* sim, int i) {

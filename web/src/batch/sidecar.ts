@@ -31,8 +31,18 @@ export interface ItemMetrics {
   accelErrorMmPerFrame2: number | null;
   /** PHC-style outcome of the shared metrics (fall = mean joint distance > 0.5 m) */
   runSuccess: boolean;
-  output: { penetrationMeanMm: number; penetrationMaxMm: number; floatingMeanMm: number | null; skatingRatio: number | null; jitterMmPerFrame2: number | null };
-  input: { penetrationMeanMm: number; penetrationMaxMm: number; floatingMeanMm: number | null; skatingRatio: number | null; jitterMmPerFrame2: number | null };
+  output: MotionMetrics;
+  input: MotionMetrics;
+}
+
+export interface MotionMetrics {
+  penetrationMeanMm: number;
+  penetrationMaxMm: number;
+  floatingMeanMm: number | null;
+  skatingRatio: number | null;
+  jitterMmPerFrame2: number | null;
+  /** share of the frames needing support whose centre of pressure is off it (metrics balance) */
+  unbalancedRatio: number | null;
 }
 
 export interface Sidecar extends RunKey {

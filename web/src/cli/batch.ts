@@ -83,7 +83,7 @@ export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf:
 function plausibility(p: PlausibilityReport): ItemMetrics['output'] {
   return {
     penetrationMeanMm: p.penetration.meanMm, penetrationMaxMm: p.penetration.maxMm, floatingMeanMm: p.floating.meanMm,
-    skatingRatio: p.footSkating?.ratio ?? null, jitterMmPerFrame2: p.jitterMmPerFrame2,
+    skatingRatio: p.footSkating?.ratio ?? null, jitterMmPerFrame2: p.jitterMmPerFrame2, unbalancedRatio: p.balance?.ratio ?? null,
   };
 }
 

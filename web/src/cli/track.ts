@@ -12,7 +12,7 @@ import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion } from '../motion/index';
 import { encodeResult } from '../tracking/export';
-import { fallNote, firstFall } from '../tracking/evaluate';
+import { fallNote, firstFall, inputBalanceNote } from '../tracking/evaluate';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
@@ -116,11 +116,20 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const hash = await resultHash(result);
   const referenceHash = await floatsHash(ref.qpos);
   const s = result.stats;
+  // the balance test measures against the flat floor z = 0
+  let balanceLine = '';
+  if (!scene) {
+    const character = core.buildCharacter();
+    const sim = character.simulate();
+    balanceLine = `\ninput balance: ${inputBalanceNote(sim, ref, result.first, result.frames)}`;
+    sim.free();
+    character.free();
+  }
   log(
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(firstFall(result, ref))}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}` +
+      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}${balanceLine}` +
       (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
       `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );

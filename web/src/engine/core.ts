@@ -37,6 +37,7 @@ export interface CoreModule {
   _mc_sim_pd_torques(sim: number, out: number): void;
   _mc_sim_lowest_point(sim: number): number;
   _mc_sim_com(sim: number, out: number): void;
+  _mc_sim_balance(sim: number, qacc: number, height: number, out: number): number;
   _mc_sampler_create(ch: number, maxStarts: number, maxKeep: number): number;
   _mc_sampler_free(s: number): void;
   _mc_sampler_record_size(s: number): number;
@@ -318,6 +319,26 @@ export class Sim {
     this.core.mod._mc_sim_com(this.live, this.targetBuf);
     const c = this.heapCopy(this.targetBuf, 3);
     return [c[0], c[1], c[2]];
+  }
+
+  /**
+   * Dynamic balance of the current qpos and qvel with acceleration `qacc`
+   * (nv) on the floor z = 0 (mc_sim_balance): the vertical ground force the
+   * motion needs as a share of the weight, its centre of pressure, and that
+   * point's distance from the support of the body's points within `height`
+   * of the floor (0: on it; Infinity: nothing is; NaN: a hop, under a tenth
+   * of the weight needed).
+   */
+  balance(qacc: ArrayLike<number>, height: number): { weightShare: number; cop: [number, number]; outside: number } {
+    const { nv } = this.dims;
+    if (qacc.length !== nv) throw new EngineError(`balance: expected ${nv} accelerations, got ${qacc.length}`);
+    // the state buffer (1 + nq + 2 nv + na doubles) holds qacc and the 4 results
+    const m = this.core.mod;
+    m.HEAPF64.set(qacc, this.stateBuf >> 3);
+    const out = this.stateBuf + 8 * nv;
+    if (m._mc_sim_balance(this.live, this.stateBuf, height, out) !== 0) throw new EngineError(this.core.lastError());
+    const b = this.heapCopy(out, 4);
+    return { weightShare: b[0], cop: [b[1], b[2]], outside: b[3] };
   }
 
   ncon(): number {

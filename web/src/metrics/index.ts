@@ -4,12 +4,14 @@
 import { accelError, globalMpjpe, mpjpe, paMpjpe } from './accuracy';
 import { checkMotion, checkPerFrame, firstFrames, MetricsError, type MetricMotion } from './motion';
 import {
+  balance,
   floating,
   floorPenetration,
   footContacts,
   footSkating,
   jitter,
   lowestPointHeights,
+  type Balance,
   type Floating,
   type Penetration,
   type Skating,
@@ -37,6 +39,8 @@ export interface PlausibilityOptions {
   skatingHeight?: number;
   /** GMD skating speed (m/s); default SKATING_SPEED */
   skatingSpeed?: number;
+  /** per-frame distance of the needed centre of pressure from the support (m), from the engine; without it no balance */
+  balanceOutside?: ArrayLike<number>;
 }
 
 export interface PlausibilityReport {
@@ -48,6 +52,15 @@ export interface PlausibilityReport {
   footSkating: Skating | null;
   /** mean joint acceleration, mm/frame²; null with fewer than 3 frames */
   jitterMmPerFrame2: number | null;
+  /** zero-moment-point balance; null without the engine's per-frame distances */
+  balance: Balance | null;
+}
+
+function checkLength<T extends ArrayLike<number>>(a: T, frames: number, field: string): T {
+  if (a === null || typeof a !== 'object' || a.length !== frames) {
+    throw new MetricsError(field, `expected one value per frame (${frames})`);
+  }
+  return a;
 }
 
 /** Plausibility of any motion (kinematic input or simulated output). */
@@ -67,6 +80,7 @@ export function plausibilityReport(m: MetricMotion, opts: PlausibilityOptions = 
     footSkating:
       m.frames >= 2 ? footSkating(m, { ...feet, height: opts.skatingHeight, speed: opts.skatingSpeed }) : null,
     jitterMmPerFrame2: m.frames >= 3 ? jitter(m) : null,
+    balance: opts.balanceOutside === undefined ? null : balance(checkLength(opts.balanceOutside, m.frames, 'options.balanceOutside')),
   };
 }
 
@@ -83,6 +97,10 @@ export interface TrackingReportOptions {
   soleOffset?: number;
   /** fall criterion (m); default FALL_DISTANCE */
   fallDistance?: number;
+  /** per output frame: distance of the needed centre of pressure from the support (m), from the engine */
+  outputBalance?: ArrayLike<number>;
+  /** per reference frame (from its first): the same for the reference */
+  referenceBalance?: ArrayLike<number>;
   /** per output frame: the tracker's own failure flags */
   failed?: ArrayLike<boolean | number>;
 }
@@ -127,10 +145,11 @@ export function trackingReport(
       accelErrorMmPerFrame2: ref.frames >= 3 ? accelError(output, ref) : null,
     },
     run,
-    output: plausibilityReport(output, { ...common, lowest: opts.outputLowest, contact: refContact }),
+    output: plausibilityReport(output, { ...common, lowest: opts.outputLowest, contact: refContact, balanceOutside: opts.outputBalance }),
     reference: plausibilityReport(ref, {
       ...common, contact: refContact,
       lowest: opts.referenceLowest ? Array.from(opts.referenceLowest).slice(0, ref.frames) : undefined,
+      balanceOutside: opts.referenceBalance ? Array.from(opts.referenceBalance).slice(0, ref.frames) : undefined,
     }),
   };
 }

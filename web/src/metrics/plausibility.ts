@@ -27,6 +27,14 @@ export const SKATING_HEIGHT = 0.05;
 export const SKATING_SPEED = 0.5;
 /** WHAM-style contact: a foot point moving less than 1 cm per frame at 30 fps (0.3 m/s) is in contact. */
 export const CONTACT_SPEED = 0.3;
+/** Balance: body points within 3 cm of the floor can carry load (generous for inputs that float a little). */
+export const SUPPORT_HEIGHT = 0.03;
+/**
+ * Balance: a centre of pressure up to 5 cm off the support counts as on it.
+ * Simulated motion, balanced by construction, reaches a few cm (soft
+ * contacts, impacts seen through 30 Hz differences; docs/metrics.md).
+ */
+export const BALANCE_TOLERANCE = 0.05;
 
 const MM = 1000;
 
@@ -90,6 +98,50 @@ export function floating(heights: ArrayLike<number>, contact: ArrayLike<boolean 
   for (let t = 0; t < T; t++) if (contact[t]) gaps.push(Math.max(0, heights[t]) * MM);
   if (gaps.length === 0) return { meanMm: null, maxMm: null, contactFrames: 0 };
   return { meanMm: mean(gaps), maxMm: max(gaps), contactFrames: gaps.length };
+}
+
+export interface Balance {
+  /** frames that need the floor to carry at least a tenth of the weight (hops excluded) */
+  frames: number;
+  /** of those, frames whose centre of pressure is more than the tolerance off the support, or that have no support */
+  unbalanced: number;
+  /** of the unbalanced, frames with no body point near the floor */
+  unsupported: number;
+  /** unbalanced / frames; null when no frame needs support */
+  ratio: number | null;
+  /** mean distance of the centre of pressure from the support over the supported frames, mm; null when none */
+  meanOutsideMm: number | null;
+}
+
+/**
+ * Dynamic balance (zero-moment-point test, docs/metrics.md) from the
+ * engine's per-frame distance of the needed centre of pressure from the
+ * support (m): 0 on it, Infinity when nothing touches the floor, NaN for a
+ * hop (the frame is not counted).
+ */
+export function balance(outside: ArrayLike<number>, tolerance = BALANCE_TOLERANCE): Balance {
+  if (outside === null || typeof outside !== 'object' || typeof outside.length !== 'number' || outside.length === 0) {
+    throw new MetricsError('balance', 'expected one distance per frame');
+  }
+  checkPositive(tolerance, 'options.balanceTolerance');
+  let frames = 0, unbalanced = 0, unsupported = 0;
+  const distances: number[] = [];
+  for (let t = 0; t < outside.length; t++) {
+    const d = outside[t];
+    if (typeof d !== 'number' || d < 0) {
+      throw new MetricsError('balance', `frame ${t}: expected a distance >= 0, Infinity or NaN, got ${d}`);
+    }
+    if (Number.isNaN(d)) continue;
+    frames++;
+    if (d > tolerance) unbalanced++;
+    if (d === Infinity) unsupported++;
+    else distances.push(d * MM);
+  }
+  return {
+    frames, unbalanced, unsupported,
+    ratio: frames > 0 ? unbalanced / frames : null,
+    meanOutsideMm: distances.length > 0 ? mean(distances) : null,
+  };
 }
 
 /** Checks a motion (>= 2 frames) and its foot joints (default SMPL_FOOT_JOINTS); returns J and the feet. */

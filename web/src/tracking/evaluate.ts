@@ -2,12 +2,12 @@
 // (web/src/metrics): both as SMPL joint positions of the same skeleton, and
 // both on the same floor, with the lowest point of the character's geometry
 // from the engine for each (posed kinematically for the reference).
-import type { Sim } from '../engine/core';
-import { trackingReport, type TrackingReport } from '../metrics/index';
+import type { CharacterDescription, Sim } from '../engine/core';
+import { balance, BALANCE_TOLERANCE, SUPPORT_HEIGHT, trackingReport, type TrackingReport } from '../metrics/index';
 import { fkAll } from '../motion/fk';
 import type { ReferenceMotion } from '../motion/types';
 import { physicalToReference } from './export';
-import { clearances, type TrackingReference } from './reference';
+import { clearances, FRAME_RATE, velocitiesOf, type TrackingReference } from './reference';
 import type { PhysicalMotion } from './tracker';
 
 /** Lowest body point per frame of the result and of its reference span, on z = 0. */
@@ -16,6 +16,45 @@ export function lowestPoints(result: PhysicalMotion, ref: TrackingReference, sim
     output: clearances(sim, result.qpos.subarray(0, result.frames * result.nq), result.nq),
     reference: clearances(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.nq),
   };
+}
+
+/**
+ * Per frame of a 30 Hz qpos sequence on the floor z = 0: how far the centre
+ * of pressure its motion needs lies from the body's support (m; the engine's
+ * zero-moment-point test, Sim.balance; Infinity: no support, NaN: a hop).
+ * Velocities and accelerations are central differences, as the reference's
+ * velocities are; with fewer than 3 frames there is no acceleration (NaN).
+ */
+export function balanceOutside(sim: Sim, qpos: Float64Array, desc: CharacterDescription): Float64Array {
+  const { nq, nv } = desc;
+  const frames = qpos.length / nq;
+  const out = new Float64Array(frames).fill(NaN);
+  if (frames < 3) return out;
+  const qvel = velocitiesOf(qpos, frames, desc);
+  const state = new Float64Array(sim.dims.state);
+  const qacc = new Float64Array(nv);
+  for (let f = 0; f < frames; f++) {
+    const a = Math.max(f - 1, 0);
+    const b = Math.min(f + 1, frames - 1);
+    for (let k = 0; k < nv; k++) qacc[k] = ((qvel[b * nv + k] - qvel[a * nv + k]) * FRAME_RATE) / (b - a);
+    state.set(qpos.subarray(f * nq, (f + 1) * nq), 1);
+    state.set(qvel.subarray(f * nv, (f + 1) * nv), 1 + nq);
+    sim.setState(state);
+    out[f] = sim.balance(qacc, SUPPORT_HEIGHT).outside;
+  }
+  return out;
+}
+
+/**
+ * The summary of the input's balance over frames [first, first + frames)
+ * (mocon track): how many of them the character cannot perform as given.
+ */
+export function inputBalanceNote(sim: Sim, ref: TrackingReference, first: number, frames: number): string {
+  if (frames < 3) return 'not measured (fewer than 3 frames)';
+  const b = balance(balanceOutside(sim, ref.qpos.subarray(first * ref.nq, (first + frames) * ref.nq), ref.description));
+  if (b.ratio === null) return 'no frame needs support (all hops)';
+  const none = b.unsupported > 0 ? `, ${b.unsupported} of them with no body point within ${SUPPORT_HEIGHT * 100} cm of the floor` : '';
+  return `unbalanced in ${b.unbalanced} of ${b.frames} frames (the centre of pressure they need is over ${BALANCE_TOLERANCE * 100} cm off the support${none}: the character cannot perform them as given)`;
 }
 
 /** The reference on the simulator's floor, frames [first, first + frames). */
@@ -38,6 +77,8 @@ export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference,
     {
       outputLowest: lowest.output,
       referenceLowest: lowest.reference,
+      outputBalance: balanceOutside(sim, result.qpos.subarray(0, result.frames * result.nq), ref.description),
+      referenceBalance: balanceOutside(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.description),
       failed,
     },
   );

@@ -107,6 +107,31 @@ export function liftOntoGround(sim: Sim, qpos: Float64Array, nq: number, sdf?: S
 }
 
 /**
+ * Generalised velocities of a qpos sequence at 30 Hz as MuJoCo defines them
+ * (root linear velocity in the world frame, angular velocities in body
+ * frames): central differences, one-sided at the ends.
+ */
+export function velocitiesOf(qpos: Float64Array, frames: number, desc: CharacterDescription): Float64Array {
+  const { nq, nv } = desc;
+  const qvel = new Float64Array(frames * nv);
+  for (let f = 0; f < frames; f++) {
+    const a = Math.max(f - 1, 0);
+    const b = Math.min(f + 1, frames - 1);
+    const dt = (b - a) / FRAME_RATE;
+    if (dt === 0) continue;
+    const v = qvel.subarray(f * nv, f * nv + nv);
+    for (let k = 0; k < 3; k++) v[k] = (qpos[b * nq + k] - qpos[a * nq + k]) / dt;
+    const root = localDelta(quatAt(qpos, a * nq + 3), quatAt(qpos, b * nq + 3));
+    for (let k = 0; k < 3; k++) v[3 + k] = root[k] / dt;
+    for (const j of desc.joints) {
+      const w = localDelta(quatAt(qpos, a * nq + j.qposadr), quatAt(qpos, b * nq + j.qposadr));
+      for (let k = 0; k < 3; k++) v[j.dofadr + k] = w[k] / dt;
+    }
+  }
+  return qvel;
+}
+
+/**
  * Builds the reference. `sim` (a simulation of the same character) is used
  * to lift the clip so the body's lowest point over it touches z = 0, or with
  * `sdf` (docs/scenes.md) the scene.
@@ -123,21 +148,7 @@ export function makeReference(motion: ReferenceMotion, character: Character, sim
   // Ground: the lowest point of the body's geometry over the whole clip.
   const groundShift = liftOntoGround(sim, qpos, nq, sdf);
 
-  const qvel = new Float64Array(frames * nv);
-  for (let f = 0; f < frames; f++) {
-    const a = Math.max(f - 1, 0);
-    const b = Math.min(f + 1, frames - 1);
-    const dt = (b - a) / FRAME_RATE;
-    if (dt === 0) continue;
-    const v = qvel.subarray(f * nv, f * nv + nv);
-    for (let k = 0; k < 3; k++) v[k] = (qpos[b * nq + k] - qpos[a * nq + k]) / dt;
-    const root = localDelta(quatAt(qpos, a * nq + 3), quatAt(qpos, b * nq + 3));
-    for (let k = 0; k < 3; k++) v[3 + k] = root[k] / dt;
-    for (const j of desc.joints) {
-      const w = localDelta(quatAt(qpos, a * nq + j.qposadr), quatAt(qpos, b * nq + j.qposadr));
-      for (let k = 0; k < 3; k++) v[j.dofadr + k] = w[k] / dt;
-    }
-  }
+  const qvel = velocitiesOf(qpos, frames, desc);
   return { frames, nq, nv, qpos, qvel, groundShift, pelvisRest, motion: m30, description: desc };
 }
 

@@ -2,7 +2,7 @@
 // output (the simulated motion) side by side, from the tracker worker's
 // metrics report (web/src/metrics, docs/metrics.md), then the output's
 // accuracy against the input and the outcome of the run.
-import type { PlausibilityReport, TrackingReport } from '../metrics/index';
+import { BALANCE_TOLERANCE, type PlausibilityReport, type TrackingReport } from '../metrics/index';
 import { fmt } from './dom';
 
 const num = (v: number | null, digits: number): string => (v === null || !Number.isFinite(v) ? '–' : fmt(v, digits));
@@ -32,6 +32,12 @@ const ROWS: Row[] = [
   {
     label: 'jitter (mm/frame²)', title: 'mean joint acceleration at 30 Hz',
     key: (p) => p.jitterMmPerFrame2, text: (p) => num(p.jitterMmPerFrame2, 2),
+  },
+  {
+    label: 'unbalanced frames (%)',
+    title: `share of the frames whose centre of pressure (from inverse dynamics on the character) is more than ${BALANCE_TOLERANCE * 100} cm off the feet, or that need support and have none; hops are not counted`,
+    key: (p) => p.balance?.ratio ?? null,
+    text: (p) => (p.balance && p.balance.ratio !== null ? `${num(100 * p.balance.ratio, 1)} (${p.balance.unbalanced}/${p.balance.frames})` : '–'),
   },
 ];
 
