@@ -49,7 +49,7 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
 
   // Result view: plots, metrics, timeline over the 30 result frames, export.
   await expect(page.locator('#results')).toBeVisible();
-  await expect(page.locator('#plots .uplot')).toHaveCount(5);
+  await expect(page.locator('#plots .uplot')).toHaveCount(6);
   await expect(page.locator('#metrics')).toContainText('floor penetration');
   // input and output side by side: a number in both columns of every plausibility row
   await expect(page.locator('#metrics caption')).toContainText('30 frames at 30 Hz');

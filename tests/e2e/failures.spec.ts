@@ -54,7 +54,7 @@ test('frames that fail are listed and marked on the timeline, the result still s
 
   // The result is shown all the same: plots, metrics, hash, exports.
   await expect(page.locator('#results')).toBeVisible();
-  await expect(page.locator('#plots .uplot')).toHaveCount(5);
+  await expect(page.locator('#plots .uplot')).toHaveCount(6);
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/);
   await expect(page.locator('#export-npz')).toBeEnabled();
   await expect(page.locator('#messages')).toBeHidden();

@@ -65,8 +65,19 @@ export function referenceOnFloor(ref: TrackingReference, first: number, frames: 
   return { ...m, frames, trans, poses: m.poses.slice(72 * first, 72 * (first + frames)) };
 }
 
-/** `lowest`: lowestPoints(result, ref, sim) when the caller has it already. */
-export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference, sim: Sim, lowest = lowestPoints(result, ref, sim)): TrackingReport {
+/** Per frame of the result and of its reference span: balanceOutside of each (m). */
+export function balances(result: PhysicalMotion, ref: TrackingReference, sim: Sim): { output: Float64Array; reference: Float64Array } {
+  return {
+    output: balanceOutside(sim, result.qpos.subarray(0, result.frames * result.nq), ref.description),
+    reference: balanceOutside(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.description),
+  };
+}
+
+/** `lowest`, `balance`: lowestPoints(…), balances(…) when the caller has them already. */
+export function evaluateTracking(
+  result: PhysicalMotion, ref: TrackingReference, sim: Sim,
+  lowest = lowestPoints(result, ref, sim), balance = balances(result, ref, sim),
+): TrackingReport {
   const out = physicalToReference(result, ref);
   const input = referenceOnFloor(ref, result.first, result.frames);
   const failed = new Uint8Array(result.frames);
@@ -77,8 +88,8 @@ export function evaluateTracking(result: PhysicalMotion, ref: TrackingReference,
     {
       outputLowest: lowest.output,
       referenceLowest: lowest.reference,
-      outputBalance: balanceOutside(sim, result.qpos.subarray(0, result.frames * result.nq), ref.description),
-      referenceBalance: balanceOutside(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.description),
+      outputBalance: balance.output,
+      referenceBalance: balance.reference,
       failed,
     },
   );

@@ -1,9 +1,16 @@
 // Per-frame plots of a result (uPlot): cost, root height, foot contacts, the
-// lowest body point of input and output, and joint error; failed frames shaded, the timeline's frame as a cursor line.
+// lowest body point of input and output, joint error, and how far off its
+// support each one's centre of pressure is; failed frames shaded, the
+// timeline's frame as a cursor line.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
+import { BALANCE_TOLERANCE } from '../metrics/index';
 import type { ResultSeries } from '../workers/tracker.worker';
+
+const OFF_SUPPORT_CAP_CM = 50;
+/** cm for the plot: a hop (NaN) needs no support, so 0; no support at all (Infinity) and far off are capped */
+const offSupportCm = (m: number): number => (Number.isNaN(m) ? 0 : Math.min(OFF_SUPPORT_CAP_CM, 100 * m));
 
 interface PlotSpec {
   title: string;
@@ -29,6 +36,13 @@ const SPECS: PlotSpec[] = [
     ],
   },
   { title: 'joint error (mm, global MPJPE)', series: [{ label: 'error', stroke: '#cf1322', values: (s, f) => s.jointError[f] }] },
+  {
+    title: `centre of pressure off the support (cm; over ${BALANCE_TOLERANCE * 100}: unbalanced; shown up to ${OFF_SUPPORT_CAP_CM})`,
+    series: [
+      { label: 'input', stroke: '#f0a030', values: (s, f) => offSupportCm(s.balanceInput[f]) },
+      { label: 'output', stroke: '#4f7cac', values: (s, f) => offSupportCm(s.balanceOutput[f]) },
+    ],
+  },
 ];
 
 export class Plots {
@@ -39,7 +53,7 @@ export class Plots {
 
   constructor(private readonly container: HTMLElement) {}
 
-  /** Builds the plots one per task: all five at once held the page's thread for 30–40 ms. */
+  /** Builds the plots one per task: all of them at once held the page's thread for 30–40 ms. */
   show(series: ResultSeries, frames: number, failed: number[]): void {
     this.clear();
     const build = this.build;
