@@ -11,7 +11,7 @@ export interface Plausibility {
   floatingMeanMm: number | null;
   skating: number | null;
   jitter: number | null;
-  /** share of the frames needing support whose centre of pressure is off it (metrics balance); null: none needed */
+  /** share of the frames needing support whose centre of pressure is off it (metrics balance); the input's only (null for the simulated output, and when no frame needs support) */
   unbalanced: number | null;
 }
 
@@ -112,7 +112,8 @@ export function trackingTables(runs: readonly Run[], unavailable: readonly Unava
     '### Physical plausibility, input vs output',
     '',
     'Lowest point of the character\'s geometry per frame (the input posed kinematically on the same body); means over runs, max over runs for the max. ' +
-      `Unbalanced: share of the frames whose centre of pressure (zero-moment point, from inverse dynamics on the character) is more than ${BALANCE_TOLERANCE * 100} cm off the body's support ([metrics.md](metrics.md)).`,
+      `Unbalanced: share of the input's frames whose centre of pressure (zero-moment point, from inverse dynamics on the character) is more than ${BALANCE_TOLERANCE * 100} cm off the body's support, ` +
+      'frames the character cannot perform as given; not measured on the simulated output, which the floor carries by construction ([metrics.md](metrics.md)).',
     '',
     '| clip | method | samples | motion | penetration mean / max mm | floating mean mm | foot skating | jitter mm/frame² | unbalanced |',
     '|---|---|---:|---|---|---:|---:|---:|---:|',

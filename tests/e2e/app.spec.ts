@@ -56,11 +56,16 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await expect(page.locator('#metrics thead th')).toHaveText(['', 'input', 'output']);
   const rows = page.locator('#metrics tbody tr');
   await expect(rows).toHaveCount(8);
-  for (let i = 0; i < 5; i++) {
+  for (let i = 0; i < 4; i++) {
     const cells = await rows.nth(i).locator('td').allTextContents();
-    expect(cells[0]).toMatch(/^(floor penetration|floating|foot sliding|jitter|unbalanced frames)/);
+    expect(cells[0]).toMatch(/^(floor penetration|floating|foot sliding|jitter)/);
     for (const c of cells.slice(1)) expect(c).toMatch(/^-?\d/);
   }
+  // balance: measured on the input; the output is simulated
+  const balance = await rows.nth(4).locator('td').allTextContents();
+  expect(balance[0]).toBe('unbalanced frames (%)');
+  expect(balance[1]).toMatch(/^\d+(\.\d)? \(\d+\/30\)$/);
+  expect(balance[2]).toBe('simulated');
   await expect(page.locator('#tl-frame')).toHaveText(/^\d+ \/ 30$/);
   await page.locator('#tl-play').focus();
   await page.keyboard.press('Space'); // pause (it plays after tracking)

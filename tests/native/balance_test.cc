@@ -21,7 +21,7 @@ std::string box_xml(double z) {
 
 std::vector<double> balance(mc_sim* sim, const std::vector<double>& qacc, double height = 0.01) {
   std::vector<double> out(MC_BALANCE_COUNT, -7);
-  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), height, out.data()), 0) << mc_last_error();
+  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), nullptr, 0, height, out.data()), 0) << mc_last_error();
   return out;
 }
 
@@ -83,6 +83,32 @@ TEST(Balance, FallingNeedsNoSupportAndFloatingHasNone) {
   mc_sim_free(sim);
 }
 
+TEST(Balance, SupportIncludesTheWindowsFrames) {
+  // held half a metre up, but on the floor in a neighbouring frame of the
+  // window: that frame's points carry it, and the sim keeps its own qpos
+  mc_sim* sim = mc_sim_from_xml(box_xml(0.5).c_str());
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(sim, dims);
+  std::vector<double> before(dims[MC_DIM_STATE]), after(dims[MC_DIM_STATE]);
+  mc_sim_get_state(sim, before.data());
+  const std::vector<double> qacc(6, 0.0), window = {0.3, -0.2, 0.05, 1, 0, 0, 0};
+  std::vector<double> out(MC_BALANCE_COUNT);
+  ASSERT_EQ(mc_sim_balance(sim, qacc.data(), window.data(), 1, 0.01, out.data()), 0) << mc_last_error();
+  EXPECT_EQ(out[MC_BALANCE_OUTSIDE], 0.0);
+  mc_sim_get_state(sim, after.data());
+  EXPECT_EQ(before, after);
+  // the window moved 0.3 m aside: the pressure under the box is 0.2 m off that support
+  const std::vector<double> aside = {0.6, -0.2, 0.05, 1, 0, 0, 0};
+  ASSERT_EQ(mc_sim_balance(sim, qacc.data(), aside.data(), 1, 0.01, out.data()), 0);
+  EXPECT_NEAR(out[MC_BALANCE_OUTSIDE], 0.2, 1e-9);
+  std::vector<double> bad = window;
+  bad[2] = NAN;
+  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), bad.data(), 1, 0.01, out.data()), -1);
+  EXPECT_NE(std::string(mc_last_error()).find("window qpos 0 value 2 is not finite"), std::string::npos) << mc_last_error();
+  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), nullptr, -1, 0.01, out.data()), -1);
+  mc_sim_free(sim);
+}
+
 TEST(Balance, CharacterStandingInItsRestPoseIsBalanced) {
   mc_character* ch = mc_character_build(nullptr, 0, nullptr);
   ASSERT_NE(ch, nullptr) << mc_last_error();
@@ -98,15 +124,15 @@ TEST(Balance, BadInputIsRefused) {
   mc_sim* sim = mc_sim_from_xml(box_xml(0.05).c_str());
   std::vector<double> qacc(6, 0.0), out(MC_BALANCE_COUNT, -7);
   qacc[4] = NAN;
-  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), 0.01, out.data()), -1);
+  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), nullptr, 0, 0.01, out.data()), -1);
   EXPECT_NE(std::string(mc_last_error()).find("qacc 4 of 6 is not finite"), std::string::npos) << mc_last_error();
   EXPECT_EQ(out[0], -7);
   qacc[4] = 0;
-  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), INFINITY, out.data()), -1);
+  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), nullptr, 0, INFINITY, out.data()), -1);
   mc_sim_free(sim);
   sim = mc_sim_from_xml(R"(<mujoco><worldbody><body><joint type="hinge"/><geom size=".1"/></body></worldbody></mujoco>)");
   ASSERT_NE(sim, nullptr) << mc_last_error();
-  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), 0.01, out.data()), -1);
+  EXPECT_EQ(mc_sim_balance(sim, qacc.data(), nullptr, 0, 0.01, out.data()), -1);
   EXPECT_NE(std::string(mc_last_error()).find("not a free root"), std::string::npos);
   mc_sim_free(sim);
 }

@@ -87,5 +87,6 @@ describe('balanceOutside (engine)', () => {
     const bad = new Float64Array(57);
     bad[10] = NaN;
     expect(() => sim.balance(bad, 0.03)).toThrow(/qacc 10 of 57 is not finite/);
+    expect(() => sim.balance(new Float64Array(57), 0.03, new Float64Array(10))).toThrow(/window has 10 values, not a multiple of nq = 75/);
   });
 });

@@ -8,7 +8,7 @@ import { groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type
 import { parseOptions } from '../../scripts/eval';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
-const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: 0.05 };
+const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: null };
 function run(clip: string, method: Run['method'], samples: number, seed: number, success: boolean): Run {
   return {
     clip, method, samples, seed, success, failedFrames: success ? [] : [12, 13], fellAt: success || seed === 2 ? null : 14, frames: 31, seconds: 10, rollouts: 30 * samples,
@@ -40,9 +40,10 @@ describe('eval tables', () => {
     expect(md).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 2/2 | 41.5 | 30.0 | 50.0 | 4.00 | 1000 | 3000 | 10 |');
     expect(md).toContain('| 01_01 | gaussian | 1000 | 0/1 = 0 % (0–79 %) | 0/1 |');
     expect(md.match(/\| demo \| gaussian \| 1000 \| (input|output) \|/g)).toHaveLength(2);
-    // unbalanced: the mean over the runs that needed support (seed 1's input needed none)
+    // unbalanced: the input's, mean over the runs that needed support (seed 1's
+    // needed none); the simulated output is not measured
     expect(md).toContain('| demo | gaussian | 1000 | input | 1.0 / 0.0 | 2.0 | 0.100 | 3.00 | 0.500 |');
-    expect(md).toContain('| demo | gaussian | 1000 | output | 1.0 / 5.0 | 2.0 | 0.100 | 3.00 | 0.050 |');
+    expect(md).toContain('| demo | gaussian | 1000 | output | 1.0 / 5.0 | 2.0 | 0.100 | 3.00 | – |');
     expect(md).toContain('more than 5 cm off the body\'s support');
     expect(md).toContain('| 01_01 | gaussian | 1000 | 1 | failed at 12, 13 | 14 | 41.0 | 5.0 | 2 | 30000 | 10 |');
     expect(md).toContain('| demo | gaussian | 1000 | 2 | failed at 12, 13 | – | 42.0 |');

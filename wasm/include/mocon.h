@@ -143,9 +143,12 @@ void mc_sim_com(mc_sim* sim, double* out);
 // with the acceleration qacc (nv doubles), on a flat floor at z = 0: the
 // ground wrench the motion needs (inverse dynamics, contacts off) and where
 // its centre of pressure lies against the support, the convex hull of the
-// body's contact points within `height` of the floor. out, MC_BALANCE_COUNT
-// doubles: see the enum. Returns -1 (out unchanged) if qacc or height is not
-// finite or the model's first joint is not a free root.
+// body's contact points within `height` of the floor in the current qpos
+// and in the n_window qpos of `window` (n_window x nq; e.g. the frames the
+// accelerations were differenced over, whose feet may differ). out,
+// MC_BALANCE_COUNT doubles: see the enum. The current qpos is kept.
+// Returns -1 (out unchanged) if a value is not finite, n_window < 0, or the
+// model's first joint is not a free root.
 enum {
   MC_BALANCE_WEIGHT_SHARE = 0,  // vertical ground force needed / body weight
   MC_BALANCE_COP_X,             // centre of pressure on z = 0, world
@@ -154,7 +157,7 @@ enum {
                                 // NaN: less than a tenth of the weight is needed (a hop)
   MC_BALANCE_COUNT
 };
-int mc_sim_balance(mc_sim* sim, const double* qacc, double height, double* out);
+int mc_sim_balance(mc_sim* sim, const double* qacc, const double* window, int n_window, double height, double* out);
 
 // ---- sampler: sampling-based control, one 30 Hz frame at a time (Sec. 1.4) ----
 

@@ -56,8 +56,33 @@ double distance_outside_hull(const double p[2], std::vector<double> pts) {
   return inside ? 0.0 : best;
 }
 
-Balance frame_balance(mjModel* m, mjData* d, const double* qacc, const std::vector<ContactPoint>& points,
-                      double height) {
+namespace {
+
+void add_support(const mjData* d, const std::vector<ContactPoint>& points, double height, std::vector<double>* out) {
+  for (const ContactPoint& p : points) {
+    double w[3];
+    contact_point_world(d, p, w);
+    if (w[2] - p.radius < height) {
+      out->push_back(w[0]);
+      out->push_back(w[1]);
+    }
+  }
+}
+
+}  // namespace
+
+Balance frame_balance(mjModel* m, mjData* d, const double* qacc, const double* window, int n_window,
+                      const std::vector<ContactPoint>& points, double height) {
+  std::vector<double> support;
+  if (n_window > 0) {
+    const std::vector<double> qpos(d->qpos, d->qpos + m->nq);
+    for (int i = 0; i < n_window; i++) {
+      mju_copy(d->qpos, window + (size_t)i * m->nq, m->nq);
+      mj_kinematics(m, d);
+      add_support(d, points, height, &support);
+    }
+    mju_copy(d->qpos, qpos.data(), m->nq);
+  }
   mju_copy(d->qacc, qacc, m->nv);
   const int flags = m->opt.disableflags;
   m->opt.disableflags |= mjDSBL_CONTACT;
@@ -81,15 +106,7 @@ Balance frame_balance(mjModel* m, mjData* d, const double* qacc, const std::vect
   // the point of z = 0 about which the wrench has no horizontal moment
   b.cop[0] = -moment[1] / force[2];
   b.cop[1] = moment[0] / force[2];
-  std::vector<double> support;
-  for (const ContactPoint& p : points) {
-    double w[3];
-    contact_point_world(d, p, w);
-    if (w[2] - p.radius < height) {
-      support.push_back(w[0]);
-      support.push_back(w[1]);
-    }
-  }
+  add_support(d, points, height, &support);  // mj_inverse posed the current qpos
   b.outside = distance_outside_hull(b.cop, support);
   return b;
 }

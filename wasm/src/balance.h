@@ -29,9 +29,12 @@ constexpr double kAirborneShare = 0.1;
 // must be a free root; contacts are switched off during the inverse dynamics
 // so the whole external wrench appears on it. The support is the convex
 // hull of the points within `height` of z = 0 (ContactPoint radius
-// included). Not for the sampler's hot loop: it allocates.
-Balance frame_balance(mjModel* m, mjData* d, const double* qacc, const std::vector<ContactPoint>& points,
-                      double height);
+// included) in the current qpos and in each of the n_window qpos of
+// `window` (n_window x nq): accelerations from finite differences average
+// the frames they span, and the feet may change within them. d's qpos is
+// left as it was. Not for the sampler's hot loop: it allocates.
+Balance frame_balance(mjModel* m, mjData* d, const double* qacc, const double* window, int n_window,
+                      const std::vector<ContactPoint>& points, double height);
 
 // Distance of p from the convex hull of pts (xy pairs): 0 inside or on it.
 double distance_outside_hull(const double p[2], std::vector<double> pts);

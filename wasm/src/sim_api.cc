@@ -161,7 +161,7 @@ double mc_sim_lowest_point(mc_sim* sim) {
   return lowest;
 }
 
-int mc_sim_balance(mc_sim* sim, const double* qacc, double height, double* out) {
+int mc_sim_balance(mc_sim* sim, const double* qacc, const double* window, int n_window, double height, double* out) {
   return mocon::guarded<int>(-1, [&]() {
     const mjModel* m = sim->m;
     if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE) {
@@ -174,7 +174,14 @@ int mc_sim_balance(mc_sim* sim, const double* qacc, double height, double* out) 
       }
     }
     if (!std::isfinite(height)) return mocon::fail<int>(-1, "mc_sim_balance: height is not finite");
-    const mocon::Balance b = mocon::frame_balance(sim->m, sim->d, qacc, mocon::contact_points(m), height);
+    if (n_window < 0 || (n_window > 0 && !window)) return mocon::fail<int>(-1, "mc_sim_balance: n_window must be >= 0, window given");
+    for (int i = 0; i < n_window * m->nq; i++) {
+      if (!std::isfinite(window[i])) {
+        return mocon::fail<int>(-1, "mc_sim_balance: window qpos " + std::to_string(i / m->nq) + " value " +
+                                        std::to_string(i % m->nq) + " is not finite");
+      }
+    }
+    const mocon::Balance b = mocon::frame_balance(sim->m, sim->d, qacc, window, n_window, mocon::contact_points(m), height);
     out[MC_BALANCE_WEIGHT_SHARE] = b.weight_share;
     out[MC_BALANCE_COP_X] = b.cop[0];
     out[MC_BALANCE_COP_Y] = b.cop[1];

@@ -41,7 +41,7 @@ export interface MotionMetrics {
   floatingMeanMm: number | null;
   skatingRatio: number | null;
   jitterMmPerFrame2: number | null;
-  /** share of the frames needing support whose centre of pressure is off it (metrics balance) */
+  /** share of the frames needing support whose centre of pressure is off it (metrics balance); the input's only, null for the simulated output */
   unbalancedRatio: number | null;
 }
 

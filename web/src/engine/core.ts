@@ -37,7 +37,7 @@ export interface CoreModule {
   _mc_sim_pd_torques(sim: number, out: number): void;
   _mc_sim_lowest_point(sim: number): number;
   _mc_sim_com(sim: number, out: number): void;
-  _mc_sim_balance(sim: number, qacc: number, height: number, out: number): number;
+  _mc_sim_balance(sim: number, qacc: number, window: number, nWindow: number, height: number, out: number): number;
   _mc_sampler_create(ch: number, maxStarts: number, maxKeep: number): number;
   _mc_sampler_free(s: number): void;
   _mc_sampler_record_size(s: number): number;
@@ -326,19 +326,27 @@ export class Sim {
    * (nv) on the floor z = 0 (mc_sim_balance): the vertical ground force the
    * motion needs as a share of the weight, its centre of pressure, and that
    * point's distance from the support of the body's points within `height`
-   * of the floor (0: on it; Infinity: nothing is; NaN: a hop, under a tenth
-   * of the weight needed).
+   * of the floor, in the current qpos and in the qpos of `window` (k × nq:
+   * the frames the accelerations were differenced over). 0: on it;
+   * Infinity: nothing is; NaN: a hop, under a tenth of the weight needed.
    */
-  balance(qacc: ArrayLike<number>, height: number): { weightShare: number; cop: [number, number]; outside: number } {
-    const { nv } = this.dims;
+  balance(qacc: ArrayLike<number>, height: number, window: ArrayLike<number> = []): { weightShare: number; cop: [number, number]; outside: number } {
+    const { nq, nv } = this.dims;
     if (qacc.length !== nv) throw new EngineError(`balance: expected ${nv} accelerations, got ${qacc.length}`);
-    // the state buffer (1 + nq + 2 nv + na doubles) holds qacc and the 4 results
+    if (window.length % nq !== 0) throw new EngineError(`balance: the window has ${window.length} values, not a multiple of nq = ${nq}`);
     const m = this.core.mod;
-    m.HEAPF64.set(qacc, this.stateBuf >> 3);
-    const out = this.stateBuf + 8 * nv;
-    if (m._mc_sim_balance(this.live, this.stateBuf, height, out) !== 0) throw new EngineError(this.core.lastError());
-    const b = this.heapCopy(out, 4);
-    return { weightShare: b[0], cop: [b[1], b[2]], outside: b[3] };
+    // the state buffer (1 + nq + 2 nv + na doubles) holds qacc and the 4 results
+    const buf = m._malloc(8 * Math.max(1, window.length));
+    try {
+      m.HEAPF64.set(qacc, this.stateBuf >> 3);
+      m.HEAPF64.set(window, buf >> 3);
+      const out = this.stateBuf + 8 * nv;
+      if (m._mc_sim_balance(this.live, this.stateBuf, buf, window.length / nq, height, out) !== 0) throw new EngineError(this.core.lastError());
+      const b = this.heapCopy(out, 4);
+      return { weightShare: b[0], cop: [b[1], b[2]], outside: b[3] };
+    } finally {
+      m._free(buf);
+    }
   }
 
   ncon(): number {

@@ -97,9 +97,11 @@ export interface TrackingReportOptions {
   soleOffset?: number;
   /** fall criterion (m); default FALL_DISTANCE */
   fallDistance?: number;
-  /** per output frame: distance of the needed centre of pressure from the support (m), from the engine */
-  outputBalance?: ArrayLike<number>;
-  /** per reference frame (from its first): the same for the reference */
+  /**
+   * per reference frame (from its first): distance of the needed centre of
+   * pressure from the support (m), from the engine; only the reference's,
+   * since a simulated output is balanced by construction (docs/metrics.md)
+   */
   referenceBalance?: ArrayLike<number>;
   /** per output frame: the tracker's own failure flags */
   failed?: ArrayLike<boolean | number>;
@@ -145,7 +147,7 @@ export function trackingReport(
       accelErrorMmPerFrame2: ref.frames >= 3 ? accelError(output, ref) : null,
     },
     run,
-    output: plausibilityReport(output, { ...common, lowest: opts.outputLowest, contact: refContact, balanceOutside: opts.outputBalance }),
+    output: plausibilityReport(output, { ...common, lowest: opts.outputLowest, contact: refContact }),
     reference: plausibilityReport(ref, {
       ...common, contact: refContact,
       lowest: opts.referenceLowest ? Array.from(opts.referenceLowest).slice(0, ref.frames) : undefined,

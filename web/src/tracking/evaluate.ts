@@ -23,7 +23,8 @@ export function lowestPoints(result: PhysicalMotion, ref: TrackingReference, sim
  * of pressure its motion needs lies from the body's support (m; the engine's
  * zero-moment-point test, Sim.balance; Infinity: no support, NaN: a hop).
  * Velocities and accelerations are central differences, as the reference's
- * velocities are; with fewer than 3 frames there is no acceleration (NaN).
+ * velocities are, so the support is that of the frames they span (f − 1, f,
+ * f + 1); with fewer than 3 frames there is no acceleration (NaN).
  */
 export function balanceOutside(sim: Sim, qpos: Float64Array, desc: CharacterDescription): Float64Array {
   const { nq, nv } = desc;
@@ -33,6 +34,7 @@ export function balanceOutside(sim: Sim, qpos: Float64Array, desc: CharacterDesc
   const qvel = velocitiesOf(qpos, frames, desc);
   const state = new Float64Array(sim.dims.state);
   const qacc = new Float64Array(nv);
+  const window = new Float64Array(2 * nq);
   for (let f = 0; f < frames; f++) {
     const a = Math.max(f - 1, 0);
     const b = Math.min(f + 1, frames - 1);
@@ -40,7 +42,10 @@ export function balanceOutside(sim: Sim, qpos: Float64Array, desc: CharacterDesc
     state.set(qpos.subarray(f * nq, (f + 1) * nq), 1);
     state.set(qvel.subarray(f * nv, (f + 1) * nv), 1 + nq);
     sim.setState(state);
-    out[f] = sim.balance(qacc, SUPPORT_HEIGHT).outside;
+    // the support of the frames the differences span, not of frame f alone
+    window.set(qpos.subarray(a * nq, (a + 1) * nq), 0);
+    window.set(qpos.subarray(b * nq, (b + 1) * nq), nq);
+    out[f] = sim.balance(qacc, SUPPORT_HEIGHT, window).outside;
   }
   return out;
 }
@@ -65,18 +70,21 @@ export function referenceOnFloor(ref: TrackingReference, first: number, frames: 
   return { ...m, frames, trans, poses: m.poses.slice(72 * first, 72 * (first + frames)) };
 }
 
-/** Per frame of the result and of its reference span: balanceOutside of each (m). */
-export function balances(result: PhysicalMotion, ref: TrackingReference, sim: Sim): { output: Float64Array; reference: Float64Array } {
-  return {
-    output: balanceOutside(sim, result.qpos.subarray(0, result.frames * result.nq), ref.description),
-    reference: balanceOutside(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.description),
-  };
+/**
+ * Per frame of the result's reference span: balanceOutside of the input (m).
+ * Only the input: the output is simulated, so the floor's forces are on its
+ * support by construction, and from its 30 Hz frames the test sees the
+ * within-frame impacts of a jittery run rather than its balance
+ * (docs/metrics.md).
+ */
+export function inputBalance(result: PhysicalMotion, ref: TrackingReference, sim: Sim): Float64Array {
+  return balanceOutside(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.description);
 }
 
-/** `lowest`, `balance`: lowestPoints(…), balances(…) when the caller has them already. */
+/** `lowest`, `balance`: lowestPoints(…), inputBalance(…) when the caller has them already. */
 export function evaluateTracking(
   result: PhysicalMotion, ref: TrackingReference, sim: Sim,
-  lowest = lowestPoints(result, ref, sim), balance = balances(result, ref, sim),
+  lowest = lowestPoints(result, ref, sim), balance = inputBalance(result, ref, sim),
 ): TrackingReport {
   const out = physicalToReference(result, ref);
   const input = referenceOnFloor(ref, result.first, result.frames);
@@ -88,8 +96,7 @@ export function evaluateTracking(
     {
       outputLowest: lowest.output,
       referenceLowest: lowest.reference,
-      outputBalance: balance.output,
-      referenceBalance: balance.reference,
+      referenceBalance: balance,
       failed,
     },
   );

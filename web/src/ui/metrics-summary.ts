@@ -35,9 +35,10 @@ const ROWS: Row[] = [
   },
   {
     label: 'unbalanced frames (%)',
-    title: `share of the frames whose centre of pressure (from inverse dynamics on the character) is more than ${BALANCE_TOLERANCE * 100} cm off the feet, or that need support and have none; hops are not counted`,
+    title: `share of the frames whose centre of pressure (from inverse dynamics on the character) is more than ${BALANCE_TOLERANCE * 100} cm off the feet, or that need support and have none; hops are not counted. ` +
+      'Input only: the output is simulated, the floor carries it by construction',
     key: (p) => p.balance?.ratio ?? null,
-    text: (p) => (p.balance && p.balance.ratio !== null ? `${num(100 * p.balance.ratio, 1)} (${p.balance.unbalanced}/${p.balance.frames})` : '–'),
+    text: (p) => (p.balance === null ? 'simulated' : p.balance.ratio === null ? '–' : `${num(100 * p.balance.ratio, 1)} (${p.balance.unbalanced}/${p.balance.frames})`),
   },
 ];
 

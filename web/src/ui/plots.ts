@@ -1,6 +1,6 @@
 // Per-frame plots of a result (uPlot): cost, root height, foot contacts, the
 // lowest body point of input and output, joint error, and how far off its
-// support each one's centre of pressure is; failed frames shaded, the
+// support the input's centre of pressure is; failed frames shaded, the
 // timeline's frame as a cursor line.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
@@ -37,11 +37,8 @@ const SPECS: PlotSpec[] = [
   },
   { title: 'joint error (mm, global MPJPE)', series: [{ label: 'error', stroke: '#cf1322', values: (s, f) => s.jointError[f] }] },
   {
-    title: `centre of pressure off the support (cm; over ${BALANCE_TOLERANCE * 100}: unbalanced; shown up to ${OFF_SUPPORT_CAP_CM})`,
-    series: [
-      { label: 'input', stroke: '#f0a030', values: (s, f) => offSupportCm(s.balanceInput[f]) },
-      { label: 'output', stroke: '#4f7cac', values: (s, f) => offSupportCm(s.balanceOutput[f]) },
-    ],
+    title: `input: centre of pressure off the support (cm; over ${BALANCE_TOLERANCE * 100}: unbalanced; shown up to ${OFF_SUPPORT_CAP_CM})`,
+    series: [{ label: 'input', stroke: '#f0a030', values: (s, f) => offSupportCm(s.balanceInput[f]) }],
   },
 ];
 

@@ -20,7 +20,7 @@ import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
 import { readMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
 import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
-import { balances, evaluateTracking, firstFall, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
+import { evaluateTracking, inputBalance, firstFall, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
 import type { TrackingReference } from '../tracking/reference';
@@ -60,9 +60,8 @@ export interface ResultSeries {
   /** height of the lowest body point above the floor, mm (negative: below it), of the input and of the output */
   lowestInput: Float64Array;
   lowestOutput: Float64Array;
-  /** distance of the needed centre of pressure from the support, m (Infinity: no support; NaN: a hop), of the input and of the output */
+  /** distance of the input's needed centre of pressure from the support, m (Infinity: no support; NaN: a hop) */
   balanceInput: Float64Array;
-  balanceOutput: Float64Array;
 }
 
 export type TrackerMessage =
@@ -224,7 +223,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
       { fps: input.fps, frames: input.frames, joints: fkAll(input) },
     ).map((m) => m * 1000);
     const lowest = lowestPoints(result, reference, sim);
-    const balance = balances(result, reference, sim);
+    const balance = inputBalance(result, reference, sim);
     let report: TrackingReport | null = null;
     if (result.frames >= 3) report = evaluateTracking(result, reference, sim, lowest, balance);
     last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, ''), scene: msg.scene ?? null };
@@ -233,7 +232,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     const series: ResultSeries = {
       cost: result.cost.slice(), rootHeight, contacts: result.contacts.slice(), jointError,
       lowestInput: mm(lowest.reference), lowestOutput: mm(lowest.output),
-      balanceInput: balance.reference, balanceOutput: balance.output,
+      balanceInput: balance,
     };
     const qpos = result.qpos.slice(); // the worker keeps its own for export
     const referencePoses = refinement ? posesOf(sim, reference.qpos, reference.nq, reference.frames) : null;
