@@ -1,9 +1,9 @@
 // firstFall (web/src/tracking/evaluate.ts): the tracker's fall test applied
 // to an output, so that the eval tells a run that fell from one that failed
-// only on its cost bound.
+// only on its cost bound; and the frame runs the summaries list.
 import { describe, expect, it } from 'vitest';
 
-import { fallNote, firstFall } from '../../web/src/tracking/evaluate';
+import { fallNote, firstFall, frameRuns } from '../../web/src/tracking/evaluate';
 import type { TrackingReference } from '../../web/src/tracking/reference';
 import type { PhysicalMotion } from '../../web/src/tracking/tracker';
 
@@ -42,5 +42,15 @@ describe('the summary of a failed run (mocon track, the app)', () => {
   it('says where it fell, or that it failed on its cost and did not fall', () => {
     expect(fallNote(firstFall(output([0.9, 0.5, 0.3]), ref))).toBe(' (fell at 1)');
     expect(fallNote(firstFall(output([0.9, 0.8, 0.8]), ref))).toBe(' (cost above the bound; it did not fall)');
+  });
+});
+
+describe('frame runs in a summary', () => {
+  it('joins consecutive frames and stops after the first few runs', () => {
+    expect(frameRuns([])).toBe('');
+    expect(frameRuns([7])).toBe('7');
+    expect(frameRuns([20, 21, 22, 23, 24, 39, 43, 44])).toBe('20–24, 39, 43–44');
+    expect(frameRuns([1, 3, 5, 7, 9, 11, 13, 15])).toBe('1, 3, 5, 7, 9, 11, …');
+    expect(frameRuns([1, 3, 5], 2)).toBe('1, 3, …');
   });
 });

@@ -195,7 +195,7 @@ describe('mocon track (CLI)', () => {
     expect(failed?.stderr).toMatch(/^FAILED: 61 frames, failed at [\d, …]+ \(fell at \d+\) \|/m);
     // the raw file is grounded by its last frames, where the boxer lies on
     // the floor, so its standing start floats ~10 cm: nothing can carry it
-    expect(failed?.stderr).toMatch(/^input balance: unbalanced in 61 of 61 frames \(the centre of pressure they need is over 5 cm off the support, 61 of them with no body point within 3 cm of the floor: /m);
+    expect(failed?.stderr).toMatch(/^input balance: unbalanced in 61 of 61 frames \(0–60\): the centre of pressure they need is over 5 cm off the support, 61 of them with no body point within 3 cm of the floor, /m);
   });
 
   it('fails clearly on bad arguments', async () => {

@@ -50,16 +50,33 @@ export function balanceOutside(sim: Sim, qpos: Float64Array, desc: CharacterDesc
   return out;
 }
 
+/** Sorted frame numbers as runs, the first `max` of them: "20–24, 39, 43–44, …". */
+export function frameRuns(frames: readonly number[], max = 6): string {
+  const runs: string[] = [];
+  for (let i = 0; i < frames.length; ) {
+    let j = i;
+    while (j + 1 < frames.length && frames[j + 1] === frames[j] + 1) j++;
+    runs.push(i === j ? `${frames[i]}` : `${frames[i]}–${frames[j]}`);
+    i = j + 1;
+  }
+  return runs.length > max ? `${runs.slice(0, max).join(', ')}, …` : runs.join(', ');
+}
+
 /**
  * The summary of the input's balance over frames [first, first + frames)
- * (mocon track): how many of them the character cannot perform as given.
+ * (mocon track): how many of them the character cannot perform as given,
+ * and where (frame numbers of the result, as the failed frames are).
  */
 export function inputBalanceNote(sim: Sim, ref: TrackingReference, first: number, frames: number): string {
   if (frames < 3) return 'not measured (fewer than 3 frames)';
-  const b = balance(balanceOutside(sim, ref.qpos.subarray(first * ref.nq, (first + frames) * ref.nq), ref.description));
+  const outside = balanceOutside(sim, ref.qpos.subarray(first * ref.nq, (first + frames) * ref.nq), ref.description);
+  const b = balance(outside);
   if (b.ratio === null) return 'no frame needs support (all hops)';
   const none = b.unsupported > 0 ? `, ${b.unsupported} of them with no body point within ${SUPPORT_HEIGHT * 100} cm of the floor` : '';
-  return `unbalanced in ${b.unbalanced} of ${b.frames} frames (the centre of pressure they need is over ${BALANCE_TOLERANCE * 100} cm off the support${none}: the character cannot perform them as given)`;
+  const where: number[] = [];
+  outside.forEach((d, f) => { if (d > BALANCE_TOLERANCE) where.push(f); });
+  return `unbalanced in ${b.unbalanced} of ${b.frames} frames${where.length ? ` (${frameRuns(where)})` : ''}: ` +
+    `the centre of pressure they need is over ${BALANCE_TOLERANCE * 100} cm off the support${none}, the character cannot perform them as given`;
 }
 
 /** The reference on the simulator's floor, frames [first, first + frames). */
