@@ -174,7 +174,9 @@ int mc_sim_balance(mc_sim* sim, const double* qacc, const double* window, int n_
       }
     }
     if (!std::isfinite(height)) return mocon::fail<int>(-1, "mc_sim_balance: height is not finite");
-    if (n_window < 0 || (n_window > 0 && !window)) return mocon::fail<int>(-1, "mc_sim_balance: n_window must be >= 0, window given");
+    if (n_window < 0 || (n_window > 0 && !window)) {
+      return mocon::fail<int>(-1, "mc_sim_balance: n_window must be >= 0, and window given when it is > 0");
+    }
     for (int i = 0; i < n_window * m->nq; i++) {
       if (!std::isfinite(window[i])) {
         return mocon::fail<int>(-1, "mc_sim_balance: window qpos " + std::to_string(i / m->nq) + " value " +

@@ -12,7 +12,7 @@ import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf, readMotion } from '../motion/index';
 import { encodeResult } from '../tracking/export';
-import { fallNote, firstFall, inputBalanceNote } from '../tracking/evaluate';
+import { fallNote, firstFall, inputBalance, inputBalanceNote } from '../tracking/evaluate';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
@@ -121,7 +121,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   if (!scene) {
     const character = core.buildCharacter();
     const sim = character.simulate();
-    balanceLine = `\ninput balance: ${inputBalanceNote(sim, ref, result.first, result.frames)}`;
+    balanceLine = `\ninput balance: ${inputBalanceNote(inputBalance(result, ref, sim))}`;
     sim.free();
     character.free();
   }

@@ -335,13 +335,13 @@ export class Sim {
     if (qacc.length !== nv) throw new EngineError(`balance: expected ${nv} accelerations, got ${qacc.length}`);
     if (window.length % nq !== 0) throw new EngineError(`balance: the window has ${window.length} values, not a multiple of nq = ${nq}`);
     const m = this.core.mod;
-    // the state buffer (1 + nq + 2 nv + na doubles) holds qacc and the 4 results
-    const buf = m._malloc(8 * Math.max(1, window.length));
+    // one buffer: qacc, the window, the 4 results
+    const buf = m._malloc(8 * (nv + window.length + 4));
     try {
-      m.HEAPF64.set(qacc, this.stateBuf >> 3);
-      m.HEAPF64.set(window, buf >> 3);
-      const out = this.stateBuf + 8 * nv;
-      if (m._mc_sim_balance(this.live, this.stateBuf, buf, window.length / nq, height, out) !== 0) throw new EngineError(this.core.lastError());
+      m.HEAPF64.set(qacc, buf >> 3);
+      m.HEAPF64.set(window, (buf >> 3) + nv);
+      const out = buf + 8 * (nv + window.length);
+      if (m._mc_sim_balance(this.live, buf, buf + 8 * nv, window.length / nq, height, out) !== 0) throw new EngineError(this.core.lastError());
       const b = this.heapCopy(out, 4);
       return { weightShare: b[0], cop: [b[1], b[2]], outside: b[3] };
     } finally {

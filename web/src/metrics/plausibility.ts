@@ -113,6 +113,9 @@ export interface Balance {
   meanOutsideMm: number | null;
 }
 
+/** Whether a frame's distance off the support (m; NaN: a hop) makes it unbalanced. */
+export const isUnbalanced = (outside: number, tolerance = BALANCE_TOLERANCE): boolean => outside > tolerance;
+
 /**
  * Dynamic balance (zero-moment-point test, docs/metrics.md) from the
  * engine's per-frame distance of the needed centre of pressure from the
@@ -133,7 +136,7 @@ export function balance(outside: ArrayLike<number>, tolerance = BALANCE_TOLERANC
     }
     if (Number.isNaN(d)) continue;
     frames++;
-    if (d > tolerance) unbalanced++;
+    if (isUnbalanced(d, tolerance)) unbalanced++;
     if (d === Infinity) unsupported++;
     else distances.push(d * MM);
   }

@@ -3,7 +3,7 @@
 // both on the same floor, with the lowest point of the character's geometry
 // from the engine for each (posed kinematically for the reference).
 import type { CharacterDescription, Sim } from '../engine/core';
-import { balance, BALANCE_TOLERANCE, SUPPORT_HEIGHT, trackingReport, type TrackingReport } from '../metrics/index';
+import { balance, BALANCE_TOLERANCE, isUnbalanced, SUPPORT_HEIGHT, trackingReport, type TrackingReport } from '../metrics/index';
 import { fkAll } from '../motion/fk';
 import type { ReferenceMotion } from '../motion/types';
 import { physicalToReference } from './export';
@@ -63,18 +63,17 @@ export function frameRuns(frames: readonly number[], max = 6): string {
 }
 
 /**
- * The summary of the input's balance over frames [first, first + frames)
- * (mocon track): how many of them the character cannot perform as given,
- * and where (frame numbers of the result, as the failed frames are).
+ * The summary of the input's balance (mocon track), from inputBalance's
+ * distances: how many frames the character cannot perform as given, and
+ * which (frame numbers of the result, as the failed frames are).
  */
-export function inputBalanceNote(sim: Sim, ref: TrackingReference, first: number, frames: number): string {
-  if (frames < 3) return 'not measured (fewer than 3 frames)';
-  const outside = balanceOutside(sim, ref.qpos.subarray(first * ref.nq, (first + frames) * ref.nq), ref.description);
+export function inputBalanceNote(outside: Float64Array): string {
+  if (outside.length < 3) return 'not measured (fewer than 3 frames)';
   const b = balance(outside);
   if (b.ratio === null) return 'no frame needs support (all hops)';
   const none = b.unsupported > 0 ? `, ${b.unsupported} of them with no body point within ${SUPPORT_HEIGHT * 100} cm of the floor` : '';
   const where: number[] = [];
-  outside.forEach((d, f) => { if (d > BALANCE_TOLERANCE) where.push(f); });
+  outside.forEach((d, f) => { if (isUnbalanced(d)) where.push(f); });
   return `unbalanced in ${b.unbalanced} of ${b.frames} frames${where.length ? ` (${frameRuns(where)})` : ''}: ` +
     `the centre of pressure they need is over ${BALANCE_TOLERANCE * 100} cm off the support${none}, the character cannot perform them as given`;
 }
