@@ -8,6 +8,7 @@
 //   npm run eval -- --clips demo --methods gaussian,cmaes --samples 1000,250 --seeds 3 --frames 0:149 --workers 2
 //   npm run eval -- --lift-leg --gain-scale 2 --weights root=5,com=200,balance=5000   (experiments: docs/tracking.md)
 //   npm run eval -- --clips demo --methods gaussian --seeds 5 --cost-bound off   (only falls fail a frame)
+//   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -84,6 +85,8 @@ interface Options {
   weights: CostWeights;
   /** a frame whose best cost is above this fails (Infinity: only falls fail) */
   costBound: number;
+  /** K: start states saved per frame */
+  saved: number;
   command: string;
 }
 
@@ -140,6 +143,7 @@ export function parseOptions(argv: string[]): Options {
       'gain-scale': { type: 'string' },
       weights: { type: 'string' },
       'cost-bound': { type: 'string' },
+      saved: { type: 'string' },
     },
   });
   const quick = a.quick ?? false;
@@ -168,7 +172,10 @@ export function parseOptions(argv: string[]): Options {
   const character = gainScaleArg(a['gain-scale']);
   const weights = weightsArg(a.weights);
   const costBound = costBoundArg(a['cost-bound']);
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, character, weights, costBound, command };
+  const saved = intArg('saved', a.saved ?? String(DEFAULT_SETTINGS.saved));
+  const smallest = Math.min(...methods.flatMap((m) => m.budgets));
+  if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, character, weights, costBound, saved, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -189,7 +196,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
         if (!m.available) continue;
         for (const samples of spec.budgets) {
           for (let seed = 1; seed <= o.seeds; seed++) {
-            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, seed, first, last, costBound: o.costBound }, { ...m.hooks, options: o.character, weights: o.weights });
+            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, saved: o.saved, seed, first, last, costBound: o.costBound }, { ...m.hooks, options: o.character, weights: o.weights });
             const r = evaluateTracking(result, reference, sim);
             const run: Run = {
               clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, reference),
@@ -234,7 +241,7 @@ function header(o: Options, seconds: number): string[] {
     return `${a}–${b} (${((b - a) / 30).toFixed(1)} s)`;
   };
   return [
-    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${DEFAULT_SETTINGS.saved}.`,
+    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${o.saved}.`,
     '',
     '| clip | what | frames at 30 Hz |',
     '|---|---|---|',

@@ -95,7 +95,8 @@ TEST(Character, StructureOfTheSeed) {
   EXPECT_NEAR(mass, 53.5, 1e-9);
   EXPECT_NEAR(m->opt.timestep * sim->substeps, 1.0 / 240, 1e-15);  // control at 240 Hz
   EXPECT_EQ(sim->substeps, 2);                                       // Table 2: NumSubSteps
-  EXPECT_EQ(m->opt.iterations, 10);
+  EXPECT_EQ(m->opt.iterations, 10);                                  // Table 2: NumSolverIterations
+  EXPECT_EQ(m->opt.solver, mjSOL_PGS);                               // PyBullet's solver is PGS
   EXPECT_NEAR(m->opt.gravity[2], -9.81, 1e-15);
   mc_sim_free(sim);
   mc_character_free(ch);

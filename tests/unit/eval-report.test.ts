@@ -110,6 +110,13 @@ describe('eval options', () => {
     expect(parseOptions(['--cost-bound', 'off']).costBound).toBe(Infinity);
   });
 
+  it('--saved sets K, the start states kept per frame, up to the smallest budget; the default is the tracker\'s', () => {
+    expect(parseOptions([]).saved).toBe(DEFAULT_SETTINGS.saved);
+    expect(parseOptions(['--saved', '200', '--methods', 'gaussian']).saved).toBe(200);
+    expect(() => parseOptions(['--saved', '0'])).toThrow(/--saved: expected a positive integer, got '0'/);
+    expect(() => parseOptions(['--saved', '200'])).toThrow(/--saved: expected at most the smallest sample budget \(100\), got 200/);
+  });
+
   it('names a bad option', () => {
     expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: expected a number in \(0, 10\], got '0'/);
     expect(() => parseOptions(['--gain-scale', 'x'])).toThrow(/--gain-scale/);

@@ -160,6 +160,26 @@ describe('tracker inputs and failures', () => {
     }
   });
 
+  it('rolls back in a run longer than the saved-state lists it keeps (rollback 2, 1 retry: the last 5 frames): the same bits on 1 and 2 workers, the output chain from the first frame', async () => {
+    // with 24 samples the cost climbs past 2 in a few frames: rollbacks at frames 4 and later
+    const failing = { samples: 24, saved: 3, seed: 5, first: 0, last: 40, costBound: 2, rollback: 2, retries: 1 };
+    const run = async (workers: number) => {
+      const pool = await SamplerPool.create(workers, spawnNodeWorker, init);
+      try {
+        return await track(ref, pool, failing);
+      } finally {
+        pool.close();
+      }
+    };
+    const one = await run(1);
+    expect(one.stats.retries).toBeGreaterThanOrEqual(3);
+    expect(one.frames).toBe(41);
+    expect(one.failedFrames.at(-1)).toBeGreaterThan(20);
+    expect(Array.from(one.qpos.subarray(0, ref.nq))).toEqual(Array.from(ref.qpos.subarray(0, ref.nq)));
+    expect(Array.from(one.cost.subarray(1)).every((c) => Number.isFinite(c) && c > 0)).toBe(true);
+    expect(await resultHash(await run(2))).toBe(await resultHash(one));
+  });
+
   it('refuses impossible settings with a clear message', async () => {
     const pool = await SamplerPool.create(1, spawnNodeWorker, init);
     try {

@@ -228,8 +228,11 @@ std::string make_mjcf(const BuildInput& in, double root_height) {
   std::string x;
   x += "<mujoco model=\"mocon-character\">\n";
   x += "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
+  // PGS, as PyBullet's sequential-impulse solver is, with Table 2's 10
+  // iterations: 1.65-1.95x the sampler's throughput of Newton, tracking within the
+  // spread between seeds (docs/character.md).
   x += "  <option timestep=\"" + num(1.0 / (240.0 * o.substeps)) +
-       "\" gravity=\"0 0 -9.81\" iterations=\"10\" integrator=\"Euler\"/>\n";
+       "\" gravity=\"0 0 -9.81\" iterations=\"10\" solver=\"PGS\" integrator=\"Euler\"/>\n";
   x += "  <default><geom condim=\"" + std::string(rolling ? "6" : "3") + "\" friction=\"" + num(o.friction) +
        " 0.005 " + num(rolling ? o.rolling_friction : 0.0001) + "\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.6 0.4 1\"/></default>\n";
   if (o.scene) x += scene_assets_xml(*o.scene);

@@ -98,10 +98,14 @@ export interface PhysicalMotion {
   groundShift: number;
 }
 
+// A saved start state. It holds its parent itself, so the output chain needs
+// no frame's full list: only the last frames' lists are kept, for rollback,
+// and the states no saved state descends from are freed (K in the hundreds
+// stays small).
 interface Elite {
   state: Float64Array;
   cost: number;
-  parent: number;
+  parent: Elite | null;
   record: Float64Array | null;
 }
 
@@ -170,7 +174,10 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
   const S = pool.stateSize;
   const t0 = performance.now();
 
-  const history: Elite[][] = [[{ state: initialState(ref, first, S), cost: 0, parent: -1, record: null }]];
+  const history: Elite[][] = [[{ state: initialState(ref, first, S), cost: 0, parent: null, record: null }]];
+  // a rollback goes back at most `rollback` frames from a frame at most that
+  // far behind the last rollback's, `retries` times per failure
+  const rollbackReach = settings.rollback * (settings.retries + 1) + 1;
   const failed = new Set<number>();
   let evaluated = 0;
   let retries = 0;
@@ -205,9 +212,10 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
     // K best over all batches; equal costs ordered by sample id, so the split
     // over workers cannot change the result
     pooled.sort((a, b) => a[RECORD.cost] - b[RECORD.cost] || a[RECORD.sample] - b[RECORD.sample]);
-    const next: Elite[] = pooled.slice(0, settings.saved).map((r) => ({
-      state: r.slice(RECORD.state, RECORD.state + S), cost: r[RECORD.cost], parent: r[RECORD.start], record: r.slice(),
-    }));
+    const next: Elite[] = pooled.slice(0, settings.saved).map((r) => {
+      const record = r.slice();
+      return { state: record.subarray(RECORD.state, RECORD.state + S), cost: r[RECORD.cost], parent: elites[r[RECORD.start]], record };
+    });
 
     const best = next[0];
     const refPelvisZ = ref.qpos[(t + 1) * ref.nq + 2];
@@ -222,6 +230,7 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
       retries++;
       attempt++;
       const back = Math.max(first, t + 1 - settings.rollback);
+      if (history[back - first].length === 0) throw new Error(`tracker: rollback to frame ${back}, whose saved states were already freed`);
       history.length = back - first + 1;
       t = back;
       continue;
@@ -237,10 +246,12 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
     }
     if (next.length === 0) {
       // every sample went unstable: keep the previous states so the run can go on
-      history.push(elites.map((e, i) => ({ ...e, parent: i })));
+      history.push(elites.map((e) => ({ ...e, parent: e })));
     } else {
       history.push(next);
     }
+    const old = history.length - 1 - rollbackReach;
+    if (old > 0) history[old] = [];
     t++;
 
     const seconds = (performance.now() - t0) / 1000;
@@ -270,16 +281,14 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
     stats: { seconds: (performance.now() - t0) / 1000, samplesEvaluated: evaluated, retries, workers: pool.size, workerRestarts: pool.restarts },
     settings, groundShift: ref.groundShift,
   };
-  let idx = 0;
-  for (let f = frames - 1; f >= 0; f--) {
-    const e = history[f][idx];
+  let e: Elite | null = history[frames - 1][0];
+  for (let f = frames - 1; f >= 0 && e; f--, e = e.parent) {
     out.qpos.set(e.state.subarray(1, 1 + nq), f * nq);
     out.cost[f] = e.cost;
     if (e.record) {
       out.contacts.set(e.record.subarray(RECORD.leftFoot, RECORD.leftFoot + 3), f * 3);
       out.torques.set(e.record.subarray(RECORD.torques, RECORD.torques + TARGET_DOF), f * TARGET_DOF);
     }
-    idx = Math.max(0, e.parent);
   }
   out.success = !cancelled && out.failedFrames.length === 0 && frames === last - first + 1;
   return out;
