@@ -121,9 +121,12 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   if (!scene) {
     const character = core.buildCharacter();
     const sim = character.simulate();
-    balanceLine = `\ninput balance: ${inputBalanceNote(inputBalance(result, ref, sim))}`;
-    sim.free();
-    character.free();
+    try {
+      balanceLine = `\ninput balance: ${inputBalanceNote(inputBalance(result, ref, sim))}`;
+    } finally {
+      sim.free();
+      character.free();
+    }
   }
   log(
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
