@@ -97,6 +97,10 @@ TEST(Character, StructureOfTheSeed) {
   EXPECT_EQ(sim->substeps, 2);                                       // Table 2: NumSubSteps
   EXPECT_EQ(m->opt.iterations, 10);                                  // Table 2: NumSolverIterations
   EXPECT_EQ(m->opt.solver, mjSOL_PGS);                               // PyBullet's solver is PGS
+  for (int j = 0; j < m->njnt; j++) {
+    if (m->jnt_type[j] != mjJNT_BALL) continue;
+    for (int k = 0; k < 3; k++) EXPECT_EQ(m->dof_armature[m->jnt_dofadr[j] + k], 0.05);  // docs/character.md
+  }
   EXPECT_NEAR(m->opt.gravity[2], -9.81, 1e-15);
   mc_sim_free(sim);
   mc_character_free(ch);
@@ -148,13 +152,17 @@ TEST(Character, StandsUnderPdForTenSecondsWithDoubledGains) {
               r.min_foot_z);
 }
 
-TEST(Character, TableOneGainsAreNumericallyStableExplicitPdIsNot) {
+// Explicit Kd on Table 1's 0.001 kg m^2 links at 1/480 s (Kd h / I = 125)
+// blew up within a few steps; the joints' armature (0.05 kg m^2, Kd h / I
+// about 1.2 at the ankle) keeps explicit PD stable too, but only the implicit
+// damping is stable by construction, so it stays the default.
+TEST(Character, TableOneGainsAreNumericallyStableUnderImplicitAndExplicitDamping) {
   const Standing implicit = stand(nullptr, 10.0);
   EXPECT_FALSE(implicit.unstable);  // it may fall over, but never blows up
   double o[MC_OPT_COUNT];
   mc_character_default_options(o);
   o[MC_OPT_IMPLICIT_DAMPING] = 0;
-  EXPECT_TRUE(stand(o, 1.0).unstable);  // explicit Kd on 1 kg links at 1/240 s
+  EXPECT_FALSE(stand(o, 10.0).unstable);
 }
 
 TEST(Character, BadSkeletonsAreRejectedWithAReason) {

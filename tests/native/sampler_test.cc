@@ -96,8 +96,10 @@ TEST(Sampler, CmaesOnTheTrackingCostConvergesTowardsTheOptimum) {
   // From the rest pose towards the rest pose the zero offset is (near) the
   // optimum and CMA-ES starts at it with sigma 0.1: more generations must
   // bring its best rollout down towards the zero offset's cost. One run is
-  // one draw (300 generations close 1.8-10x of the gap, by seed), so the
-  // mean over 4 seeds is held to closing at least half of it.
+  // one draw (300 generations close 1.2-3.6x of the gap, by seed, since the
+  // joints carry armature; 1.8-10x before), so every seed must improve and
+  // the mean over 4 seeds is held to closing at least a third of the gap
+  // (measured: half, 1.96x).
   Fixture f;
   std::vector<double> mean(51), sd(51), rec(mc_sampler_record_size(f.s)), rec_long(rec.size());
   std::vector<double> zero_cost(1), zero_sd(51, 0.0);
@@ -112,7 +114,7 @@ TEST(Sampler, CmaesOnTheTrackingCostConvergesTowardsTheOptimum) {
     gap += rec[2] - zero_cost[0];
     gap_long += rec_long[2] - zero_cost[0];
   }
-  EXPECT_LT(gap_long, 0.5 * gap);
+  EXPECT_LT(gap_long, gap * 2.0 / 3.0);
   for (int i = 0; i < 51; i++) {
     EXPECT_TRUE(std::isfinite(mean[i]) && std::isfinite(sd[i]));
     EXPECT_GE(sd[i], 0);

@@ -55,6 +55,13 @@ const LinkSpec kLinks[] = {
     {kRightWrist, 0.5, 0, 0, 0, {0, 0, 0, 0, 0, 0}},
 };
 constexpr double kLinkInertia = 0.001;  // Table 1: every link, diagonal, kg m^2
+// Rotor inertia on every ball-joint DoF (kg m^2). MuJoCo's Euler integrator
+// applies joint damping (our implicit Kd) after the constraint solve, so on a
+// 0.001 kg m^2 link the contact forces the solver chose barely move it: the
+// feet dug 13-20 mm into the floor and slid. Armature is inside the solver's
+// mass matrix; 0.05 is about h * Kd of Table 1's joints (0.04-0.1) and cut the
+// feet's depth to 3 mm (docs/character.md).
+constexpr double kJointArmature = 0.05;
 
 const LinkSpec* link_of(int smpl) {
   for (const LinkSpec& l : kLinks) {
@@ -201,7 +208,7 @@ void body_xml(const BuildInput& in, int j, int depth, std::string* out) {
   } else {
     *out += " pos=\"" + vec(pos) + "\">\n";
     if (link->kp > 0) {
-      *out += pad + "  <joint name=\"" + kSmplNames[j] + "\" type=\"ball\"";
+      *out += pad + "  <joint name=\"" + kSmplNames[j] + "\" type=\"ball\" armature=\"" + num(kJointArmature) + "\"";
       if (in.opt.implicit_damping) *out += " damping=\"" + num(link->kd * in.opt.gain_scale) + "\"";
       *out += "/>\n";
     }
