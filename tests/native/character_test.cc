@@ -152,7 +152,7 @@ TEST(Character, StandsUnderPdForTenSecondsWithDoubledGains) {
               r.min_foot_z);
 }
 
-// Explicit Kd on Table 1's 0.001 kg m^2 links at 1/480 s (Kd h / I = 125)
+// Explicit Kd on Table 1's 0.001 kg m^2 links at 1/480 s (Kd h / I = 40-100)
 // blew up within a few steps; the joints' armature (0.05 kg m^2, Kd h / I
 // about 1.2 at the ankle) keeps explicit PD stable too, but only the implicit
 // damping is stable by construction, so it stays the default.
