@@ -9,6 +9,7 @@
 //   npm run eval -- --lift-leg --gain-scale 2 --weights root=5,com=200,balance=5000   (experiments: docs/tracking.md)
 //   npm run eval -- --clips demo --methods gaussian --seeds 5 --cost-bound off   (only falls fail a frame)
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
+//   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -96,11 +97,12 @@ function intArg(name: string, v: string): number {
   return n;
 }
 
-function gainScaleArg(v: string | undefined): CharacterOptions {
-  if (v === undefined) return {};
-  const g = Number(v);
-  if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${v}'`);
-  return { gainScale: g };
+function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean): CharacterOptions {
+  const o: CharacterOptions = noTargetVelocity ? { targetVelocity: false } : {};
+  if (gainScale === undefined) return o;
+  const g = Number(gainScale);
+  if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${gainScale}'`);
+  return { ...o, gainScale: g };
 }
 
 // "off": only a fall fails a frame (for telling falls from drift, docs/tracking.md)
@@ -141,6 +143,7 @@ export function parseOptions(argv: string[]): Options {
       prior: { type: 'string' },
       out: { type: 'string' },
       'gain-scale': { type: 'string' },
+      'no-target-velocity': { type: 'boolean', default: false },
       weights: { type: 'string' },
       'cost-bound': { type: 'string' },
       saved: { type: 'string' },
@@ -169,7 +172,7 @@ export function parseOptions(argv: string[]): Options {
   const outBase = resolve(repoRoot, a.out ?? (quick ? '.cache/eval-quick/eval' : 'docs/eval'));
   const prior = resolve(a.prior ?? DEFAULT_PRIOR);
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
-  const character = gainScaleArg(a['gain-scale']);
+  const character = characterArgs(a['gain-scale'], a['no-target-velocity'] ?? false);
   const weights = weightsArg(a.weights);
   const costBound = costBoundArg(a['cost-bound']);
   const saved = intArg('saved', a.saved ?? String(DEFAULT_SETTINGS.saved));
@@ -224,7 +227,8 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
 function characterLine(o: Options): string {
   const names = Object.keys(o.weights) as (keyof CostWeights)[];
   const isDefault = names.every((k) => o.weights[k] === DEFAULT_WEIGHTS[k]);
-  return `Character: Table 1 gains × ${o.character.gainScale ?? 1}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
+  const pd = o.character.targetVelocity === false ? 'PD damping against zero velocity' : 'PD damping against the reference\'s joint velocity';
+  return `Character: Table 1 gains × ${o.character.gainScale ?? 1}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
 }
 
 function failureLine(o: Options): string {

@@ -9,6 +9,7 @@
 
 #include "mocon.h"
 #include "../../wasm/src/character.h"
+#include "../../wasm/src/pd.h"
 #include "../../wasm/src/sim.h"
 
 namespace {
@@ -206,6 +207,26 @@ TEST(Character, PdTorquesAreClampedToTheForceLimit) {
   targets[4] = NAN;
   EXPECT_EQ(mc_sim_set_pd_targets(sim, targets.data()), -1);
   EXPECT_NE(std::string(mc_last_error()).find("right_hip"), std::string::npos) << mc_last_error();
+  mc_sim_free(sim);
+  mc_character_free(ch);
+}
+
+TEST(Character, PdDampsTheVelocityErrorAgainstATargetVelocity) {
+  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  mc_sim* sim = mc_sim_from_character(ch);
+  const mocon::PdJoint& knee = sim->pd[3];  // left knee: Kp 400, Kd 40
+  ASSERT_EQ(std::string(mj_id2name(sim->m, mjOBJ_JOINT, sim->m->dof_jntid[knee.dofadr])).find("left_knee"), 0u);
+  // at the target pose (rest), moving at 2 rad/s about x
+  std::vector<double> targets(4 * 17, 0.0), torques(51), target_vel(sim->m->nv, 0.0);
+  for (int j = 0; j < 17; j++) mju_copy4(targets.data() + 4 * j, sim->d->qpos + sim->pd[j].qposadr);
+  sim->d->qvel[knee.dofadr] = 2.0;
+  mocon::pd_apply(sim->m, sim->d, sim->pd.data(), targets.data(), true, torques.data());
+  EXPECT_DOUBLE_EQ(torques[9], -40.0 * 2.0);  // against 0: brakes the motion
+  target_vel[knee.dofadr] = 1.5;
+  mocon::pd_apply(sim->m, sim->d, sim->pd.data(), targets.data(), true, torques.data(), target_vel.data());
+  EXPECT_DOUBLE_EQ(torques[9], -40.0 * (2.0 - 1.5));
+  // with implicit damping MuJoCo subtracts Kd * omega itself: it is added back
+  EXPECT_DOUBLE_EQ(sim->d->qfrc_applied[knee.dofadr], -40.0 * (2.0 - 1.5) + 40.0 * 2.0);
   mc_sim_free(sim);
   mc_character_free(ch);
 }

@@ -11,12 +11,20 @@
 
 namespace {
 
+const double* no_target_velocity() {
+  static std::vector<double> o(MC_OPT_COUNT);
+  mc_character_default_options(o.data());
+  o[MC_OPT_TARGET_VELOCITY] = 0;
+  return o.data();
+}
+
 struct Fixture {
-  mc_character* ch = mc_character_build(nullptr, 0, nullptr);
+  explicit Fixture(const double* options = nullptr) : ch(mc_character_build(nullptr, 0, options)) { Init(); }
+  mc_character* ch;
   mc_sim* sim = mc_sim_from_character(ch);
   mc_sampler* s = mc_sampler_create(ch, 4, 8);
   std::vector<double> state, qpos, qvel, quats, mean, sd;
-  Fixture() {
+  void Init() {
     int dims[MC_DIMS_COUNT];
     mc_sim_dims(sim, dims);
     state.resize(dims[MC_DIM_STATE]);
@@ -48,6 +56,17 @@ TEST(Sampler, SameSampleTwiceGivesTheSameCost) {
   const std::vector<double> b = f.costs(7, 13, 1);
   EXPECT_EQ(a, b);
   EXPECT_TRUE(std::isfinite(a[0]));
+}
+
+TEST(Sampler, PdTargetVelocityIsTheReferenceVelocityUnlessSwitchedOff) {
+  Fixture with, without(no_target_velocity());
+  EXPECT_EQ(with.costs(5, 0, 8), without.costs(5, 0, 8));  // the reference stands still: no difference
+  for (Fixture* f : {&with, &without}) {
+    f->qvel[6 + 9] = 3.0;  // the reference's left knee flexes at 3 rad/s
+    ASSERT_EQ(mc_sampler_set_reference(f->s, f->qpos.data(), f->qpos.data(), f->qvel.data(), f->quats.data()), 0);
+  }
+  const std::vector<double> a = with.costs(5, 0, 8), b = without.costs(5, 0, 8);
+  for (int i = 0; i < 8; i++) EXPECT_NE(a[i], b[i]) << i;
 }
 
 TEST(Sampler, CostsDoNotDependOnHowSamplesAreSplit) {

@@ -90,6 +90,7 @@ enum {
   MC_OPT_SUBSTEPS,           // MuJoCo steps per 1/240 s control step, default 2 (Table 2)
   MC_OPT_IMPLICIT_DAMPING,   // 1: Kd as implicit joint damping (default), 0: fully explicit PD
   MC_OPT_GAIN_SCALE,         // multiplies every Kp and Kd of Table 1, default 1 (see docs/character.md)
+  MC_OPT_TARGET_VELOCITY,    // 1: when tracking, Kd damps the velocity error against the reference's (default), 0: the velocity
   MC_OPT_COUNT
 };
 void mc_character_default_options(double* out);

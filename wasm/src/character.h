@@ -28,6 +28,7 @@ struct CharacterOptions {
   int substeps = 2;               // MuJoCo steps per 1/240 s control step (Table 2 NumSubSteps)
   bool implicit_damping = true;   // Kd as joint damping, integrated implicitly
   double gain_scale = 1.0;        // multiplies Table 1's Kp and Kd (not the force limits)
+  bool target_velocity = true;    // sampler: Kd acts on the velocity error against the reference's
   std::shared_ptr<const Scene> scene;  // world geoms; none: the flat ground plane at z = 0
 };
 

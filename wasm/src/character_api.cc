@@ -20,6 +20,7 @@ mocon::CharacterOptions options_from(const double* o) {
   opt.substeps = std::isfinite(o[MC_OPT_SUBSTEPS]) ? (int)o[MC_OPT_SUBSTEPS] : 0;
   opt.implicit_damping = o[MC_OPT_IMPLICIT_DAMPING] != 0;
   opt.gain_scale = o[MC_OPT_GAIN_SCALE];
+  opt.target_velocity = o[MC_OPT_TARGET_VELOCITY] != 0;
   return opt;
 }
 
@@ -35,6 +36,7 @@ void mc_character_default_options(double* out) {
   out[MC_OPT_SUBSTEPS] = d.substeps;
   out[MC_OPT_IMPLICIT_DAMPING] = d.implicit_damping ? 1 : 0;
   out[MC_OPT_GAIN_SCALE] = d.gain_scale;
+  out[MC_OPT_TARGET_VELOCITY] = d.target_velocity ? 1 : 0;
 }
 
 }  // extern "C"

@@ -63,6 +63,7 @@ Sampler::Sampler(const Character& ch, int max_starts, int max_keep)
   scratch_ = mj_makeData(m_);
   pd_ = ch.pd;
   implicit_damping_ = ch.options.implicit_damping;
+  target_velocity_ = ch.options.target_velocity;
   substeps_ = ch.options.substeps;
   state_size_ = 1 + m_->nq + 2 * m_->nv + m_->na;
   step_quats_.assign(kControlStepsPerFrame * kMovableJoints * 4, 0.0);
@@ -155,7 +156,8 @@ double Sampler::Simulate(int start, const double* offset) {
   for (int step = 0; step < kControlStepsPerFrame; step++) {
     const double* ref = step_quats_.data() + (size_t)step * kMovableJoints * 4;
     for (int j = 0; j < kMovableJoints; j++) mju_mulQuat(targets_.data() + 4 * j, ref + 4 * j, off_quat + 4 * j);
-    pd_control_step(m_, d_, pd_.data(), targets_.data(), implicit_damping_, substeps_, torques_.data());
+    pd_control_step(m_, d_, pd_.data(), targets_.data(), implicit_damping_, substeps_, torques_.data(),
+                    target_velocity_ ? ref_.qvel.data() : nullptr);
   }
   if (instability_count(d_) != unstable_before || !all_finite(d_->qpos, m_->nq)) {
     return std::numeric_limits<double>::infinity();

@@ -82,6 +82,7 @@ class Sampler {
   mjData* scratch_ = nullptr;
   std::array<PdJoint, kMovableJoints> pd_{};
   bool implicit_damping_ = true;
+  bool target_velocity_ = true;
   int substeps_ = 1;
   int state_size_ = 0;
   int max_starts_, max_keep_;

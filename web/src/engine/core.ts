@@ -99,8 +99,10 @@ export interface CharacterOptions {
   implicitDamping?: boolean;
   /** multiplies Table 1's Kp and Kd, default 1 */
   gainScale?: number;
+  /** when tracking, Kd damps the joint velocity error against the reference's (default true) instead of the velocity */
+  targetVelocity?: boolean;
 }
-const OPTION_ORDER: (keyof CharacterOptions)[] = ['totalMass', 'friction', 'rollingFriction', 'substeps', 'implicitDamping', 'gainScale'];
+const OPTION_ORDER: (keyof CharacterOptions)[] = ['totalMass', 'friction', 'rollingFriction', 'substeps', 'implicitDamping', 'gainScale', 'targetVelocity'];
 
 /** The viewer's description of a character (mc_character_json). */
 export interface CharacterDescription {
