@@ -15,6 +15,7 @@ import { makeReference } from '../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
 import { benchPrior, priorLines } from './bench-prior';
 import { benchSdf, sdfLines } from './bench-sdf';
+import { successTable, type Run } from './eval-report';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
 const STEPS = 20_000;
@@ -133,6 +134,18 @@ async function poolRate(workers: number, core: Core, frames: number, samples: nu
   }
 }
 
+// The success table of the last `npm run eval` (docs/eval.json), as eval.md has it.
+function trackingLines(): string[] {
+  const head = ['## Tracking quality (the last `npm run eval`: docs/eval.json, tables in [eval.md](eval.md))', ''];
+  let e: { command: string; seeds: number; runs: Run[] };
+  try {
+    e = JSON.parse(readFileSync(resolve(repoRoot, 'docs/eval.json'), 'utf8'));
+  } catch (err) {
+    return [...head, `docs/eval.json could not be read (${err instanceof Error ? err.message : String(err)}): run \`npm run eval\`.`, ''];
+  }
+  return [...head, `Made by \`${e.command}\`; seeds 1–${e.seeds}.`, '', ...successTable(e.runs), ''];
+}
+
 async function main(): Promise<void> {
   const core = await loadCoreNode();
   const humanoid = resolve(repoRoot, '.cache/third_party/mujoco/model/humanoid/humanoid.xml');
@@ -173,7 +186,8 @@ async function main(): Promise<void> {
     'Made by `npm run bench` (scripts/bench.ts). Figures of one run on this machine;',
     'what the issues hold us to are the ratios, measured in the same run.',
     'Tracking quality (success rates and errors per clip, method and sample budget,',
-    'and the lift-leg table) is made by `npm run eval` and lives in [eval.md](eval.md).',
+    'and the lift-leg table) is made by `npm run eval` and lives in [eval.md](eval.md);',
+    'its success table is repeated at the end of this file.',
     '',
     `- date: ${new Date().toISOString().slice(0, 10)}`,
     `- machine: ${cpus().length} × ${cpus()[0]?.model ?? 'unknown CPU'}, Node ${process.version}`,
@@ -210,6 +224,7 @@ async function main(): Promise<void> {
   ];
   lines.push(...sdfLines(await benchSdf(core)));
   lines.push(...priorLines(await benchPrior(core)));
+  lines.push(...trackingLines());
   const path = resolve(repoRoot, 'docs/benchmarks.md');
   writeFileSync(path, lines.join('\n'));
   console.log(lines.join('\n'));

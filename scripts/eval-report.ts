@@ -89,17 +89,13 @@ function unavailableLines(unavailable: readonly Unavailable[]): string[] {
   return unavailable.map((u) => `**${u.method} (${METHOD_LABELS[u.method]}) was not run: ${u.reason}.**`);
 }
 
-/** Success, accuracy, plausibility (input and output) and every run, per clip × method × budget. */
-export function trackingTables(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
-  const groups = groupRuns(runs);
-  const lines = [...unavailableLines(unavailable), ...(unavailable.length ? [''] : [])];
-  lines.push(
-    '### Success and accuracy',
-    '',
+/** Success rate and accuracy per clip × method × budget (also in docs/benchmarks.md, scripts/bench.ts). */
+export function successTable(runs: readonly Run[]): string[] {
+  const lines = [
     '| clip | method | samples | success rate (95 % CI) | runs without a fall | MPJPE mm | PA-MPJPE mm | global MPJPE mm | accel error mm/frame² | rollouts per frame | samples/s | s per run |',
     '|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|',
-  );
-  for (const g of groups) {
+  ];
+  for (const g of groupRuns(runs)) {
     const rs = g.runs;
     lines.push(
       `| ${g.clip} | ${g.method} | ${g.samples} | ${rateText(rs.map((r) => r.success))} | ${withoutFall(rs)} | ${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ` +
@@ -107,6 +103,14 @@ export function trackingTables(runs: readonly Run[], unavailable: readonly Unava
         `${fmt(mean(rs.map((r) => r.rollouts / Math.max(1, r.frames - 1))), 0)} | ${fmt(mean(rs.map((r) => r.samplesPerSecond)), 0)} | ${fmt(mean(rs.map((r) => r.seconds)), 0)} |`,
     );
   }
+  return lines;
+}
+
+/** Success, accuracy, plausibility (input and output) and every run, per clip × method × budget. */
+export function trackingTables(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
+  const groups = groupRuns(runs);
+  const lines = [...unavailableLines(unavailable), ...(unavailable.length ? [''] : [])];
+  lines.push('### Success and accuracy', '', ...successTable(runs));
   lines.push(
     '',
     '### Physical plausibility, input vs output',
