@@ -140,6 +140,9 @@ function trackingLines(): string[] {
   let e: { command: string; seeds: number; runs: Run[] };
   try {
     e = JSON.parse(readFileSync(resolve(repoRoot, 'docs/eval.json'), 'utf8'));
+    if (typeof e.command !== 'string' || !Number.isInteger(e.seeds) || !Array.isArray(e.runs)) {
+      throw new Error('expected command (string), seeds (integer) and runs (array)');
+    }
   } catch (err) {
     return [...head, `docs/eval.json could not be read (${err instanceof Error ? err.message : String(err)}): run \`npm run eval\`.`, ''];
   }

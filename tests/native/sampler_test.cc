@@ -19,12 +19,12 @@ const double* no_target_velocity() {
 }
 
 struct Fixture {
-  explicit Fixture(const double* options = nullptr) : ch(mc_character_build(nullptr, 0, options)) { Init(); }
   mc_character* ch;
-  mc_sim* sim = mc_sim_from_character(ch);
-  mc_sampler* s = mc_sampler_create(ch, 4, 8);
+  mc_sim* sim;
+  mc_sampler* s;
   std::vector<double> state, qpos, qvel, quats, mean, sd;
-  void Init() {
+  explicit Fixture(const double* options = nullptr)
+      : ch(mc_character_build(nullptr, 0, options)), sim(mc_sim_from_character(ch)), s(mc_sampler_create(ch, 4, 8)) {
     int dims[MC_DIMS_COUNT];
     mc_sim_dims(sim, dims);
     state.resize(dims[MC_DIM_STATE]);

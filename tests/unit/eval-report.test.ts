@@ -103,6 +103,7 @@ describe('eval options', () => {
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
     expect(o.command).toBe('npm run eval -- --lift-leg --gain-scale 2 --weights root=5, com=200,balance=5000');
     expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2 });
+    expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/--no-target-velocity' does not take an argument/);
   });
 
   it('--cost-bound sets the failure bound, or turns it off so that only falls fail; the default is the tracker\'s', () => {
