@@ -199,7 +199,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
         if (!m.available) continue;
         for (const samples of spec.budgets) {
           for (let seed = 1; seed <= o.seeds; seed++) {
-            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, saved: o.saved, seed, first, last, costBound: o.costBound }, { ...m.hooks, options: o.character, weights: o.weights });
+            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true }, { ...m.hooks, options: o.character, weights: o.weights });
             const r = evaluateTracking(result, reference, sim);
             const run: Run = {
               clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, reference),
@@ -236,7 +236,7 @@ function failureLine(o: Options): string {
   const when = Number.isFinite(o.costBound)
     ? `when the pelvis is ${fallDrop} m below the reference's (a fall) or its best cost is above ${o.costBound}`
     : `only when the pelvis is ${fallDrop} m below the reference's (a fall; cost bound off)`;
-  return `A frame fails ${when}; then ${rollback} frames back and up to ${retries} retries, each with twice the samples of the one before.`;
+  return `A frame fails ${when}; then ${rollback} frames back and up to ${retries} retries, each with twice the samples of the one before. A run ends at the first frame it gives up on with the pelvis down (its success is decided there), so its errors are over the frames up to its fall.`;
 }
 
 function header(o: Options, seconds: number): string[] {

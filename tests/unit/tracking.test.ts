@@ -180,6 +180,28 @@ describe('tracker inputs and failures', () => {
     expect(await resultHash(await run(2))).toBe(await resultHash(one));
   });
 
+  it('with stopAtFall ends the run at the first frame given up with the pelvis down; without it tracks on to the end', async () => {
+    // 20 samples from 2 saved states cannot hold the demo for 2 s
+    const falling = { samples: 20, saved: 2, seed: 11, first: 0, last: 60 };
+    const pool = await SamplerPool.create(2, spawnNodeWorker, init);
+    try {
+      const full = await track(ref, pool, falling);
+      const stopped = await track(ref, pool, { ...falling, stopAtFall: true });
+      expect(full.frames).toBe(61);
+      expect(full.success).toBe(false);
+      const last = stopped.frames - 1;
+      expect(last).toBeLessThan(60);
+      expect(stopped.success).toBe(false);
+      expect(stopped.failedFrames.at(-1)).toBe(last);
+      expect(full.failedFrames).toContain(last);
+      // the frame it stopped at has the pelvis down, the frames before it did not stop it
+      expect(stopped.qpos[last * ref.nq + 2]).toBeLessThan(ref.qpos[last * ref.nq + 2] - stopped.settings.fallDrop);
+      expect(stopped.stats.samplesEvaluated).toBeLessThan(full.stats.samplesEvaluated);
+    } finally {
+      pool.close();
+    }
+  });
+
   it('refuses impossible settings with a clear message', async () => {
     const pool = await SamplerPool.create(1, spawnNodeWorker, init);
     try {
@@ -231,12 +253,20 @@ describe('mocon track (CLI)', () => {
 
   it('stops cleanly on Ctrl-C and writes what is done', async () => {
     const out = join(dir, 'partial.npz');
-    const child = spawn('node', [cli, 'track', boxing, '--out', out, '--samples', '200', '--saved', '4', '--workers', '1', '--quiet']);
+    const child = spawn('node', [cli, 'track', boxing, '--out', out, '--samples', '200', '--saved', '4', '--workers', '1']);
     let err = '';
-    child.stderr.on('data', (d) => (err += d));
-    await new Promise((r) => setTimeout(r, 4000));
+    // interrupted once its first frame is done: on a pipe the progress bar
+    // prints a plain line when it starts, after the first frame
+    const exited = new Promise<number | null>((r) => child.on('exit', r));
+    await new Promise<void>((started, died) => {
+      child.stderr.on('data', (d) => {
+        err += d;
+        if (/tracking \[.*\] \d+\/\d+ frames/.test(err)) started();
+      });
+      void exited.then((c) => died(new Error(`mocon track exited (${c}) before its first frame: ${err}`)));
+    });
     child.kill('SIGINT');
-    const code = await new Promise<number | null>((r) => child.on('exit', r));
+    const code = await exited;
     expect(err).toMatch(/cancelled: \d+ frames/);
     expect(code).toBe(0);
     expect(existsSync(out)).toBe(true);

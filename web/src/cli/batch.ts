@@ -65,6 +65,8 @@ export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf:
   return {
     settings: {
       ...s, last: Number.isFinite(s.last) ? s.last : null,
+      // only the evaluation stops at a fall; off: no key (earlier sidecars stay complete)
+      stopAtFall: s.stopAtFall || undefined,
       weights: DEFAULT_WEIGHTS, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
       // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
       scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,

@@ -74,6 +74,8 @@ export async function trackWithProgress(
   const bar = o.quiet ? null : new SingleBar({
     format: `${o.label ?? 'tracking'} [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}`,
     stream: process.stderr, hideCursor: true,
+    // a log file or a pipe gets a plain line every 10 s instead of nothing
+    noTTYOutput: true, notTTYSchedule: 10_000,
   });
   let started = false;
   try {

@@ -40,11 +40,17 @@ export interface TrackSettings {
   /** frames to go back on a failure, and retries (each doubling the samples) */
   rollback: number;
   retries: number;
+  /**
+   * end the run at the first frame given up with the pelvis down (a fall):
+   * its success is decided there (the evaluation's protocol); otherwise
+   * tracking goes on so the output covers the whole range (the CLI, the app)
+   */
+  stopAtFall: boolean;
 }
 
 export const DEFAULT_SETTINGS: TrackSettings = {
   samples: 1000, saved: 20, seed: 1, first: 0, last: Infinity,
-  costBound: 25, fallDrop: 0.35, rollback: 5, retries: 2,
+  costBound: 25, fallDrop: 0.35, rollback: 5, retries: 2, stopAtFall: false,
 };
 
 /** Sampling distribution per start state: mean and std of the 51-D offset (K × 51 each). */
@@ -244,6 +250,7 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
       failureFrame = -1;
       windowRetries = 0;
     }
+    const stop = bad && fell && settings.stopAtFall;
     if (next.length === 0) {
       // every sample went unstable: keep the previous states so the run can go on
       history.push(elites.map((e) => ({ ...e, parent: e })));
@@ -268,6 +275,7 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
         return out;
       })(),
     });
+    if (stop) break;
   }
 
   // Backtrack from the best final state through the parents.
