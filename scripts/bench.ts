@@ -15,7 +15,7 @@ import { makeReference } from '../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
 import { benchPrior, priorLines } from './bench-prior';
 import { benchSdf, sdfLines } from './bench-sdf';
-import { successTable, type Run } from './eval-report';
+import { benchTrackingSection } from './eval-report';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
 const STEPS = 20_000;
@@ -135,18 +135,12 @@ async function poolRate(workers: number, core: Core, frames: number, samples: nu
 }
 
 // The success table of the last `npm run eval` (docs/eval.json), as eval.md has it.
-function trackingLines(): string[] {
-  const head = ['## Tracking quality (the last `npm run eval`: docs/eval.json, tables in [eval.md](eval.md))', ''];
-  let e: { command: string; seeds: number; runs: Run[] };
+function trackingSection(): string {
   try {
-    e = JSON.parse(readFileSync(resolve(repoRoot, 'docs/eval.json'), 'utf8'));
-    if (typeof e.command !== 'string' || !Number.isInteger(e.seeds) || !Array.isArray(e.runs)) {
-      throw new Error('expected command (string), seeds (integer) and runs (array)');
-    }
+    return benchTrackingSection(readFileSync(resolve(repoRoot, 'docs/eval.json'), 'utf8'));
   } catch (err) {
-    return [...head, `docs/eval.json could not be read (${err instanceof Error ? err.message : String(err)}): run \`npm run eval\`.`, ''];
+    return benchTrackingSection(err instanceof Error ? err : new Error(String(err)));
   }
-  return [...head, `Made by \`${e.command}\`; seeds 1–${e.seeds}.`, '', ...successTable(e.runs), ''];
 }
 
 async function main(): Promise<void> {
@@ -227,7 +221,7 @@ async function main(): Promise<void> {
   ];
   lines.push(...sdfLines(await benchSdf(core)));
   lines.push(...priorLines(await benchPrior(core)));
-  lines.push(...trackingLines());
+  lines.push(trackingSection(), '');
   const path = resolve(repoRoot, 'docs/benchmarks.md');
   writeFileSync(path, lines.join('\n'));
   console.log(lines.join('\n'));

@@ -106,6 +106,32 @@ export function successTable(runs: readonly Run[]): string[] {
   return lines;
 }
 
+/** The markers of docs/benchmarks.md's copy of the main success table. */
+export const BENCH_TRACKING = { begin: '<!-- tracking:begin (scripts/eval.ts, scripts/bench.ts) -->', end: '<!-- tracking:end -->' };
+
+/**
+ * docs/benchmarks.md's section with the success table of the last main
+ * `npm run eval`, from the text of docs/eval.json (or the error reading it):
+ * npm run eval writes it when it writes that file, npm run bench with the
+ * rest of benchmarks.md, so the two never disagree.
+ */
+export function benchTrackingSection(evalJson: string | Error): string {
+  const head = [BENCH_TRACKING.begin, '## Tracking quality (the last `npm run eval`: docs/eval.json, tables in [eval.md](eval.md))', ''];
+  const body = ((): string[] => {
+    try {
+      if (evalJson instanceof Error) throw evalJson;
+      const e = JSON.parse(evalJson) as { command: unknown; seeds: unknown; runs: unknown };
+      if (typeof e.command !== 'string' || !Number.isInteger(e.seeds) || !Array.isArray(e.runs)) {
+        throw new Error('expected command (string), seeds (integer) and runs (array)');
+      }
+      return [`Made by \`${e.command}\`; seeds 1–${e.seeds}.`, '', ...successTable(e.runs as Run[])];
+    } catch (err) {
+      return [`docs/eval.json could not be read (${err instanceof Error ? err.message : String(err)}): run \`npm run eval\`.`];
+    }
+  })();
+  return [...head, ...body, BENCH_TRACKING.end].join('\n');
+}
+
 /** Success, accuracy, plausibility (input and output) and every run, per clip × method × budget. */
 export function trackingTables(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
   const groups = groupRuns(runs);

@@ -32,7 +32,7 @@ import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
-import { liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
+import { BENCH_TRACKING, benchTrackingSection, liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
   name: string;
@@ -287,8 +287,16 @@ async function main(): Promise<void> {
   writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
   const { methods, clips, frames, workers, seeds, command, character, weights } = o;
   const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
-  writeFileSync(jsonPath, JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, character, weights, costBound, seconds, unavailable, runs }, null, 1) + '\n');
-  process.stdout.write(section + `\n\nwritten to ${mdPath} and ${jsonPath}\n`);
+  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, character, weights, costBound, seconds, unavailable, runs }, null, 1) + '\n';
+  writeFileSync(jsonPath, json);
+  const written = [mdPath, jsonPath];
+  // the main run into docs/ is the one docs/benchmarks.md repeats
+  const benchPath = resolve(repoRoot, 'docs/benchmarks.md');
+  if (!o.liftLeg && jsonPath === resolve(repoRoot, 'docs/eval.json') && existsSync(benchPath)) {
+    writeFileSync(benchPath, replaceSection(readFileSync(benchPath, 'utf8'), BENCH_TRACKING.begin, BENCH_TRACKING.end, benchTrackingSection(json)));
+    written.push(benchPath);
+  }
+  process.stdout.write(section + `\n\nwritten to ${written.join(', ')}\n`);
 }
 
 if (process.argv[1] && resolve(process.argv[1]) === resolve(repoRoot, 'scripts/eval.ts')) {

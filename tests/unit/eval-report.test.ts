@@ -4,7 +4,7 @@
 // replaced without touching the rest, and the option defaults.
 import { describe, expect, it } from 'vitest';
 
-import { groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
+import { BENCH_TRACKING, benchTrackingSection, groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
 import { parseOptions } from '../../scripts/eval';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
@@ -57,6 +57,21 @@ describe('eval tables', () => {
     expect(md).toContain('| cmaes | Liu et al. 2015 | 90 % | 1000 | 0/1 = 0 % (0–79 %) | 0/1 | 41.0 | 10 |');
     expect(md).toContain('| gaussian | Liu et al. 2010 | 83 % | 1000 | 2/2 = 100 % (34–100 %) | 2/2 | 41.5 | 10 |');
     expect(liftLegTable([], []).join('\n')).toContain('| gaussian | Liu et al. 2010 | 83 % | – | not asked for (--methods) | – | – | – |');
+  });
+
+  it('renders docs/benchmarks.md\'s copy of the success table from docs/eval.json, between its markers, or says why it cannot', () => {
+    const section = benchTrackingSection(JSON.stringify({ command: 'npm run eval -- --seeds 2', seeds: 2, runs }));
+    expect(section.startsWith(BENCH_TRACKING.begin + '\n## Tracking quality')).toBe(true);
+    expect(section.endsWith('\n' + BENCH_TRACKING.end)).toBe(true);
+    expect(section).toContain('Made by `npm run eval -- --seeds 2`; seeds 1–2.');
+    expect(section).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 2/2 | 41.5 |');
+    expect(benchTrackingSection('{"command": "x", "seeds": 2}')).toContain('docs/eval.json could not be read (expected command (string), seeds (integer) and runs (array)): run `npm run eval`.');
+    expect(benchTrackingSection('{')).toMatch(/docs\/eval.json could not be read \(.*JSON.*\)/);
+    expect(benchTrackingSection(new Error('ENOENT: no such file'))).toContain('could not be read (ENOENT: no such file)');
+    // what npm run eval does to benchmarks.md: its section replaced, the measurements kept
+    const bench = `# Benchmarks\n\nmeasured\n\n${benchTrackingSection(new Error('none yet'))}\n`;
+    const after = replaceSection(bench, BENCH_TRACKING.begin, BENCH_TRACKING.end, section);
+    expect(after).toBe(`# Benchmarks\n\nmeasured\n\n${section}\n`);
   });
 
   it('replaces its own section of docs/eval.md and leaves the rest, or appends it', () => {
