@@ -81,7 +81,12 @@ test('tracking: the page renders only on change; its own work vs drawing, report
   // Idle after the run, timeline paused: no renders at all.
   if ((await page.locator('#tl-play').getAttribute('aria-pressed')) === 'true') await page.click('#tl-play');
   const idle = await page.evaluate(async () => {
-    await new Promise((r) => setTimeout(r, 300)); // camera damping settles
+    // camera damping settles: wait for 500 ms without a render (at most 20 s;
+    // a software-rendered frame on a slow machine takes over a second)
+    const lastRender = (): number => Math.max(0, ...performance.getEntriesByName('mocon:render').map((m) => m.startTime + m.duration));
+    for (const end = performance.now() + 20_000; performance.now() < end && performance.now() - lastRender() < 500; ) {
+      await new Promise((r) => setTimeout(r, 100));
+    }
     const t = performance.now();
     await new Promise((r) => setTimeout(r, 1500));
     return performance.getEntriesByName('mocon:render').filter((m) => m.startTime > t).length;
