@@ -117,17 +117,19 @@ export const BENCH_TRACKING = { begin: '<!-- tracking:begin (scripts/eval.ts, sc
  */
 export function benchTrackingSection(evalJson: string | Error): string {
   const head = [BENCH_TRACKING.begin, '## Tracking quality (the last `npm run eval`: docs/eval.json, tables in [eval.md](eval.md))', ''];
+  const unreadable = (why: string): string[] => [`docs/eval.json could not be read (${why}): run \`npm run eval\`.`];
   const body = ((): string[] => {
+    if (evalJson instanceof Error) return unreadable(evalJson.message);
+    let e: { command?: unknown; seeds?: unknown; runs?: unknown } | null;
     try {
-      if (evalJson instanceof Error) throw evalJson;
-      const e = JSON.parse(evalJson) as { command: unknown; seeds: unknown; runs: unknown };
-      if (typeof e.command !== 'string' || !Number.isInteger(e.seeds) || !Array.isArray(e.runs)) {
-        throw new Error('expected command (string), seeds (integer) and runs (array)');
-      }
-      return [`Made by \`${e.command}\`; seeds 1–${e.seeds}.`, '', ...successTable(e.runs as Run[])];
+      e = JSON.parse(evalJson);
     } catch (err) {
-      return [`docs/eval.json could not be read (${err instanceof Error ? err.message : String(err)}): run \`npm run eval\`.`];
+      return unreadable((err as Error).message);
     }
+    if (typeof e !== 'object' || e === null || typeof e.command !== 'string' || !Number.isInteger(e.seeds) || !Array.isArray(e.runs)) {
+      return unreadable('expected command (string), seeds (integer) and runs (array)');
+    }
+    return [`Made by \`${e.command}\`; seeds 1–${e.seeds}.`, '', ...successTable(e.runs as Run[])];
   })();
   return [...head, ...body, BENCH_TRACKING.end].join('\n');
 }

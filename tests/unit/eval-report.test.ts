@@ -66,6 +66,7 @@ describe('eval tables', () => {
     expect(section).toContain('Made by `npm run eval -- --seeds 2`; seeds 1–2.');
     expect(section).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 2/2 | 41.5 |');
     expect(benchTrackingSection('{"command": "x", "seeds": 2}')).toContain('docs/eval.json could not be read (expected command (string), seeds (integer) and runs (array)): run `npm run eval`.');
+    expect(benchTrackingSection('null')).toContain('expected command (string)');
     expect(benchTrackingSection('{')).toMatch(/docs\/eval.json could not be read \(.*JSON.*\)/);
     expect(benchTrackingSection(new Error('ENOENT: no such file'))).toContain('could not be read (ENOENT: no such file)');
     // what npm run eval does to benchmarks.md: its section replaced, the measurements kept
