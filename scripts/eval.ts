@@ -6,7 +6,8 @@
 //   npm run eval -- --quick             every method once on a few frames (npm test), into .cache/eval-quick/
 //   npm run eval -- --lift-leg          lift leg, every method at N = 1000, 100 seeds
 //   npm run eval -- --clips demo --methods gaussian,cmaes --samples 1000,250 --seeds 3 --frames 0:149 --workers 2
-//   npm run eval -- --lift-leg --gain-scale 2 --weights root=5,com=200,balance=5000   (experiments: docs/tracking.md)
+//   npm run eval -- --clips demo --methods gaussian --frames 0:299 --mode robust --out .cache/eval-robust/eval   (a control mode, web/src/tracking/modes.ts)
+//   npm run eval -- --lift-leg --gain-scale 2 --weights root=5,com=200,balance=5000   (experiments: docs/tracking.md; each flag overrides the mode's)
 //   npm run eval -- --clips demo --methods gaussian --seeds 5 --cost-bound off   (only falls fail a frame)
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
@@ -28,6 +29,7 @@ import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
 import { evaluateTracking, fallNote, firstFall } from '../web/src/tracking/evaluate';
 import { parseMethods, METHOD_LABELS, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
+import { DEFAULT_MODE, MODES, modeNamed, type ModeName } from '../web/src/tracking/modes';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
@@ -81,7 +83,9 @@ interface Options {
   workers: number;
   outBase: string;
   prior: string;
-  /** the tracking character's options and the cost weights (defaults: Table 1 gains, DEFAULT_WEIGHTS) */
+  /** the control mode the next four default to (web/src/tracking/modes.ts) */
+  mode: ModeName;
+  /** the tracking character's options and the cost weights (defaults: the mode's) */
   character: CharacterOptions;
   weights: CostWeights;
   /** a frame whose best cost is above this fails (Infinity: only falls fail) */
@@ -97,8 +101,8 @@ function intArg(name: string, v: string): number {
   return n;
 }
 
-function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean): CharacterOptions {
-  const o: CharacterOptions = noTargetVelocity ? { targetVelocity: false } : {};
+function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean, base: CharacterOptions): CharacterOptions {
+  const o: CharacterOptions = noTargetVelocity ? { ...base, targetVelocity: false } : { ...base };
   if (gainScale === undefined) return o;
   const g = Number(gainScale);
   if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${gainScale}'`);
@@ -106,17 +110,17 @@ function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean)
 }
 
 // "off": only a fall fails a frame (for telling falls from drift, docs/tracking.md)
-function costBoundArg(v: string | undefined): number {
-  if (v === undefined) return DEFAULT_SETTINGS.costBound;
+function costBoundArg(v: string | undefined, base: number): number {
+  if (v === undefined) return base;
   if (v === 'off') return Infinity;
   const b = Number(v);
   if (!(b > 0 && Number.isFinite(b))) throw new Error(`--cost-bound: expected a number > 0 or 'off', got '${v}'`);
   return b;
 }
 
-// "root=5,com=200": the named weights replace DEFAULT_WEIGHTS' ones
-function weightsArg(v: string | undefined): CostWeights {
-  const w = { ...DEFAULT_WEIGHTS };
+// "root=5,com=200": the named weights replace the mode's
+function weightsArg(v: string | undefined, base: CostWeights): CostWeights {
+  const w = { ...base };
   if (v === undefined) return w;
   for (const part of v.split(',')) {
     const m = /^\s*(\w+)\s*=\s*(\S+)\s*$/.exec(part);
@@ -147,6 +151,7 @@ export function parseOptions(argv: string[]): Options {
       weights: { type: 'string' },
       'cost-bound': { type: 'string' },
       saved: { type: 'string' },
+      mode: { type: 'string' },
     },
   });
   const quick = a.quick ?? false;
@@ -172,13 +177,15 @@ export function parseOptions(argv: string[]): Options {
   const outBase = resolve(repoRoot, a.out ?? (quick ? '.cache/eval-quick/eval' : 'docs/eval'));
   const prior = resolve(a.prior ?? DEFAULT_PRIOR);
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
-  const character = characterArgs(a['gain-scale'], a['no-target-velocity'] ?? false);
-  const weights = weightsArg(a.weights);
-  const costBound = costBoundArg(a['cost-bound']);
-  const saved = intArg('saved', a.saved ?? String(DEFAULT_SETTINGS.saved));
+  const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
+  const m = MODES[mode];
+  const character = characterArgs(a['gain-scale'], a['no-target-velocity'] ?? false, m.options);
+  const weights = weightsArg(a.weights, m.weights);
+  const costBound = costBoundArg(a['cost-bound'], m.costBound);
+  const saved = intArg('saved', a.saved ?? String(m.saved));
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, character, weights, costBound, saved, command };
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -228,7 +235,7 @@ function characterLine(o: Options): string {
   const names = Object.keys(o.weights) as (keyof CostWeights)[];
   const isDefault = names.every((k) => o.weights[k] === DEFAULT_WEIGHTS[k]);
   const pd = o.character.targetVelocity === false ? 'PD damping against zero velocity' : 'PD damping against the reference\'s joint velocity';
-  return `Character: Table 1 gains × ${o.character.gainScale ?? 1}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
+  return `Mode ${o.mode}. Character: Table 1 gains × ${o.character.gainScale ?? 1}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
 }
 
 function failureLine(o: Options): string {
@@ -285,9 +292,9 @@ async function main(): Promise<void> {
   mkdirSync(dirname(mdPath), { recursive: true });
   const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
   writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
-  const { methods, clips, frames, workers, seeds, command, character, weights } = o;
+  const { methods, clips, frames, workers, seeds, command, mode, character, weights, saved } = o;
   const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
-  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, character, weights, costBound, seconds, unavailable, runs }, null, 1) + '\n';
+  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, character, weights, costBound, seconds, unavailable, runs }, null, 1) + '\n';
   writeFileSync(jsonPath, json);
   const written = [mdPath, jsonPath];
   // the main run into docs/ is the one docs/benchmarks.md repeats

@@ -15,11 +15,13 @@ import { batchReport, formatReport } from '../../web/src/batch/report';
 import {
   completeness, parseSidecar, readSidecar, removeStaleTemporaries, SIDECAR_FORMAT, tmpName, writeFileAtomic, type RunKey,
 } from '../../web/src/batch/sidecar';
-import { repoRoot } from '../../web/src/engine/load-node';
+import { runKey } from '../../web/src/cli/batch';
+import { trackSettings } from '../../web/src/cli/track';
+import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
 import { readMotion, writeMotion } from '../../web/src/motion/index';
 import { readNpzArrays } from '../../web/src/motion/npz';
 import { resample, trim } from '../../web/src/motion/process';
-import { floatsHash } from '../../web/src/tracking/tracker';
+import { DEFAULT_WEIGHTS, floatsHash } from '../../web/src/tracking/tracker';
 
 const tmp = (name: string): string => mkdtempSync(join(tmpdir(), `mocon-batch-${name}-`));
 const touch = (p: string, text: string | Uint8Array = 'x'): void => {
@@ -106,6 +108,28 @@ describe('output names', () => {
     expect(Buffer.byteLength(long)).toBeLessThanOrEqual(200);
     expect(long).not.toBe(outputStem('é'.repeat(301) + '/x.bvh'));
     expect(long).not.toMatch(/\//);
+  });
+});
+
+describe('run key', () => {
+  it('of a robust-mode batch holds its weights, no cost bound (null) and its gains (in the MJCF sha256); a paper one the key earlier sidecars have', async () => {
+    const core = await loadCoreNode();
+    const keyOf = async (mode: string): Promise<RunKey> => {
+      const t = trackSettings({ samples: '1000', seed: '3', mode }, 1);
+      const ch = core.buildCharacter(undefined, t.control.options);
+      try {
+        return await runKey(core, t.settings, ch.mjcf, null, false, t.control.weights);
+      } finally {
+        ch.free();
+      }
+    };
+    const paper = await keyOf('paper');
+    const robust = await keyOf('robust');
+    expect(paper.settings).toMatchObject({ saved: 20, costBound: 25, weights: DEFAULT_WEIGHTS });
+    expect(robust.settings).toMatchObject({ saved: 400, costBound: null, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 } });
+    expect(JSON.parse(JSON.stringify(robust))).toEqual(robust);
+    expect(robust.engine.characterSha256).not.toBe(paper.engine.characterSha256);
+    expect({ ...robust.engine, characterSha256: null }).toEqual({ ...paper.engine, characterSha256: null });
   });
 });
 

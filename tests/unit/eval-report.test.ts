@@ -135,6 +135,18 @@ describe('eval options', () => {
     expect(() => parseOptions(['--saved', '200'])).toThrow(/--saved: expected at most the smallest sample budget \(100\), got 200/);
   });
 
+  it('--mode robust sets the gains, weights, cost bound and K of the robust mode; each flag overrides its part', () => {
+    const o = parseOptions(['--mode', 'robust', '--methods', 'gaussian']);
+    expect(o).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 }, costBound: Infinity, saved: 400 });
+    const over = parseOptions(['--mode', 'robust', '--methods', 'gaussian', '--saved', '100', '--gain-scale', '1.5', '--weights', 'com=100', '--cost-bound', '60']);
+    expect(over).toMatchObject({ character: { gainScale: 1.5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 100, balance: 5000 }, costBound: 60, saved: 100 });
+    expect(parseOptions([]).character).toEqual({});
+    expect(parseOptions([])).toMatchObject({ mode: 'paper', weights: DEFAULT_WEIGHTS, costBound: DEFAULT_SETTINGS.costBound, saved: DEFAULT_SETTINGS.saved });
+    expect(() => parseOptions(['--mode', 'fast'])).toThrow("--mode: one of paper, robust expected, got 'fast'");
+    // the default budgets include N = 100, fewer than robust's 400 saved states
+    expect(() => parseOptions(['--mode', 'robust'])).toThrow(/--saved: expected at most the smallest sample budget \(100\), got 400/);
+  });
+
   it('names a bad option', () => {
     expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: expected a number in \(0, 10\], got '0'/);
     expect(() => parseOptions(['--gain-scale', 'x'])).toThrow(/--gain-scale/);

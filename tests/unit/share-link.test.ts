@@ -6,10 +6,11 @@ import { describe, expect, it } from 'vitest';
 
 import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/share-link';
 import { defaultSettings } from '../../web/src/ui/settings';
+import type { ModeName } from '../../web/src/tracking/modes';
 
-const state = (prior: boolean, refine = false): ShareState => ({
+const state = (prior: boolean, refine = false, mode: ModeName = 'paper'): ShareState => ({
   source: { kind: 'demo' },
-  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior, refine },
+  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior, refine, mode },
   run: true,
 });
 
@@ -48,5 +49,16 @@ describe('share link', () => {
     expect(defaultSettings(true).refine).toBe(false);
     expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&refine=2', false))
       .toThrow("shared link: refine: 0 or 1 expected, got '2'");
+  });
+
+  it('carries the control mode; links without it are in paper mode; an unknown one names the field', () => {
+    const text = encodeShare(state(false, false, 'robust'));
+    expect(text).toContain('mode=robust');
+    expect(decodeShare(text, false)).toEqual(state(false, false, 'robust'));
+    expect(encodeShare(state(false))).not.toContain('mode');
+    expect(decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29', false)!.settings.mode).toBe('paper');
+    expect(defaultSettings(true)).toMatchObject({ mode: 'paper', saved: 20 });
+    expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&mode=fast', false))
+      .toThrow("shared link: mode: one of paper, robust expected, got 'fast'");
   });
 });

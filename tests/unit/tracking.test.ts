@@ -16,6 +16,7 @@ import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
 import { trackMotion, type SessionHooks } from '../../web/src/tracking/session';
 import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
+import { trackSettings } from '../../web/src/cli/track';
 
 const boxing = resolve(repoRoot, '.cache/motion/Boxing_Toes.bvh');
 const init = { type: 'init', joints: null, options: {}, maxStarts: 8, maxKeep: 8, weights: DEFAULT_WEIGHTS } as const;
@@ -245,10 +246,34 @@ describe('mocon track (CLI)', () => {
       [['--frames', '9:3'], /--frames: B must be greater than A/],
       [['--samples', '10', '--saved', '20'], /--saved \(20\) cannot exceed --samples \(10\)/],
       [['--workers', '0'], /--workers must be an integer/],
+      [['--mode', 'fast'], /--mode: one of paper, robust expected, got 'fast'/],
+      [['--mode', 'robust', '--samples', '100'], /--saved \(400\) cannot exceed --samples \(100\)/],
     ] as const) {
       await expect(run('node', [cli, 'track', boxing, '--out', join(dir, 'x.npz'), ...args])).rejects.toMatchObject({ stderr: expect.stringMatching(msg), code: 1 });
     }
     await expect(run('node', [cli, 'track', join(dir, 'missing.bvh'), '--out', join(dir, 'x.npz')])).rejects.toMatchObject({ stderr: expect.stringMatching(/cannot read .*missing\.bvh/) });
+  });
+
+  it('--mode robust: 400 saved states unless --saved is given, only falls fail a frame, Table 1 gains × 2 and weights B', () => {
+    const robust = trackSettings({ samples: '1000', seed: '1', mode: 'robust' }, 1);
+    expect(robust.mode).toBe('robust');
+    expect(robust.settings).toMatchObject({ samples: 1000, saved: 400, costBound: Infinity });
+    expect(robust.control).toEqual({ options: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 } });
+    expect(trackSettings({ samples: '1000', seed: '1', saved: '50', mode: 'robust' }, 1).settings.saved).toBe(50);
+    const paper = trackSettings({ samples: '1000', seed: '1' }, 1);
+    expect(paper.mode).toBe('paper');
+    expect(paper.settings).toMatchObject({ saved: 20, costBound: 25 });
+    expect(paper.control).toEqual({ options: {}, weights: DEFAULT_WEIGHTS });
+  });
+
+  it('tracks under the mode it is given and names it in the summary', async () => {
+    const args = (mode: string): string[] => [cli, 'track', boxing, '--out', join(dir, `${mode}.npz`), '--samples', '40', '--saved', '4', '--frames', '0:3', '--workers', '1', '--quiet', '--no-prior', '--mode', mode];
+    const hash = (stderr: string): string => /result hash ([0-9a-f]{64})/.exec(stderr)![1];
+    const paper = (await run('node', args('paper'))).stderr;
+    const robust = (await run('node', args('robust'))).stderr;
+    expect(paper).toMatch(/^mode: paper \(Table 1 gains × 1, 4 saved states, cost weights pose 2 root 30 effector 20 balance 50 CoM 20, a frame fails at a fall or above cost 25\)$/m);
+    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200, only a fall fails a frame\)$/m);
+    expect(hash(robust)).not.toBe(hash(paper));
   });
 
   it('stops cleanly on Ctrl-C and writes what is done', async () => {

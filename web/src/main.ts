@@ -143,7 +143,7 @@ function onDemoMessage(ev: MessageEvent<DemoMessage>): void {
       $('engine-model').textContent = msg.model;
       const caption = $('demo-caption');
       caption.textContent =
-        `PD gains ×${msg.gainScale} for this idle demo; tracking uses the seed's Table 1 gains. ` +
+        `PD gains ×${msg.gainScale} for this idle demo; tracking uses the seed's Table 1 gains (mode "paper") or ×2 (mode "robust"). ` +
         `Restarts every ${msg.resetPeriod} s of simulated time.`;
       caption.hidden = false;
       pelvis = Math.max(0, msg.description.bodies.findIndex((b) => b.parent === 0));
@@ -450,7 +450,7 @@ function startTracking(): void {
     ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
     : current.source;
   const request = {
-    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, refine: settings.refine, candidates: MAX_SAVED_DRAWN,
+    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, refine: settings.refine, mode: settings.mode, candidates: MAX_SAVED_DRAWN,
     joints: body.active?.joints ?? null, workers: samplerWorkers(), scene: scenePanel.scene,
   };
   send(request, source.kind === 'file' ? [source.bytes.buffer] : []);
@@ -538,7 +538,7 @@ button('share-copy').addEventListener('click', async () => {
     $('share-status').textContent = 'select and copy the link above';
   }
 });
-for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine']) input(id).addEventListener('change', updateShareLink);
+for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine', 'track-mode']) $(id).addEventListener('change', updateShareLink);
 
 function openFromLink(): void {
   let state: ShareState | null = null;

@@ -16,7 +16,7 @@ import {
   completeness, OUTPUT_SUFFIX, removeStaleTemporaries, SIDECAR_FORMAT, SIDECAR_SUFFIX, writeFileAtomic,
   type ItemMetrics, type RunKey, type Sidecar,
 } from '../batch/sidecar';
-import type { Core, Sim } from '../engine/core';
+import type { CharacterOptions, Core, CostWeights, Sim } from '../engine/core';
 import { loadCoreNode, wasmDir } from '../engine/load-node';
 import type { PlausibilityReport } from '../metrics/index';
 import { readMotion } from '../motion/index';
@@ -28,7 +28,7 @@ import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../sc
 import { trackerOptions, trackSettings, trackWithProgress } from './track';
 
 export interface BatchOptions {
-  out: string; shard?: string; samples: string; saved: string; seed: string; workers?: string; frames?: string;
+  out: string; shard?: string; samples: string; saved?: string; seed: string; workers?: string; frames?: string; mode?: string;
   quiet?: boolean; list?: boolean;
   /** --scene: one scene for every input (docs/scenes.md); absent: the flat ground */
   scene?: string;
@@ -60,14 +60,17 @@ function checkEngine(key: RunKey): void {
   }
 }
 
-export async function runKey(core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null, refine = false): Promise<RunKey> {
+export async function runKey(
+  core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null, refine = false, weights: CostWeights = DEFAULT_WEIGHTS,
+): Promise<RunKey> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
   return {
     settings: {
-      ...s, last: Number.isFinite(s.last) ? s.last : null,
+      // JSON has no Infinity: null is "no limit" (the robust mode's cost bound)
+      ...s, last: Number.isFinite(s.last) ? s.last : null, costBound: Number.isFinite(s.costBound) ? s.costBound : null,
       // only the evaluation stops at a fall; off: no key (earlier sidecars stay complete)
       stopAtFall: s.stopAtFall || undefined,
-      weights: DEFAULT_WEIGHTS, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
+      weights, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
       // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
       scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,
       // refined first: the Table 4 stages; not refined: no key (earlier sidecars stay complete)
@@ -93,7 +96,7 @@ const message = (e: unknown): string => (e instanceof Error ? e.message : String
 
 export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<BatchSummary> {
   const shard = parseShard(o.shard);
-  const { settings, workers } = trackSettings(o, 1);
+  const { settings, mode, control, workers } = trackSettings(o, 1);
   const manifest = readManifest(manifestArg);
   const mine = inShard(manifest.entries, shard);
   const shardName = `${shard.index}/${shard.count}`;
@@ -103,14 +106,15 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
   const scene = o.scene === undefined ? null : await sceneFromArg(core, o.scene, (p) => readFileSync(p));
   mkdirSync(dir, { recursive: true });
 
-  const character = core.buildCharacter();
+  // the mode's gains are in the character's MJCF, so its sha256 in the key covers them
+  const character = core.buildCharacter(undefined, control.options);
   const sim = character.simulate();
-  const key = await runKey(core, settings, character.mjcf, scene, o.refine === true);
+  const key = await runKey(core, settings, character.mjcf, scene, o.refine === true, control.weights);
   const summary: BatchSummary = { shard, items: mine.length, tracked: 0, skipped: 0, failed: 0, stopped: null };
 
   const removed = removeStaleTemporaries(dir);
   log(`batch ${manifest.source}: ${manifest.entries.length} inputs, shard ${shardName} has ${mine.length} | ${core.version()} | ` +
-    `${settings.samples} samples, ${settings.saved} saved, seed ${settings.seed}, ${workers} worker${workers > 1 ? 's' : ''} | ` +
+    `${settings.samples} samples, ${settings.saved} saved, seed ${settings.seed}, mode ${mode}, ${workers} worker${workers > 1 ? 's' : ''} | ` +
     `scene: ${sceneSummary(scene)}${o.refine ? ' | refined first' : ''} | out ${dir}` +
     (removed.length ? ` | removed ${removed.length} temporary file${removed.length > 1 ? 's' : ''} of killed runs` : ''));
 
@@ -132,7 +136,7 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
         log(`${tag}: ${state}`);
         continue;
       }
-      const r = await runItem(e, dir, key, { core, sim, settings, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene, refine: o.refine === true });
+      const r = await runItem(e, dir, key, { core, sim, settings, control, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene, refine: o.refine === true });
       if (r.kind === 'skipped') summary.skipped++;
       else if (r.kind === 'tracked') summary.tracked++;
       else if (r.kind === 'failed') summary.failed++;
@@ -162,7 +166,7 @@ function itemState(e: ManifestEntry, dir: string, key: RunKey): string {
 }
 
 interface ItemContext {
-  core: Core; sim: Sim; settings: Partial<TrackSettings>; workers: number; shard: string;
+  core: Core; sim: Sim; settings: Partial<TrackSettings>; control: { options: CharacterOptions; weights: CostWeights }; workers: number; shard: string;
   quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null; refine: boolean;
 }
 
@@ -210,7 +214,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   let session;
   try {
     const motion = readMotion(bytes, basename(e.abs));
-    session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene, refine: c.refine });
+    session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene, refine: c.refine, control: c.control });
   } catch (err) {
     if (c.signal.aborted) return { kind: 'stopped' };
     return fail(inputSha256, err);

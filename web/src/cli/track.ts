@@ -16,10 +16,11 @@ import { fallNote, firstFall, inputBalance, inputBalanceNote } from '../tracking
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
+import { DEFAULT_MODE, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeName } from '../tracking/modes';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import { refineChange } from './refine';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
-import type { Core } from '../engine/core';
+import type { CharacterOptions, Core, CostWeights } from '../engine/core';
 import type { ReferenceMotion } from '../motion/types';
 
 /** `mocon track demo …` tracks the app's built-in demo motion. */
@@ -27,7 +28,10 @@ export const DEMO = 'demo';
 export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
 export interface TrackOptions {
-  out: string; samples: string; saved: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
+  /** --saved: absent, the mode's (paper 20, robust 400) */
+  out: string; samples: string; saved?: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
+  /** --mode paper|robust (docs/tracking.md, "Control modes"); absent: paper */
+  mode?: string;
   /** --prior FILE, --no-prior (false), or neither (models/prior.onnx when it exists) */
   prior?: string | false;
   /** --scene stairs|box|slope|FILE.obj|.glb|.gltf; absent: the flat ground */
@@ -53,23 +57,32 @@ export function parseFrames(v: string | undefined): [number, number] {
   return [a, b];
 }
 
-/** The tracker settings and worker count of track options, checked (shared with `mocon batch`). */
+/**
+ * The tracker settings, control mode and worker count of track options,
+ * checked (shared with `mocon batch`); `settings` is under the mode already.
+ */
 export function trackSettings(
-  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames'>, defaultWorkers = availableParallelism(),
-): { settings: Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; workers: number } {
+  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode'>, defaultWorkers = availableParallelism(),
+): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; mode: ModeName; control: { options: CharacterOptions; weights: CostWeights }; workers: number } {
+  const mode = modeNamed(o.mode ?? DEFAULT_MODE, '--mode');
   const samples = int('samples', o.samples, 1, 1_000_000);
-  const saved = int('saved', o.saved, 1, 4096);
+  const saved = int('saved', o.saved ?? String(MODES[mode].saved), 1, 4096);
   if (saved > samples) throw new Error(`--saved (${saved}) cannot exceed --samples (${samples})`);
   const seed = int('seed', o.seed, 0, 2 ** 31 - 1);
   const workers = int('workers', o.workers ?? String(defaultWorkers), 1, 64);
   const [first, last] = parseFrames(o.frames);
-  return { settings: { samples, saved, seed, first, last }, workers };
+  const run = underMode(mode, { samples, saved, seed, first, last });
+  return { settings: { ...run.settings, samples, saved, seed, first, last }, mode, control: { options: run.options, weights: run.weights }, workers };
 }
 
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
 export async function trackWithProgress(
   core: Core, motion: ReferenceMotion, settings: Partial<TrackSettings>, workers: number,
-  o: { quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution; scene?: SceneInput | null; refine?: boolean } = {},
+  o: {
+    quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution; scene?: SceneInput | null; refine?: boolean;
+    /** the control mode's character options and cost weights (trackSettings) */
+    control?: { options: CharacterOptions; weights: CostWeights };
+  } = {},
 ): Promise<SessionResult> {
   const bar = o.quiet ? null : new SingleBar({
     format: `${o.label ?? 'tracking'} [{bar}] {value}/{total} frames | {fps} frames/s | ETA {eta_formatted} | best cost {cost} | retries {retries}`,
@@ -84,6 +97,8 @@ export async function trackWithProgress(
       distribution: o.distribution,
       scene: o.scene,
       refine: o.refine,
+      options: o.control?.options,
+      weights: o.control?.weights,
       onProgress: (p) => {
         if (!started) bar?.start(p.total, 0, { fps: '0.00', cost: '-', retries: 0 });
         started = true;
@@ -97,7 +112,7 @@ export async function trackWithProgress(
 
 export async function runTrack(input: string, o: TrackOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<{ result: PhysicalMotion; hash: string }> {
   const outFormat = formatOf(o.out);
-  const { settings, workers } = trackSettings(o);
+  const { settings, mode, control, workers } = trackSettings(o);
   let bytes = new Uint8Array();
   try {
     if (input !== DEMO) bytes = readFileSync(input);
@@ -111,7 +126,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const scene = o.scene === undefined ? null : await sceneFromArg(core, o.scene, (p) => readFileSync(p));
   const prior = await nodePrior(o.prior);
   const session = await withGracefulStop('stopping after this frame', log, (signal) =>
-    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution, scene, refine: o.refine }))
+    trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution, scene, refine: o.refine, control }))
     .finally(() => prior.release());
   const { result, reference: ref } = session;
   writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat, scene));
@@ -121,7 +136,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   // the balance test measures against the flat floor z = 0
   let balanceLine = '';
   if (!scene) {
-    const character = core.buildCharacter();
+    const character = core.buildCharacter(undefined, control.options);
     const sim = character.simulate();
     try {
       balanceLine = `\ninput balance: ${inputBalanceNote(inputBalance(result, ref, sim))}`;
@@ -134,7 +149,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
       (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(firstFall(result, ref))}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}${balanceLine}` +
+      ` | ${o.out}\nmode: ${modeSummary(mode, settings.saved)}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}${balanceLine}` +
       (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
       `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
@@ -145,8 +160,9 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
 export function trackerOptions(cmd: Command): Command {
   return cmd
     .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
-    .option('--saved <k>', 'saved start states per frame', String(DEFAULT_SETTINGS.saved))
-    .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed));
+    .option('--saved <k>', `saved start states per frame (default: ${MODE_NAMES.map((m) => `${MODES[m].saved} in ${m} mode`).join(', ')})`)
+    .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))
+    .option('--mode <mode>', `control mode: ${MODE_NAMES.join(' or ')} (docs/tracking.md, "Control modes")`, DEFAULT_MODE);
 }
 
 export function registerTrack(program: Command): void {

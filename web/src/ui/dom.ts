@@ -8,6 +8,7 @@ export function $(id: string): HTMLElement {
 
 export const input = (id: string): HTMLInputElement => $(id) as HTMLInputElement;
 export const button = (id: string): HTMLButtonElement => $(id) as HTMLButtonElement;
+export const select = (id: string): HTMLSelectElement => $(id) as HTMLSelectElement;
 
 export const fmt = (v: number, digits = 0): string =>
   v.toLocaleString('en-US', { minimumFractionDigits: digits, maximumFractionDigits: digits });

@@ -5,7 +5,7 @@
 // Shared links carry presets only: a mesh file stays on this machine.
 import { isPresetName, PRESET_NAMES, sceneSummary, type PresetName, type SceneInput } from '../scene/index';
 import type { SceneSource } from '../workers/scene-request';
-import { $, input } from './dom';
+import { $, input, select } from './dom';
 
 const FLAT = 'flat';
 const FILE = 'file';
@@ -18,7 +18,7 @@ export class ScenePanel {
   private source: SceneSource = { kind: 'flat' };
   /** the last mesh that loaded, so it can be picked again after a preset */
   private file: Extract<SceneSource, { kind: 'mesh' }> | null = null;
-  private readonly select = $('scene-select') as HTMLSelectElement;
+  private readonly select = select('scene-select');
   private readonly fileOption = document.createElement('option');
   private readonly status = $('scene-status');
   readonly picker = input('scene-picker');

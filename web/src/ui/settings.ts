@@ -3,7 +3,8 @@
 // the build has one (models/prior.onnx, as `mocon track` defaults to it) and
 // cannot be switched on when it has none.
 
-import { input } from './dom';
+import { DEFAULT_MODE, MODE_NAMES, MODES, isModeName, modeSummary, type ModeName } from '../tracking/modes';
+import { input, select } from './dom';
 
 export interface Settings {
   samples: number;
@@ -16,10 +17,12 @@ export interface Settings {
   prior: boolean;
   /** refine the tracked frames kinematically before tracking (seed Sec. 1.5; `mocon track --refine`) */
   refine: boolean;
+  /** control mode (web/src/tracking/modes.ts; `mocon track --mode`) */
+  mode: ModeName;
 }
 
 export const defaultSettings = (priorAvailable: boolean): Settings =>
-  ({ samples: 1000, saved: 20, seed: 1, first: 0, last: 89, prior: priorAvailable, refine: false });
+  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: priorAvailable, refine: false, mode: DEFAULT_MODE });
 
 export class SettingsError extends Error {
   constructor(readonly field: string, message: string) {
@@ -47,7 +50,7 @@ export function parseFrameRange(field: string, v: string): [number, number] {
   return [a, b];
 }
 
-/** What a form or a link gives; prior and refine: '1', '0', or null for the default. */
+/** What a form or a link gives; prior and refine: '1', '0', or null for the default; mode: a mode's name or null for the default. */
 export interface RawSettings {
   samples: string;
   saved: string;
@@ -55,6 +58,7 @@ export interface RawSettings {
   frames: string;
   prior: string | null;
   refine: string | null;
+  mode: string | null;
 }
 
 /** Checks a full settings object (from the form or a link). */
@@ -70,12 +74,13 @@ export function validateSettings(raw: RawSettings, priorAvailable: boolean, pref
     throw new SettingsError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
   }
   if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new SettingsError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
-  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1' };
+  if (raw.mode !== null && !isModeName(raw.mode)) throw new SettingsError(`${prefix}mode`, `one of ${MODE_NAMES.join(', ')} expected, got '${raw.mode}'`);
+  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? DEFAULT_MODE };
 }
 
-/** The settings the tracker takes (the prior and the refinement travel in the request on their own). */
-export function trackSettings(s: Settings): Omit<Settings, 'prior' | 'refine'> {
-  const { prior: _prior, refine: _refine, ...rest } = s;
+/** The settings the tracker takes (the prior, the refinement and the mode travel in the request on their own). */
+export function trackSettings(s: Settings): Omit<Settings, 'prior' | 'refine' | 'mode'> {
+  const { prior: _prior, refine: _refine, mode: _mode, ...rest } = s;
   return rest;
 }
 
@@ -88,6 +93,7 @@ export class SettingsForm {
     frames: input('track-frames'),
     prior: input('track-prior'),
     refine: input('track-refine'),
+    mode: select('track-mode'),
   };
 
   constructor(readonly priorAvailable: boolean) {
@@ -95,7 +101,18 @@ export class SettingsForm {
     this.fields.prior.title = priorAvailable
       ? 'sample around the learned prior (models/prior.onnx); off: a Gaussian around the reference'
       : 'no trained prior in this build (models/prior.onnx): sampling is a Gaussian around the reference';
+    // a mode brings its own number of saved states (the field stays editable)
+    this.fields.mode.addEventListener('change', () => {
+      const mode = this.fields.mode.value;
+      if (isModeName(mode)) this.fields.saved.value = String(MODES[mode].saved);
+      this.describeMode();
+    });
     this.setEnabled(true);
+  }
+
+  private describeMode(): void {
+    const mode = this.fields.mode.value;
+    if (isModeName(mode)) this.fields.mode.title = modeSummary(mode, MODES[mode].saved);
   }
 
   /** The validated settings; throws SettingsError naming the field. */
@@ -103,7 +120,7 @@ export class SettingsForm {
     const f = this.fields;
     return validateSettings({
       samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value, prior: f.prior.checked ? '1' : '0',
-      refine: f.refine.checked ? '1' : '0',
+      refine: f.refine.checked ? '1' : '0', mode: f.mode.value,
     }, this.priorAvailable);
   }
 
@@ -114,6 +131,8 @@ export class SettingsForm {
     this.fields.frames.value = `${s.first}:${s.last}`;
     this.fields.prior.checked = s.prior;
     this.fields.refine.checked = s.refine;
+    this.fields.mode.value = s.mode;
+    this.describeMode();
   }
 
   setEnabled(on: boolean): void {

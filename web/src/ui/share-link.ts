@@ -6,9 +6,11 @@
 //   #v=1&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
 // `scene=stairs|box|slope` names a preset scene (absent: the flat ground); a
 // dropped scene mesh is not carried (it stays on the user's machine).
+// `mode=robust` names the control mode (absent: the default, paper).
 import { deflateSync, inflateSync } from 'fflate';
 
 import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
+import { DEFAULT_MODE } from '../tracking/modes';
 import { validateSettings, type Settings } from './settings';
 
 export const SHARE_VERSION = 1;
@@ -75,12 +77,13 @@ export function encodeShare(state: ShareState): string {
   p.set('frames', `${s.first}:${s.last}`);
   p.set('prior', s.prior ? '1' : '0');
   if (s.refine) p.set('refine', '1');
+  if (s.mode !== DEFAULT_MODE) p.set('mode', s.mode);
   if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'scene', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'scene', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -119,7 +122,8 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   let settings: Settings;
   try {
     settings = validateSettings(
-      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine') }, priorAvailable);
+      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine'), mode: p.get('mode') },
+      priorAvailable);
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
     throw new Error(`shared link: ${(e as Error).message}`);

@@ -1,7 +1,7 @@
 // Timeline: play/pause, scrub, speed, loop, frame counter, failure marks and
 // keyboard shortcuts (space: play/pause; ←/→: one frame, with Shift ten;
 // Home/End). Time advances from the scene's frame loop (tick), 30 frames/s × speed.
-import { $, button, input } from './dom';
+import { $, button, input, select } from './dom';
 
 export class Timeline {
   /** frames of what is shown (reference or result) */
@@ -11,7 +11,7 @@ export class Timeline {
   private readonly listeners: ((frame: number) => void)[] = [];
   private readonly play = button('tl-play');
   private readonly scrub = input('tl-scrub');
-  private readonly speed = $('tl-speed') as HTMLSelectElement;
+  private readonly speed = select('tl-speed');
   private readonly loop = input('tl-loop');
   private readonly counter = $('tl-frame');
   private readonly marks = $('tl-marks');

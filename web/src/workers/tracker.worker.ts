@@ -24,6 +24,7 @@ import { evaluateTracking, inputBalance, firstFall, lowestPoints, referenceOnFlo
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
 import type { TrackingReference } from '../tracking/reference';
+import { DEFAULT_MODE, underMode, type ModeName } from '../tracking/modes';
 import { sceneReference, trackMotion } from '../tracking/session';
 import type { SceneInput } from '../scene/index';
 import { resolveScene, type SceneReply, type SceneSource } from './scene-request';
@@ -41,7 +42,11 @@ export type TrackerRequest =
   | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null }
   /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
   /** prior false: sample a Gaussian around the reference instead of the learned prior (the default, as in the CLI) */
-  | { type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; prior?: boolean; scene?: SceneInput | null; refine?: boolean }
+  /** mode: the control mode (tracking/modes.ts; absent: the default), applied under `settings` as `mocon track --mode` does */
+  | {
+    type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; prior?: boolean;
+    scene?: SceneInput | null; refine?: boolean; mode?: ModeName;
+  }
   /** bytes null: new betas for the model loaded last */
   | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
   | { type: 'scene'; id: number; source: SceneSource }
@@ -176,14 +181,17 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
   last = null;
   const c = await core();
   const motion = await loadSource(msg.source);
-  const character = c.buildCharacter(msg.joints ?? undefined);
+  const run = underMode(msg.mode ?? DEFAULT_MODE, msg.settings);
+  const character = c.buildCharacter(msg.joints ?? undefined, run.options);
   const sim = character.simulate();
   const prior = msg.prior === false ? null : spawnPriorWorker();
   try {
     const wanted = Math.max(0, Math.floor(msg.candidates ?? 0));
     const S = sim.dims.state;
-    const { result, reference, refinement } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, msg.settings, {
+    const { result, reference, refinement } = await trackMotion(c, motion, spawnBrowserWorker, msg.workers, run.settings, {
       signal: abort.signal,
+      options: run.options,
+      weights: run.weights,
       refine: msg.refine,
       joints: msg.joints,
       scene: msg.scene,

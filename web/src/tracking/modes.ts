@@ -1,0 +1,71 @@
+// Control modes: the character's gains, the cost weights, the failure test
+// and the default number of saved states, chosen together because they were
+// measured together (docs/tracking.md, "Control modes").
+//
+// "paper" is the seed's setting: Table 1's gains and 20 saved states (Sec. 1),
+// with our default cost. Gaussian sampling falls within the demo's first 3 s
+// in 9 of 10 seeds under it.
+// "robust" is the one setting measured to track the demo's first 10 s in 10
+// of 10 seeds: 400 saved states (lineages that track a little worse now and
+// stay balanced later survive the selection), Table 1's gains × 2 (one-leg
+// stance), and a cost that weighs the centre of mass and balance over the
+// root's orientation. It departs from Table 1 and from the seed's 20 saved
+// states, which the seed allows for (Sec. 2: more samples and saved samples
+// improve the success rate); every run says which mode made it.
+import type { CharacterOptions, CostWeights } from '../engine/core';
+import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, type TrackSettings } from './tracker';
+
+export const MODE_NAMES = ['paper', 'robust'] as const;
+export type ModeName = (typeof MODE_NAMES)[number];
+export const DEFAULT_MODE: ModeName = 'paper';
+
+export interface ControlMode {
+  /** saved states K when the run does not set its own */
+  saved: number;
+  /** a frame fails above this cost (Infinity: only a fall fails a frame) */
+  costBound: number;
+  /** the tracking character's options (docs/character.md) */
+  options: CharacterOptions;
+  weights: CostWeights;
+}
+
+export const MODES: Readonly<Record<ModeName, ControlMode>> = {
+  paper: { saved: DEFAULT_SETTINGS.saved, costBound: DEFAULT_SETTINGS.costBound, options: {}, weights: DEFAULT_WEIGHTS },
+  robust: {
+    saved: 400,
+    // the weights put costs on a larger scale (the CoM term alone is 25 at 0.35 m), so the bound of 25 would fail
+    // frames that stand; off, as measured
+    costBound: Infinity,
+    options: { gainScale: 2 },
+    weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 },
+  },
+};
+
+export const isModeName = (v: string): v is ModeName => (MODE_NAMES as readonly string[]).includes(v);
+
+/** The mode named `v`; an error naming `field` and the known modes otherwise. */
+export function modeNamed(v: string, field = 'mode'): ModeName {
+  if (!isModeName(v)) throw new Error(`${field}: one of ${MODE_NAMES.join(', ')} expected, got '${v}'`);
+  return v;
+}
+
+/**
+ * A run's tracker settings under `mode` (what the run sets itself wins;
+ * saved states default to the mode's) and the session's character options
+ * and cost weights.
+ */
+export function underMode(
+  mode: ModeName, settings: Partial<TrackSettings>,
+): { settings: Partial<TrackSettings>; options: CharacterOptions; weights: CostWeights } {
+  const m = MODES[mode];
+  return { settings: { costBound: m.costBound, ...settings, saved: settings.saved ?? m.saved }, options: m.options, weights: m.weights };
+}
+
+/** One line saying what a run under `mode` with `saved` states used (the CLI's summary, the app's title). */
+export function modeSummary(mode: ModeName, saved: number): string {
+  const m = MODES[mode];
+  const w = m.weights;
+  const fails = Number.isFinite(m.costBound) ? `a frame fails at a fall or above cost ${m.costBound}` : 'only a fall fails a frame';
+  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${saved} saved states, ` +
+    `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}, ${fails})`;
+}
