@@ -236,6 +236,8 @@ describe('mocon track (CLI)', () => {
       .then(() => null, (e: { code: number; stderr: string }) => e);
     expect(failed?.code).toBe(3);
     expect(failed?.stderr).toMatch(/^FAILED: 61 frames, failed at [\d, …]+ \(fell at \d+\) \|/m);
+    // a paper-mode run that fell is pointed to the robust mode
+    expect(failed?.stderr).toMatch(/^hint: the robust mode \(400 saved states, .*without a fall in 10 of 10 seeds: --mode robust$/m);
     // the raw file is grounded by its last frames, where the boxer lies on
     // the floor, so its standing start floats ~10 cm: nothing can carry it
     expect(failed?.stderr).toMatch(/^input balance: unbalanced in 61 of 61 frames \(0–60\): the centre of pressure they need is over 5 cm off the support, 61 of them with no body point within 3 cm of the floor, /m);

@@ -23,6 +23,7 @@ import { ViewClient } from './view/client';
 import { MAX_CANDIDATES, MAX_SAVED_DRAWN, type ViewCommand } from './view/commands';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
 import { fallNote } from './tracking/evaluate';
+import { DEFAULT_MODE, fallHint, type ModeName } from './tracking/modes';
 import type { CharacterDescription } from './engine/core';
 import type { DemoMessage } from './workers/character-demo.worker';
 import type { MotionSource, TrackerMessage, TrackerRequest } from './workers/tracker.worker';
@@ -181,6 +182,8 @@ let description: CharacterDescription | null = null;
 let loadId = 0;
 let afterLoad: (() => void) | null = null;
 let tracking = false;
+/** the mode of the run in progress or last run (its summary may suggest the other) */
+let runMode: ModeName = DEFAULT_MODE;
 let hasResult = false;
 let trackerWorker: Worker | null = null;
 
@@ -336,9 +339,10 @@ function onTrackerMessage(m: TrackerMessage): void {
     case 'done': {
       // first: with a result shown, ending the run must not start the idle demo's worker
       hasResult = true;
+      const hint = m.success || m.cancelled ? '' : fallHint(runMode, m.fellAt);
       endTracking(
         `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}${fallNote(m.fellAt)}`}: ` +
-          `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s`,
+          `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s` + (hint ? `. Mode: ${hint}` : ''),
       );
       $('track-hash').textContent = m.hash;
       $('track-hash').title = `reference hash ${m.referenceHash}`;
@@ -438,6 +442,7 @@ function startTracking(): void {
   }
   clearResult();
   tracking = true;
+  runMode = settings.mode;
   body.setEnabled(false);
   scenePanel.setEnabled(false);
   updateIdleVisible();

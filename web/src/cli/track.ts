@@ -16,7 +16,7 @@ import { fallNote, firstFall, inputBalance, inputBalanceNote } from '../tracking
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
-import { DEFAULT_MODE, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeName } from '../tracking/modes';
+import { DEFAULT_MODE, fallHint, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeName } from '../tracking/modes';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import { refineChange } from './refine';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
@@ -133,6 +133,8 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   const hash = await resultHash(result);
   const referenceHash = await floatsHash(ref.qpos);
   const s = result.stats;
+  const fellAt = firstFall(result, ref);
+  const hint = result.success || result.cancelled ? '' : fallHint(mode, fellAt);
   // the balance test measures against the flat floor z = 0
   let balanceLine = '';
   if (!scene) {
@@ -147,9 +149,11 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   }
   log(
     `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
-      (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(firstFall(result, ref))}` : '') +
+      (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(fellAt)}` : '') +
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nmode: ${modeSummary(mode, settings.saved)}\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}${balanceLine}` +
+      ` | ${o.out}\nmode: ${modeSummary(mode, settings.saved)}` +
+      (hint ? `\nhint: ${hint}: --mode robust` : '') +
+      `\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}${balanceLine}` +
       (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
       `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
