@@ -3,7 +3,7 @@
 // measured together (docs/tracking.md, "Control modes").
 //
 // "paper" is the seed's setting: Table 1's gains and 20 saved states (Sec. 1),
-// with our default cost. Gaussian sampling falls within the demo's first 3 s
+// with our default cost. Gaussian sampling fails within the demo's first 3 s
 // in 9 of 10 seeds under it.
 // "robust" is the one setting measured to track the demo's first 10 s in 10
 // of 10 seeds: 400 saved states (lineages that track a little worse now and
