@@ -28,8 +28,9 @@ export const DEMO = 'demo';
 export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
 export interface TrackOptions {
-  /** --saved: absent, the mode's (paper 20, robust 400) */
-  out: string; samples: string; saved?: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
+  out: string; samples: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
+  /** --saved; absent: the mode's (paper 20, robust 400) */
+  saved?: string;
   /** --mode paper|robust (docs/tracking.md, "Control modes"); absent: paper */
   mode?: string;
   /** --prior FILE, --no-prior (false), or neither (models/prior.onnx when it exists) */

@@ -1,7 +1,8 @@
 // Tracking settings: the form's fields, their validation (the same ranges as
 // `mocon track`) and their defaults. The learned prior is on by default when
 // the build has one (models/prior.onnx, as `mocon track` defaults to it) and
-// cannot be switched on when it has none.
+// cannot be switched on when it has none. Choosing a control mode puts its
+// number of saved states into that field.
 
 import { DEFAULT_MODE, MODE_NAMES, MODES, isModeName, modeSummary, type ModeName } from '../tracking/modes';
 import { input, select } from './dom';
