@@ -81,10 +81,12 @@ test('tracking: the page renders only on change; its own work vs drawing, report
   // Idle after the run, timeline paused: no renders at all.
   if ((await page.locator('#tl-play').getAttribute('aria-pressed')) === 'true') await page.click('#tl-play');
   const idle = await page.evaluate(async () => {
-    // camera damping settles: wait for 500 ms without a render (at most 20 s;
-    // a software-rendered frame on a slow machine takes over a second)
+    // camera damping settles: wait for 2.5 s without a render (at most 30 s).
+    // On a slow 2-core machine a software-rendered frame took up to 2.4 s, and
+    // with a 500 ms window one render still came after it (twice); a render
+    // loop is never quiet for 2.5 s, so the check below still catches one
     const lastRender = (): number => Math.max(0, ...performance.getEntriesByName('mocon:render').map((m) => m.startTime + m.duration));
-    for (const end = performance.now() + 20_000; performance.now() < end && performance.now() - lastRender() < 500; ) {
+    for (const end = performance.now() + 30_000; performance.now() < end && performance.now() - lastRender() < 2500; ) {
       await new Promise((r) => setTimeout(r, 100));
     }
     const t = performance.now();
