@@ -16,7 +16,8 @@ import {
   completeness, OUTPUT_SUFFIX, removeStaleTemporaries, SIDECAR_FORMAT, SIDECAR_SUFFIX, writeFileAtomic,
   type ItemMetrics, type RunKey, type Sidecar,
 } from '../batch/sidecar';
-import type { CharacterOptions, Core, CostWeights, Sim } from '../engine/core';
+import type { Core, CostWeights, Sim } from '../engine/core';
+import type { ModeControl } from '../tracking/modes';
 import { loadCoreNode, wasmDir } from '../engine/load-node';
 import type { PlausibilityReport } from '../metrics/index';
 import { readMotion } from '../motion/index';
@@ -166,7 +167,7 @@ function itemState(e: ManifestEntry, dir: string, key: RunKey): string {
 }
 
 interface ItemContext {
-  core: Core; sim: Sim; settings: Partial<TrackSettings>; control: { options: CharacterOptions; weights: CostWeights }; workers: number; shard: string;
+  core: Core; sim: Sim; settings: Partial<TrackSettings>; control: ModeControl; workers: number; shard: string;
   quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null; refine: boolean;
 }
 

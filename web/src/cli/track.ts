@@ -16,11 +16,11 @@ import { fallNote, firstFall, inputBalance, inputBalanceNote } from '../tracking
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
-import { DEFAULT_MODE, fallHint, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeName } from '../tracking/modes';
+import { DEFAULT_MODE, fallHint, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeControl, type ModeName } from '../tracking/modes';
 import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import { refineChange } from './refine';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
-import type { CharacterOptions, Core, CostWeights } from '../engine/core';
+import type { Core } from '../engine/core';
 import type { ReferenceMotion } from '../motion/types';
 
 /** `mocon track demo …` tracks the app's built-in demo motion. */
@@ -64,7 +64,7 @@ export function parseFrames(v: string | undefined): [number, number] {
  */
 export function trackSettings(
   o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode'>, defaultWorkers = availableParallelism(),
-): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; mode: ModeName; control: { options: CharacterOptions; weights: CostWeights }; workers: number } {
+): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; mode: ModeName; control: ModeControl; workers: number } {
   const mode = modeNamed(o.mode ?? DEFAULT_MODE, '--mode');
   const samples = int('samples', o.samples, 1, 1_000_000);
   const saved = int('saved', o.saved ?? String(MODES[mode].saved), 1, 4096);
@@ -82,7 +82,7 @@ export async function trackWithProgress(
   o: {
     quiet?: boolean; signal?: AbortSignal; label?: string; distribution?: Distribution; scene?: SceneInput | null; refine?: boolean;
     /** the control mode's character options and cost weights (trackSettings) */
-    control?: { options: CharacterOptions; weights: CostWeights };
+    control?: ModeControl;
   } = {},
 ): Promise<SessionResult> {
   const bar = o.quiet ? null : new SingleBar({

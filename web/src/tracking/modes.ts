@@ -41,11 +41,17 @@ export const MODES: Readonly<Record<ModeName, ControlMode>> = {
   },
 };
 
+/** What a session takes from its mode besides the tracker settings. */
+export type ModeControl = Pick<ControlMode, 'options' | 'weights'>;
+
 export const isModeName = (v: string): v is ModeName => (MODE_NAMES as readonly string[]).includes(v);
+
+/** What is wrong with a mode name that is not one (the CLI's, the eval's and the app's message). */
+export const unknownMode = (v: string): string => `one of ${MODE_NAMES.join(', ')} expected, got '${v}'`;
 
 /** The mode named `v`; an error naming `field` and the known modes otherwise. */
 export function modeNamed(v: string, field = 'mode'): ModeName {
-  if (!isModeName(v)) throw new Error(`${field}: one of ${MODE_NAMES.join(', ')} expected, got '${v}'`);
+  if (!isModeName(v)) throw new Error(`${field}: ${unknownMode(v)}`);
   return v;
 }
 
@@ -56,7 +62,7 @@ export function modeNamed(v: string, field = 'mode'): ModeName {
  */
 export function underMode(
   mode: ModeName, settings: Partial<TrackSettings>,
-): { settings: Partial<TrackSettings>; options: CharacterOptions; weights: CostWeights } {
+): { settings: Partial<TrackSettings> } & ModeControl {
   const m = MODES[mode];
   return { settings: { costBound: m.costBound, ...settings, saved: settings.saved ?? m.saved }, options: m.options, weights: m.weights };
 }

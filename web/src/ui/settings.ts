@@ -4,7 +4,7 @@
 // cannot be switched on when it has none. Choosing a control mode puts its
 // number of saved states into that field.
 
-import { DEFAULT_MODE, MODE_NAMES, MODES, isModeName, modeSummary, type ModeName } from '../tracking/modes';
+import { DEFAULT_MODE, MODES, isModeName, modeSummary, unknownMode, type ModeName } from '../tracking/modes';
 import { input, select } from './dom';
 
 export interface Settings {
@@ -75,7 +75,7 @@ export function validateSettings(raw: RawSettings, priorAvailable: boolean, pref
     throw new SettingsError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
   }
   if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new SettingsError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
-  if (raw.mode !== null && !isModeName(raw.mode)) throw new SettingsError(`${prefix}mode`, `one of ${MODE_NAMES.join(', ')} expected, got '${raw.mode}'`);
+  if (raw.mode !== null && !isModeName(raw.mode)) throw new SettingsError(`${prefix}mode`, unknownMode(raw.mode));
   return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? DEFAULT_MODE };
 }
 
