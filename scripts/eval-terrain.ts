@@ -1,41 +1,52 @@
-// Terrain evaluation (issue 9): on the stairs preset with the motion that
-// jumps up it (web/src/scene/terrain-motions.ts, CMU 01_01), floating and
-// penetration of the input (as the tracker lifts it onto the scene), the
-// refined input (docs/scenes.md, "Refinement"), and the simulated results of
-// tracking each. Writes the "Terrain" section of docs/eval.md (between its
-// markers, the rest of the file untouched) and docs/eval-terrain.json.
-//   npx tsx scripts/eval-terrain.ts [--samples 300] [--seeds 1,2] [--workers 2]
+// Terrain evaluation (issue 9): on the stairs and box presets with the
+// motions made for them from CMU 01_03's walk (web/src/scene/terrain-motions.ts,
+// docs/scenes.md), floating and penetration of the input (as the tracker
+// lifts it onto the scene), the refined input (docs/scenes.md, "Refinement"),
+// and the simulated results of tracking each in each control mode. Writes the
+// "Terrain" section of docs/eval.md (between its markers, the rest of the
+// file untouched) and docs/eval-terrain.json.
+//   npx tsx scripts/eval-terrain.ts [--samples 1000] [--seeds 1,2] [--modes paper,robust] [--workers 2]
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
 import { resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
-import { Scene } from '../web/src/engine/core';
+import { Scene, type Core } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
 import { fkAll } from '../web/src/motion/fk';
+import type { ReferenceMotion } from '../web/src/motion/types';
 import { footContacts, max, mean } from '../web/src/metrics/index';
 import { groundOnScene, refineMotion } from '../web/src/refine/index';
 import { clearances } from '../web/src/tracking/reference';
-import { presetDescription, sceneSdf, STAIRS, type SceneInput } from '../web/src/scene/index';
-import { jumpsUpStairs } from '../web/src/scene/terrain-motions';
+import { presetDescription, sceneSdf, type PresetName, type SceneInput } from '../web/src/scene/index';
+import { walkOntoBox, walkUpStairs } from '../web/src/scene/terrain-motions';
+import { modeNamed, underMode, type ModeName } from '../web/src/tracking/modes';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { trackMotion } from '../web/src/tracking/session';
 
 const { values: args } = parseArgs({
-  options: { samples: { type: 'string', default: '300' }, seeds: { type: 'string', default: '1' }, workers: { type: 'string' } },
+  options: {
+    samples: { type: 'string', default: '1000' }, seeds: { type: 'string', default: '1' },
+    modes: { type: 'string', default: 'paper,robust' }, workers: { type: 'string' },
+  },
 });
 const samples = Number(args.samples);
 const seeds = String(args.seeds).split(',').map(Number);
+const modes = String(args.modes).split(',').map((m) => modeNamed(m, '--modes'));
 const workers = Number(args.workers ?? availableParallelism());
 if (!(Number.isInteger(samples) && samples >= 20) || seeds.some((s) => !Number.isInteger(s)) || !(workers >= 1)) {
-  throw new Error('--samples N (>= 20), --seeds a,b,…, --workers N expected');
+  throw new Error('--samples N (>= 20), --seeds a,b,…, --modes paper,robust, --workers N expected');
 }
 
-const BEGIN = '<!-- terrain:begin (scripts/eval-terrain.ts) -->';
-const END = '<!-- terrain:end -->';
+/** The scenes and their motions (docs/scenes.md, "Motions onto the presets"). */
+const CASES: { scene: PresetName; name: string; what: string; make: (bvh: string) => ReferenceMotion; bounds: [number, number, number, number] }[] = [
+  { scene: 'stairs', name: 'walkUpStairs', what: 'CMU 01_03\'s walk, slanting up from step 1 to the landing: footfalls on steps 1, 2, 3 and the landing', make: walkUpStairs, bounds: [-0.5, -1.5, 4.5, 1.5] },
+  { scene: 'box', name: 'walkOntoBox', what: 'CMU 01_03\'s walk, two footfalls on the ground, then three on the box', make: walkOntoBox, bounds: [-0.5, -1.5, 3.5, 1.5] },
+];
 
 interface Row {
   motion: string;
+  mode: ModeName | null;
   seed: number | null;
   penetrationMeanMm: number;
   penetrationMaxMm: number;
@@ -43,76 +54,102 @@ interface Row {
   floatingMaxMm: number;
   failedFrames: number[];
   frames: number;
+  /** horizontal distance (m) of the simulated pelvis from the reference's at the last frame */
+  pelvisOffEnd: number | null;
 }
 
-async function main(): Promise<void> {
-  const t0 = Date.now();
-  const core = await loadCoreNode();
-  const scene: SceneInput = { name: 'stairs', description: presetDescription('stairs') };
-  const motion = jumpsUpStairs(readFileSync(resolve(repoRoot, '.cache/motion/01_01.bvh'), 'utf8'));
-  const input = groundOnScene(core, motion, { scene });
+async function evaluateCase(core: Core, c: (typeof CASES)[number], bvh: string) {
+  const scene: SceneInput = { name: c.scene, description: presetDescription(c.scene) };
+  const input = groundOnScene(core, c.make(bvh), { scene });
   const refined = refineMotion(core, input, { scene });
 
-  // clearance above the stairs of the character's shapes, one SDF for every motion
+  // clearance above the scene of the character's shapes, one SDF for every motion
   const sc = Scene.create(core, scene.description);
   const ch = core.buildCharacter(undefined, {}, sc);
   const sim = ch.simulate();
-  const sdf = sceneSdf(core, sc, [-0.5, -1, STAIRS.start + STAIRS.steps * STAIRS.tread + STAIRS.landing, 1]);
+  const sdf = sceneSdf(core, sc, c.bounds);
   const nq = ch.description.nq;
   // frames in which a foot should be in contact: the input's slow feet (WHAM-style, docs/metrics.md)
   const contact = footContacts({ fps: 30, frames: input.frames, joints: fkAll(input) });
-  const measure = (name: string, seed: number | null, qpos: Float64Array, first: number, failedFrames: number[] = []): Row => {
-    const c = clearances(sim, qpos, nq, sdf);
-    const pen = Array.from(c, (h) => 1000 * Math.max(0, -h));
-    const gaps = Array.from(c, (h, f) => (contact[first + f] ? 1000 * Math.max(0, h) : NaN)).filter((g) => !Number.isNaN(g));
+  const measure = (name: string, mode: ModeName | null, seed: number | null, qpos: Float64Array, first: number, failedFrames: number[] = [], pelvisOffEnd: number | null = null): Row => {
+    const h = clearances(sim, qpos, nq, sdf);
+    const pen = Array.from(h, (v) => 1000 * Math.max(0, -v));
+    const gaps = Array.from(h, (v, f) => (contact[first + f] ? 1000 * Math.max(0, v) : NaN)).filter((g) => !Number.isNaN(g));
     return {
-      motion: name, seed, penetrationMeanMm: mean(pen), penetrationMaxMm: max(pen),
-      floatingMeanMm: mean(gaps), floatingMaxMm: max(gaps), failedFrames, frames: c.length,
+      motion: name, mode, seed, penetrationMeanMm: mean(pen), penetrationMaxMm: max(pen),
+      floatingMeanMm: mean(gaps), floatingMaxMm: max(gaps), failedFrames, frames: h.length, pelvisOffEnd,
     };
   };
 
   const rows: Row[] = [];
-  const runs: { seed: number; from: string; seconds: number; hash?: string }[] = [];
-  // the reference each tracking run made (the motion lifted onto the stairs): the kinematic rows
+  const runs: { mode: ModeName; seed: number; from: string; seconds: number; success: boolean }[] = [];
+  // the reference each tracking run made (the motion lifted onto the scene): the kinematic rows
   const refQpos = new Map<string, Float64Array>();
-  for (const seed of seeds) {
-    for (const [from, m] of [['input', input], ['refined', refined.motion]] as const) {
-      process.stderr.write(`tracking the ${from} motion, seed ${seed}, N = ${samples} …\n`);
-      const { result, reference } = await trackMotion(core, m, spawnNodeWorker, workers, { samples, seed }, { scene });
-      refQpos.set(from, reference.qpos);
-      rows.push(measure(`tracked from ${from}`, seed, result.qpos, result.first, result.failedFrames));
-      // the same before the first failure: after it the character is down or rolled back, not tracking
-      const ok = result.failedFrames.length ? result.failedFrames[0] : result.frames;
-      if (ok < result.frames && ok > 0) {
-        rows.push(measure(`tracked from ${from}, frames ${result.first}–${result.first + ok - 1} (before the first failure)`, seed, result.qpos.subarray(0, ok * result.nq), result.first));
+  for (const mode of modes) {
+    for (const seed of seeds) {
+      for (const [from, m] of [['input', input], ['refined', refined.motion]] as const) {
+        process.stderr.write(`${c.scene}: tracking the ${from} motion, ${mode} mode, seed ${seed}, N = ${samples} …\n`);
+        const run = underMode(mode, { samples, seed });
+        const { result, reference } = await trackMotion(core, m, spawnNodeWorker, workers, run.settings, { scene, options: run.options, weights: run.weights });
+        refQpos.set(from, reference.qpos);
+        const last = result.frames - 1;
+        const [q, r] = [result.qpos.subarray(last * nq), reference.qpos.subarray((result.first + last) * nq)];
+        rows.push(measure(`tracked from ${from}`, mode, seed, result.qpos, result.first, result.failedFrames, Math.hypot(q[0] - r[0], q[1] - r[1])));
+        // the same before the first failure: after it the character is down or rolled back, not tracking
+        const ok = result.failedFrames.length ? result.failedFrames[0] : result.frames;
+        if (ok < result.frames && ok > 0) {
+          rows.push(measure(`tracked from ${from}, frames ${result.first}–${result.first + ok - 1} (before the first failure)`, mode, seed, result.qpos.subarray(0, ok * nq), result.first));
+        }
+        runs.push({ mode, seed, from, seconds: result.stats.seconds, success: result.success });
       }
-      runs.push({ seed, from, seconds: result.stats.seconds });
     }
   }
-  rows.unshift(measure('input (lifted onto the stairs as the tracker does)', null, refQpos.get('input')!, 0), measure('refined (4 stages, Table 4)', null, refQpos.get('refined')!, 0));
+  rows.unshift(measure('input (lifted onto the scene as the tracker does)', null, null, refQpos.get('input')!, 0), measure('refined (4 stages, Table 4)', null, null, refQpos.get('refined')!, 0));
   sdf.free();
   sim.free();
   ch.free();
   sc.free();
+  const refine = { seconds: refined.seconds, stages: refined.stages, meanJointShift: refined.meanJointShift };
+  return { scene: c.scene, motion: c.name, frames: input.frames, contactFrames: contact.reduce((a, b) => a + b, 0), refine, runs, rows };
+}
 
-  const f1 = (v: number): string => (Number.isFinite(v) ? v.toFixed(1) : '–');
+const f1 = (v: number): string => (Number.isFinite(v) ? v.toFixed(1) : '–');
+
+function caseSection(c: (typeof CASES)[number], e: Awaited<ReturnType<typeof evaluateCase>>): string[] {
+  return [
+    `### ${c.scene === 'stairs' ? 'Stairs' : 'Box'} preset: \`${c.name}\``,
+    '',
+    `Motion: ${c.what} ([scenes.md](scenes.md#motions-onto-the-presets)), ${e.frames} frames at 30 Hz; the input has a slow foot in ${e.contactFrames} of them.`,
+    `Refinement: ${e.refine.seconds.toFixed(1)} s, sweeps ${e.refine.stages.map((s) => s.sweeps).join(' / ')}, mean joint shift ${(1000 * e.refine.meanJointShift).toFixed(1)} mm.`,
+    '',
+    '| motion | mode | seed | penetration mean / max mm | floating mean / max mm | failed frames | pelvis off the reference at the end |',
+    '|---|---|---:|---|---|---|---|',
+    ...e.rows.map((r) => `| ${r.motion} | ${r.mode ?? '–'} | ${r.seed ?? '–'} | ${f1(r.penetrationMeanMm)} / ${f1(r.penetrationMaxMm)} | ${f1(r.floatingMeanMm)} / ${f1(r.floatingMaxMm)} | ${r.seed === null ? '–' : r.failedFrames.length ? `${r.failedFrames.length} (from ${r.failedFrames[0]})` : 'none'} | ${r.pelvisOffEnd === null ? '–' : `${r.pelvisOffEnd.toFixed(2)} m`} |`),
+    '',
+  ];
+}
+
+const BEGIN = '<!-- terrain:begin (scripts/eval-terrain.ts) -->';
+const END = '<!-- terrain:end -->';
+
+async function main(): Promise<void> {
+  const t0 = Date.now();
+  const core = await loadCoreNode();
+  const bvh = readFileSync(resolve(repoRoot, '.cache/motion/01_03.bvh'), 'utf8');
+  const results: Awaited<ReturnType<typeof evaluateCase>>[] = [];
+  for (const c of CASES) results.push(await evaluateCase(core, c, bvh));
   const seconds = (Date.now() - t0) / 1000;
-  const contactFrames = contact.reduce((a, b) => a + b, 0);
   const lines = [
     BEGIN,
-    '## Terrain: stairs preset',
+    '## Terrain: stairs and box presets',
     '',
-    `Made by \`npx tsx scripts/eval-terrain.ts --samples ${samples} --seeds ${seeds.join(',')} --workers ${workers}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}), ${seconds.toFixed(0)} s in all.`,
-    `Motion: \`jumpsUpStairs\` (CMU 01_01, two forward jumps, the first onto step 3, the second onto the landing; [scenes.md](scenes.md)), ${input.frames} frames at 30 Hz.`,
-    'Clearance: how far the character\'s collision shapes are above the stairs (scene SDF, 256 samples on the longest axis), per frame.',
-    `Penetration: max(0, −clearance) over all frames. Floating: max(0, clearance) over the ${contactFrames} frames in which the input has a slow foot (WHAM-style contact, [metrics.md](metrics.md)).`,
-    `Refinement: ${refined.seconds.toFixed(1)} s, sweeps ${refined.stages.map((s) => s.sweeps).join(' / ')}, mean joint shift ${(1000 * refined.meanJointShift).toFixed(1)} mm. Tracking: N = ${samples}, K = 20, Gaussian sampling around the reference (no learned prior).`,
+    `Made by \`npx tsx scripts/eval-terrain.ts --samples ${samples} --seeds ${seeds.join(',')} --modes ${modes.join(',')} --workers ${workers}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}), ${seconds.toFixed(0)} s in all.`,
+    'Clearance: how far the character\'s collision shapes are above the scene (scene SDF, 256 samples on the longest axis), per frame.',
+    'Penetration: max(0, −clearance) over all frames. Floating: max(0, clearance) over the frames in which the input has a slow foot (WHAM-style contact, [metrics.md](metrics.md)).',
+    `Tracking: N = ${samples}, Gaussian sampling around the reference (no learned prior), in each control mode ([tracking.md](tracking.md#control-modes)): paper = K = 20, Table 1 gains; robust = K = 400, gains × 2, weights B.`,
+    'The tracked rows are the simulated motion, failed frames included; the "before the first failure" rows measure only what was tracked.',
     '',
-    '| motion | seed | penetration mean / max mm | floating mean / max mm | failed frames |',
-    '|---|---:|---|---|---|',
-    ...rows.map((r) => `| ${r.motion} | ${r.seed ?? '–'} | ${f1(r.penetrationMeanMm)} / ${f1(r.penetrationMaxMm)} | ${f1(r.floatingMeanMm)} / ${f1(r.floatingMaxMm)} | ${r.seed === null ? '–' : r.failedFrames.length ? `${r.failedFrames.length} (from ${r.failedFrames[0]})` : 'none'} |`),
-    '',
-    'The tracked rows are the simulated motion, failed frames included: with N = 300 Gaussian samples the character does not make the first jump (frames ≈ 30–40) and the tracker marks the rest of the clip failed; the "before the first failure" rows measure only what it tracked.',
+    ...CASES.flatMap((c, i) => caseSection(c, results[i])),
     END,
   ];
   const mdPath = resolve(repoRoot, 'docs/eval.md');
@@ -122,7 +159,7 @@ async function main(): Promise<void> {
   const section = lines.join('\n');
   const next = a >= 0 && b > a ? md.slice(0, a) + section + md.slice(b + END.length) : md.trimEnd() + '\n\n' + section + '\n';
   writeFileSync(mdPath, next);
-  writeFileSync(resolve(repoRoot, 'docs/eval-terrain.json'), JSON.stringify({ samples, seeds, workers, seconds, refine: { seconds: refined.seconds, stages: refined.stages, meanJointShift: refined.meanJointShift }, runs, rows }, null, 1) + '\n');
+  writeFileSync(resolve(repoRoot, 'docs/eval-terrain.json'), JSON.stringify({ samples, seeds, modes, workers, seconds, cases: results }, null, 1) + '\n');
   process.stderr.write(section + '\n');
 }
 

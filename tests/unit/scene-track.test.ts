@@ -1,17 +1,18 @@
-// Tracking in a scene: a real jump (CMU 01_01) that lands on the box preset is
+// Tracking in a scene: a real walk (CMU 01_03) put onto the box preset is
 // tracked onto the box, not through it; presets and scene descriptions.
-import { readFileSync } from 'node:fs';
-import { resolve } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 
 import { EngineError, Scene, type Core } from '../../web/src/engine/core';
-import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
+import { loadCoreNode } from '../../web/src/engine/load-node';
+import { fkAll } from '../../web/src/motion/fk';
+import { LEG, type Leg } from '../../web/src/motion/lift-leg';
+import type { ReferenceMotion } from '../../web/src/motion/types';
 import { BOX, PRESET_NAMES, presetDescription, sceneSdf } from '../../web/src/scene/index';
-import { jumpOntoBox } from '../../web/src/scene/terrain-motions';
+import { boxHeight, footStances, onTerrain, placedWalk, WALK_PLACE } from '../../web/src/scene/terrain-motions';
+import { underMode } from '../../web/src/tracking/modes';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { trackMotion } from '../../web/src/tracking/session';
-
-const walkBvh = resolve(repoRoot, '.cache/motion/01_01.bvh');
+import { cachedBvh } from './motion-fixtures';
 
 let core: Core;
 beforeAll(async () => {
@@ -35,13 +36,28 @@ describe('scene presets', () => {
   });
 });
 
-describe('tracking in a scene', () => {
-  it('tracks a jump onto the box preset onto the box, not through it', async () => {
-    const motion = jumpOntoBox(readFileSync(walkBvh, 'utf8'));
-    const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, 2, { samples: 300, saved: 10, seed: 3, retries: 1 }, {
-      scene: { name: 'box', description: presetDescription('box') },
+describe('a walk put onto the box (CMU 01_03)', () => {
+  const flat = placedWalk(cachedBvh('01_03.bvh'), WALK_PLACE.box);
+  const walk = onTerrain(flat, boxHeight);
+  const stances = (m: ReferenceMotion, leg: Leg) => footStances(m, fkAll(m), leg, boxHeight);
+
+  it('has its first two footfalls on the ground and the next three on the box', () => {
+    // found on the walk as 01_03 has it (flat ground); heights: the box under each footfall
+    expect(stances(flat, LEG.left).map((s) => s.height)).toEqual([0, BOX.height, BOX.height]);
+    expect(stances(flat, LEG.right).map((s) => s.height)).toEqual([0, BOX.height]);
+  });
+
+  it('leaves a motion on flat terrain as it was, bit for bit', () => {
+    const same = onTerrain(flat, () => 0);
+    expect(same.poses).toEqual(flat.poses);
+    expect(same.trans).toEqual(flat.trans);
+  });
+
+  it('is tracked onto the box, not through it, without a fall (robust mode)', async () => {
+    const run = underMode('robust', { samples: 1000, seed: 1 });
+    const { result, reference } = await trackMotion(core, walk, spawnNodeWorker, 2, run.settings, {
+      options: run.options, weights: run.weights, scene: { name: 'box', description: presetDescription('box') },
     });
-    // the reference stands on the ground before the jump and on the box after it
     const ch = core.buildCharacter();
     const sim = ch.simulate();
     const state = new Float64Array(sim.dims.state);
@@ -50,24 +66,32 @@ describe('tracking in a scene', () => {
       sim.setState(state);
       return sim.lowestPoint();
     };
-    expect(lowest(reference.qpos, 10)).toBeLessThan(0.03);
-    expect(lowest(reference.qpos, reference.frames - 1)).toBeCloseTo(BOX.height, 2);
-    // the simulated body ends over the box and on it: pelvis above its top,
-    // no shape inside it (SDF clearance; the lowest point alone would count a
-    // heel over the box's edge as sinking). Whether it lands standing is the
-    // tracker's quality (issue 5), not the scene's.
+    // the reference walks on the ground first and ends standing on the box
+    expect(lowest(reference.qpos, 0)).toBeLessThan(0.03);
+    expect(lowest(reference.qpos, reference.frames - 1)).toBeGreaterThan(BOX.height - 0.005);
+    expect(lowest(reference.qpos, reference.frames - 1)).toBeLessThan(BOX.height + 0.03);
+    expect(result.failedFrames).toEqual([]);
+    expect(result.success).toBe(true);
+    // the simulated body ends on the box where the reference does: pelvis over it, a standing height
+    // above its top, no shape inside it (SDF clearance; the lowest point alone
+    // would count a heel over the box's edge as sinking)
     const last = result.frames - 1;
     const q = result.qpos.subarray(last * result.nq, (last + 1) * result.nq);
+    const r = reference.qpos.subarray(last * reference.nq);
+    expect(Math.hypot(q[0] - r[0], q[1] - r[1])).toBeLessThan(0.3);
     expect(q[0]).toBeGreaterThan(BOX.start + 0.3);
-    expect(q[2]).toBeGreaterThan(BOX.height + 0.1);
+    expect(Math.abs(q[1])).toBeLessThan(BOX.halfWidth - 0.3);
+    expect(q[2]).toBeGreaterThan(BOX.height + 0.7);
     const scene = Scene.create(core, presetDescription('box'));
     const sdf = sceneSdf(core, scene, [q[0] - 1, q[1] - 1, q[0] + 1, q[1] + 1]);
     state.set(q, 1);
     sim.setState(state);
-    expect(sim.sceneClearance(sdf)).toBeGreaterThan(-0.01);
+    const clearance = sim.sceneClearance(sdf);
+    expect(clearance).toBeGreaterThan(-0.01);
+    expect(clearance).toBeLessThan(0.02);
     sdf.free();
     scene.free();
     sim.free();
     ch.free();
-  }, 120_000);
+  }, 300_000);
 });

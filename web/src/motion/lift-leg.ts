@@ -86,7 +86,8 @@ export function keyframeWeights(keys: readonly LiftLegKeyframe[], t: number): { 
   return { shift: a.shift + s * (b.shift - a.shift), lift: a.lift + s * (b.lift - a.lift) };
 }
 
-type Leg = (typeof LEG)['left' | 'right'];
+/** The SMPL joints of one leg. */
+export type Leg = (typeof LEG)['left' | 'right'];
 
 /**
  * Two-bone IK in place on `pose` (at root translation `trans`): hip and knee
