@@ -72,9 +72,9 @@ describe('a walk put onto the box (CMU 01_03)', () => {
     expect(lowest(reference.qpos, reference.frames - 1)).toBeLessThan(BOX.height + 0.03);
     expect(result.failedFrames).toEqual([]);
     expect(result.success).toBe(true);
-    // the simulated body ends on the box where the reference does: pelvis over it, a standing height
-    // above its top, no shape inside it (SDF clearance; the lowest point alone
-    // would count a heel over the box's edge as sinking)
+    // the simulated body ends on the box where the reference does: pelvis
+    // over it at a standing height, no shape inside it (SDF clearance; the
+    // lowest point alone would count a heel over the box's edge as sinking)
     const last = result.frames - 1;
     const q = result.qpos.subarray(last * result.nq, (last + 1) * result.nq);
     const r = reference.qpos.subarray(last * reference.nq);
