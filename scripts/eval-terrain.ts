@@ -39,9 +39,9 @@ if (!(Number.isInteger(samples) && samples >= 20) || seeds.some((s) => !Number.i
 }
 
 /** The scenes and their motions (docs/scenes.md, "Motions onto the presets"). */
-const CASES: { scene: PresetName; name: string; what: string; make: (bvh: string) => ReferenceMotion; bounds: [number, number, number, number] }[] = [
-  { scene: 'stairs', name: 'walkUpStairs', what: 'CMU 01_03\'s walk, slanting up from step 1 to the landing: footfalls on steps 1, 2, 3 and the landing', make: walkUpStairs, bounds: [-0.5, -1.5, 4.5, 1.5] },
-  { scene: 'box', name: 'walkOntoBox', what: 'CMU 01_03\'s walk, two footfalls on the ground, then three on the box', make: walkOntoBox, bounds: [-0.5, -1.5, 3.5, 1.5] },
+const CASES: { scene: PresetName; title: string; name: string; what: string; make: (bvh: string) => ReferenceMotion; bounds: [number, number, number, number] }[] = [
+  { scene: 'stairs', title: 'Stairs preset', name: 'walkUpStairs', what: 'CMU 01_03\'s walk, slanting up from step 1 to the landing: footfalls on steps 1, 2, 3 and the landing', make: walkUpStairs, bounds: [-0.5, -1.5, 4.5, 1.5] },
+  { scene: 'box', title: 'Box preset', name: 'walkOntoBox', what: 'CMU 01_03\'s walk, two footfalls on the ground, then three on the box', make: walkOntoBox, bounds: [-0.5, -1.5, 3.5, 1.5] },
 ];
 
 interface Row {
@@ -117,7 +117,7 @@ const f1 = (v: number): string => (Number.isFinite(v) ? v.toFixed(1) : '–');
 
 function caseSection(c: (typeof CASES)[number], e: Awaited<ReturnType<typeof evaluateCase>>): string[] {
   return [
-    `### ${c.scene === 'stairs' ? 'Stairs' : 'Box'} preset: \`${c.name}\``,
+    `### ${c.title}: \`${c.name}\``,
     '',
     `Motion: ${c.what} ([scenes.md](scenes.md#motions-onto-the-presets)), ${e.frames} frames at 30 Hz; the input has a slow foot in ${e.contactFrames} of them.`,
     `Refinement: ${e.refine.seconds.toFixed(1)} s, sweeps ${e.refine.stages.map((s) => s.sweeps).join(' / ')}, mean joint shift ${(1000 * e.refine.meanJointShift).toFixed(1)} mm.`,

@@ -53,6 +53,14 @@ describe('a walk put onto the box (CMU 01_03)', () => {
     expect(same.trans).toEqual(flat.trans);
   });
 
+  it('rejects a motion in which a foot is never planted, naming the foot', () => {
+    // the walk dragged forward at 2 m/s: no foot is ever slow
+    const trans = flat.trans.slice();
+    for (let f = 0; f < flat.frames; f++) trans[3 * f] += (2 * f) / flat.fps;
+    expect(() => onTerrain({ ...flat, trans }, boxHeight)).toThrow(
+      'terrain motion: the left foot is never planted (expected frames in which its toe base moves slower than 0.6 m/s within 5 cm of its lowest height)');
+  });
+
   it('is tracked onto the box, not through it, without a fall (robust mode)', async () => {
     const run = underMode('robust', { samples: 1000, seed: 1 });
     const { result, reference } = await trackMotion(core, walk, spawnNodeWorker, 2, run.settings, {

@@ -159,7 +159,10 @@ export function onTerrain(motion: ReferenceMotion, terrain: TerrainHeight): Refe
   const joints = fkAll(motion);
   const legs = [LEG.left, LEG.right].map((leg) => {
     const stances = footStances(motion, joints, leg, terrain);
-    if (stances.length === 0) throw new Error(`terrain motion: the ${leg === LEG.left ? 'left' : 'right'} foot is never planted`);
+    if (stances.length === 0) {
+      const side = leg === LEG.left ? 'left' : 'right';
+      throw new Error(`terrain motion: the ${side} foot is never planted (expected frames in which its toe base moves slower than ${STANCE_SPEED} m/s within ${100 * STANCE_HEIGHT} cm of its lowest height)`);
+    }
     // a foot in the air at the first (last) frame has left (reaches) the terrain under it there
     const end = motion.frames - 1;
     if (stances[0].first > 0) stances.unshift({ first: 0, last: 0, height: terrainUnder(joints, 0, leg, terrain) });
