@@ -11,11 +11,12 @@
 //   npm run eval -- --clips demo --methods gaussian --seeds 5 --cost-bound off   (only falls fail a frame)
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
+//   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
-import { dirname, resolve } from 'node:path';
+import { dirname, relative, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
@@ -34,6 +35,8 @@ import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
+import { cachedRun, keepRun, priorSha256, referenceSha256, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
+import { runKey } from '../web/src/cli/batch';
 import { BENCH_TRACKING, benchTrackingSection, liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
@@ -92,6 +95,8 @@ interface Options {
   costBound: number;
   /** K: start states saved per frame */
   saved: number;
+  /** the run cache (--runs; scripts/eval-runs.ts), null: every run is tracked */
+  runsDir: string | null;
   command: string;
 }
 
@@ -152,6 +157,7 @@ export function parseOptions(argv: string[]): Options {
       'cost-bound': { type: 'string' },
       saved: { type: 'string' },
       mode: { type: 'string' },
+      runs: { type: 'string' },
     },
   });
   const quick = a.quick ?? false;
@@ -185,7 +191,8 @@ export function parseOptions(argv: string[]): Options {
   const saved = intArg('saved', a.saved ?? String(m.saved));
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, command };
+  const runsDir = a.runs === undefined ? null : resolve(a.runs);
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -193,33 +200,82 @@ const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausib
   skating: p.footSkating?.ratio ?? null, jitter: p.jitterMmPerFrame2, unbalanced: p.balance?.ratio ?? null,
 });
 
-async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<Run[]> {
+/** The parts of every run's cache key that do not change from run to run. */
+interface CacheBase {
+  mjcf: string;
+  sources: string;
+  prior: string | null;
+}
+
+function cacheBase(core: Core, o: Options, loaded: LoadedMethod[]): CacheBase {
+  // the mode's gains are in the character's MJCF, as in the batch's key
+  const c = core.buildCharacter(undefined, o.character);
+  const mjcf = c.mjcf;
+  c.free();
+  const prior = loaded.some((m) => m.name === 'prior' && m.available) ? priorSha256(o.prior) : null;
+  return { mjcf, sources: sourcesSha256(resolve(repoRoot, 'web/src')), prior };
+}
+
+function runLine(run: Run, note: string): string {
+  return `${run.clip} ${run.method} N=${run.samples} seed ${run.seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}${fallNote(run.fellAt)}`}, ` +
+    `MPJPE ${run.mpjpeMm.toFixed(1)} mm, ${(run.rollouts / (run.frames - 1)).toFixed(0)} rollouts/frame, ${run.seconds.toFixed(1)} s${note}\n`;
+}
+
+/** Runs in report order (clip, method, budget, seed), whatever order they ran in. */
+function reportOrder(runs: Run[], o: Options): Run[] {
+  const rank = (r: Run): number[] => {
+    const m = o.methods.findIndex((x) => x.name === r.method);
+    return [o.clips.findIndex((c) => c.name === r.clip), m, o.methods[m].budgets.indexOf(r.samples), r.seed];
+  };
+  return [...runs].sort((a, b) => {
+    const ra = rank(a), rb = rank(b);
+    for (let i = 0; i < ra.length; i++) if (ra[i] !== rb[i]) return ra[i] - rb[i];
+    return 0;
+  });
+}
+
+async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number }> {
   const character = core.buildCharacter();
   const sim = character.simulate();
+  const base = o.runsDir ? cacheBase(core, o, loaded) : null;
   const runs: Run[] = [];
+  let cached = 0;
   try {
     for (const clip of o.clips) {
       const motion = clip.load(centreOfMassOf(character, sim));
+      const reference = referenceSha256(motion);
       const [first, last] = o.frames ?? clip.frames;
-      for (const spec of o.methods) {
-        const m = loaded.find((x) => x.name === spec.name)!;
-        if (!m.available) continue;
-        for (const samples of spec.budgets) {
-          for (let seed = 1; seed <= o.seeds; seed++) {
-            const { result, reference } = await trackMotion(core, motion, spawnNodeWorker, o.workers, { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true }, { ...m.hooks, options: o.character, weights: o.weights });
-            const r = evaluateTracking(result, reference, sim);
+      // seeds outermost: an evaluation stopped early leaves every method with about as many seeds
+      for (let seed = 1; seed <= o.seeds; seed++) {
+        for (const spec of o.methods) {
+          const m = loaded.find((x) => x.name === spec.name)!;
+          if (!m.available) continue;
+          for (const samples of spec.budgets) {
+            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true };
+            const key: RunCacheKey | null = base && {
+              format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await runKey(core, settings, base.mjcf, null, false, o.weights),
+              character: o.character, reference, prior: spec.name === 'prior' ? base.prior : null, sources: base.sources,
+            };
+            const hit = key && cachedRun(o.runsDir!, key);
+            if (hit?.run) {
+              runs.push(hit.run);
+              cached++;
+              process.stderr.write(runLine(hit.run, ' (run cache)'));
+              continue;
+            }
+            const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...m.hooks, options: o.character, weights: o.weights });
+            const r = evaluateTracking(result, ref, sim);
             const run: Run = {
-              clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, reference),
+              clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, ref),
               frames: result.frames, seconds: result.stats.seconds, rollouts: result.stats.samplesEvaluated,
               samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds, retries: result.stats.retries, hash: await resultHash(result),
               mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
               accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, output: plausibility(r.output), input: plausibility(r.reference),
             };
+            if (key) keepRun(o.runsDir!, key, run);
             runs.push(run);
-            process.stderr.write(
-              `${clip.name} ${spec.name} N=${samples} seed ${seed}: ${run.success ? 'success' : `failed at ${run.failedFrames.slice(0, 5).join(', ')}${fallNote(run.fellAt)}`}, ` +
-                `MPJPE ${run.mpjpeMm.toFixed(1)} mm, ${(run.rollouts / (run.frames - 1)).toFixed(0)} rollouts/frame, ${run.seconds.toFixed(1)} s\n`,
-            );
+            const why = hit && hit.reason !== 'not in the run cache' ? ` (redone: ${hit.reason})` : '';
+            process.stderr.write(runLine(run, why));
           }
         }
       }
@@ -228,7 +284,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<R
     sim.free();
     character.free();
   }
-  return runs;
+  return { runs: reportOrder(runs, o), cached };
 }
 
 function characterLine(o: Options): string {
@@ -246,13 +302,22 @@ function failureLine(o: Options): string {
   return `A frame fails ${when}; then ${rollback} frames back and up to ${retries} retries, each with twice the samples of the one before. A run ends at the first frame it gives up on with the pelvis down (its success is decided there), so its errors are over the frames up to its fall.`;
 }
 
-function header(o: Options, seconds: number): string[] {
+// how many runs came from the run cache (--runs): the wall time covers only the others
+function cacheLine(o: Options, runs: Run[], cached: number): string {
+  if (!o.runsDir) return '';
+  const rel = relative(repoRoot, o.runsDir);
+  const dir = rel === '' || rel.startsWith('..') ? o.runsDir : rel;
+  if (cached === 0) return ` Every run was kept in the run cache \`${dir}\`.`;
+  return ` ${cached} of the ${runs.length} runs were taken from the run cache \`${dir}\` (tracked earlier by the same engine, code and settings; the time above does not include theirs).`;
+}
+
+function header(o: Options, seconds: number, cacheNote: string): string[] {
   const frames = (c: ClipDef): string => {
     const [a, b] = o.frames ?? c.frames;
     return `${a}–${b} (${((b - a) / 30).toFixed(1)} s)`;
   };
   return [
-    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${o.saved}.`,
+    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${o.saved}.${cacheNote}`,
     '',
     '| clip | what | frames at 30 Hz |',
     '|---|---|---|',
@@ -275,17 +340,19 @@ async function main(): Promise<void> {
   for (const u of unavailable) process.stderr.write(`eval: ${u.method} not run: ${u.reason}\n`);
   const t0 = performance.now();
   let runs: Run[];
+  let cached: number;
   try {
-    runs = await runAll(core, o, loaded);
+    ({ runs, cached } = await runAll(core, o, loaded));
   } finally {
     for (const m of loaded) if (m.available) await m.release();
   }
   const seconds = (performance.now() - t0) / 1000;
 
   const marks = o.liftLeg ? LIFT : MAIN;
+  const note = cacheLine(o, runs, cached);
   const body = o.liftLeg
-    ? ['## Lift leg (seed Table 5)', '', ...header(o, seconds), ...liftLegTable(runs, unavailable), '', ...runsTable(runs)]
-    : ['## Tracking per clip, method and sample budget', '', ...header(o, seconds), ...trackingTables(runs, unavailable)];
+    ? ['## Lift leg (seed Table 5)', '', ...header(o, seconds, note), ...liftLegTable(runs, unavailable), '', ...runsTable(runs)]
+    : ['## Tracking per clip, method and sample budget', '', ...header(o, seconds, note), ...trackingTables(runs, unavailable)];
   const section = [marks.begin, ...body, marks.end].join('\n');
   const mdPath = `${o.outBase}.md`;
   const jsonPath = o.liftLeg ? `${o.outBase}-lift-leg.json` : `${o.outBase}.json`;
@@ -294,7 +361,7 @@ async function main(): Promise<void> {
   writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
   const { methods, clips, frames, workers, seeds, command, mode, character, weights, saved } = o;
   const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
-  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, character, weights, costBound, seconds, unavailable, runs }, null, 1) + '\n';
+  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, character, weights, costBound, seconds, cachedRuns: cached, unavailable, runs }, null, 1) + '\n';
   writeFileSync(jsonPath, json);
   const written = [mdPath, jsonPath];
   // the main run into docs/ is the one docs/benchmarks.md repeats

@@ -1,0 +1,95 @@
+// The evaluation's run cache (`npm run eval -- --runs DIR`): every finished
+// run is kept in DIR under the sha256 of everything its bits depend on, and a
+// later evaluation whose run has the same key takes it from there instead of
+// tracking it again. The seed's lift-leg protocol is 100 seeds per method,
+// hours on a 2-core machine; with a run cache it can be stopped (Ctrl-C, a
+// reboot, the end of a working day) and continued, and a report of the first
+// k seeds is `--seeds k` over the same DIR.
+//
+// A run's bits depend on the engine (wasm, the character's MJCF), the
+// tracker's TypeScript (selection, rollback, the prior's glue), the
+// reference motion, the settings and the model: the key holds the batch's
+// run key (the same rule `mocon batch` uses to skip complete items) plus the
+// rest. Any change to web/src is a new key: stale runs are redone, never
+// reused.
+import { existsSync, mkdirSync, readdirSync, readFileSync } from 'node:fs';
+import { join, relative } from 'node:path';
+
+import { canonicalJson, writeFileAtomic } from '../web/src/batch/sidecar';
+import { sha256Hex } from '../web/src/batch/manifest';
+import type { RunKey } from '../web/src/batch/sidecar';
+import type { CharacterOptions } from '../web/src/engine/core';
+import type { ReferenceMotion } from '../web/src/motion/types';
+import { specPathOf } from '../web/src/prior/load-node';
+import type { MethodName } from '../web/src/tracking/methods';
+import type { Run } from './eval-report';
+
+export const RUN_FORMAT = 'mocon-eval-run/1';
+
+export interface RunCacheKey {
+  format: typeof RUN_FORMAT;
+  clip: string;
+  method: MethodName;
+  /** the batch's key: tracker settings (samples and seed among them), weights, distribution, engine */
+  run: RunKey;
+  character: CharacterOptions;
+  /** sha256 of the reference motion's fps, trans and poses */
+  reference: string;
+  /** sha256 of the prior's .onnx and .json (prior method only) */
+  prior: string | null;
+  /** sha256 of web/src's TypeScript (sourcesSha256) */
+  sources: string;
+}
+
+/** sha256 over every .ts file under dir, by sorted relative path and content. */
+export function sourcesSha256(dir: string): string {
+  const files = (readdirSync(dir, { recursive: true }) as string[]).filter((f) => f.endsWith('.ts')).map((f) => f.split('\\').join('/')).sort();
+  return sha256Hex(files.map((f) => `${f}\0${readFileSync(join(dir, f), 'utf8')}\0`).join(''));
+}
+
+export function referenceSha256(m: ReferenceMotion): string {
+  const bytes = (a: Float64Array): Uint8Array => new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
+  return sha256Hex(Buffer.concat([Buffer.from(`${m.fps}\0${m.frames}\0`), bytes(m.trans), bytes(m.poses)]));
+}
+
+export const priorSha256 = (onnxPath: string): string =>
+  sha256Hex(Buffer.concat([readFileSync(onnxPath), Buffer.from('\0'), readFileSync(specPathOf(onnxPath))]));
+
+/** File of a run in the cache: readable names, the key's hash to tell settings apart. */
+export function runFile(dir: string, key: RunCacheKey): string {
+  const s = key.run.settings as { samples: number; seed: number };
+  return join(dir, `${key.clip}-${key.method}-${s.samples}-seed${s.seed}-${sha256Hex(canonicalJson(key)).slice(0, 16)}.json`);
+}
+
+export type CacheLookup = { run: Run } | { run: null; reason: string };
+
+/**
+ * The run kept for key, or why there is none. A file that cannot be read, is
+ * not a run record or holds another key is reported and redone, like a batch
+ * item whose sidecar does not match (docs/batch.md).
+ */
+export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
+  const path = runFile(dir, key);
+  if (!existsSync(path)) return { run: null, reason: 'not in the run cache' };
+  const where = relative(process.cwd(), path) || path;
+  let record: { format?: unknown; key?: unknown; run?: Partial<Run> };
+  try {
+    record = JSON.parse(readFileSync(path, 'utf8'));
+  } catch (e) {
+    return { run: null, reason: `${where}: expected a JSON run record (${(e as Error).message})` };
+  }
+  if (record?.format !== RUN_FORMAT) return { run: null, reason: `${where}: format: expected '${RUN_FORMAT}'` };
+  if (canonicalJson(record.key) !== canonicalJson(key)) return { run: null, reason: `${where}: key: not this run's` };
+  const r = record.run;
+  const s = key.run.settings as { samples: number; seed: number };
+  const fieldsOk = r && r.clip === key.clip && r.method === key.method && r.samples === s.samples && r.seed === s.seed &&
+    typeof r.success === 'boolean' && typeof r.hash === 'string' && typeof r.mpjpeMm === 'number' && Array.isArray(r.failedFrames) &&
+    typeof r.output === 'object' && typeof r.input === 'object';
+  if (!fieldsOk) return { run: null, reason: `${where}: run: expected the fields of a run of ${key.clip} ${key.method} N=${s.samples} seed ${s.seed}` };
+  return { run: r as Run };
+}
+
+export function keepRun(dir: string, key: RunCacheKey, run: Run): void {
+  mkdirSync(dir, { recursive: true });
+  writeFileAtomic(runFile(dir, key), JSON.stringify({ format: RUN_FORMAT, key, run }, null, 1) + '\n');
+}

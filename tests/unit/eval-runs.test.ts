@@ -1,0 +1,85 @@
+// The evaluation's run cache (scripts/eval-runs.ts): a kept run comes back
+// only under the key it was kept with; a change to the settings, the
+// reference, the engine or web/src's code is another key; a damaged record
+// is reported, with its file, and redone.
+import { mkdtempSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+
+import { cachedRun, keepRun, referenceSha256, runFile, sourcesSha256, RUN_FORMAT, type RunCacheKey } from '../../scripts/eval-runs';
+import type { Run } from '../../scripts/eval-report';
+import type { ReferenceMotion } from '../../web/src/motion/types';
+
+const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: null };
+const run: Run = {
+  clip: 'lift-leg', method: 'gaussian', samples: 1000, seed: 7, success: false, failedFrames: [55, 56], fellAt: 57, frames: 58, seconds: 12.5,
+  rollouts: 57000, samplesPerSecond: 4560, retries: 2, hash: 'cd'.repeat(32), mpjpeMm: 61.25, paMpjpeMm: 40, globalMpjpeMm: 90,
+  accelErrorMmPerFrame2: 4.5, output: plaus, input: { ...plaus, penetrationMaxMm: 0 },
+};
+function key(over: Partial<RunCacheKey> = {}, settings: Record<string, unknown> = {}): RunCacheKey {
+  return {
+    format: RUN_FORMAT, clip: 'lift-leg', method: 'gaussian',
+    run: { settings: { samples: 1000, seed: 7, saved: 400, costBound: null, ...settings }, engine: { version: 'mocon 0.1.0 / MuJoCo 2.2.2', wasmSha256: 'aa', characterSha256: 'bb', prior: null } },
+    character: { gainScale: 2 }, reference: 'cc', prior: null, sources: 'dd', ...over,
+  };
+}
+const dir = (): string => mkdtempSync(join(tmpdir(), 'mocon-eval-runs-'));
+function reason(d: string, k: RunCacheKey): string {
+  const hit = cachedRun(d, k);
+  if (hit.run) throw new Error('expected no run');
+  return hit.reason;
+}
+
+describe('eval run cache', () => {
+  it('gives a kept run back, bit for bit, under its own key only', () => {
+    const d = dir();
+    expect(cachedRun(d, key())).toEqual({ run: null, reason: 'not in the run cache' });
+    keepRun(d, key(), run);
+    expect(cachedRun(d, key())).toEqual({ run });
+    for (const other of [key({}, { seed: 8 }), key({}, { saved: 20 }), key({ sources: 'de' }), key({ reference: 'cd' }), key({ character: { gainScale: 1 } }),
+      key({ method: 'prior', prior: 'ee' }), key({ run: { ...key().run, engine: { ...key().run.engine, wasmSha256: 'ab' } } })]) {
+      expect(cachedRun(d, other).run).toBeNull();
+    }
+  });
+
+  it('names the file and the field of a damaged record, and does not use it', () => {
+    const d = dir();
+    const path = runFile(d, key());
+    keepRun(d, key(), run);
+    const text = readFileSync(path, 'utf8');
+    writeFileSync(path, text.slice(0, text.length / 2));
+    expect(reason(d, key())).toMatch(/seed7-[0-9a-f]{16}\.json: expected a JSON run record/);
+    writeFileSync(path, JSON.stringify({ ...JSON.parse(text), format: 'other/1' }));
+    expect(reason(d, key())).toMatch(/format: expected 'mocon-eval-run\/1'/);
+    writeFileSync(path, JSON.stringify({ ...JSON.parse(text), key: key({ sources: 'ff' }) }));
+    expect(reason(d, key())).toMatch(/key: not this run's/);
+    writeFileSync(path, JSON.stringify({ ...JSON.parse(text), run: { ...run, seed: 8 } }));
+    expect(reason(d, key())).toMatch(/run: expected the fields of a run of lift-leg gaussian N=1000 seed 7/);
+    writeFileSync(path, JSON.stringify({ ...JSON.parse(text), run: { ...run, success: 'yes' } }));
+    expect(reason(d, key())).toMatch(/run: expected the fields/);
+  });
+
+  it('changes the sources hash with any TypeScript file under the tree, not with other files', () => {
+    const d = dir();
+    mkdirSync(join(d, 'tracking'));
+    writeFileSync(join(d, 'tracking/a.ts'), 'export const a = 1;\n');
+    writeFileSync(join(d, 'b.ts'), 'export const b = 2;\n');
+    const h = sourcesSha256(d);
+    expect(h).toMatch(/^[0-9a-f]{64}$/);
+    writeFileSync(join(d, 'notes.md'), 'not code');
+    expect(sourcesSha256(d)).toBe(h);
+    writeFileSync(join(d, 'tracking/a.ts'), 'export const a = 2;\n');
+    expect(sourcesSha256(d)).not.toBe(h);
+  });
+
+  it('changes the reference hash with one bit of one pose', () => {
+    const m: ReferenceMotion = { fps: 30, frames: 2, trans: new Float64Array(6), poses: new Float64Array(144).fill(0.25), meta: {} as ReferenceMotion['meta'] };
+    const h = referenceSha256(m);
+    const poses = m.poses.slice();
+    poses[100] = 0.25 + Number.EPSILON;
+    expect(referenceSha256({ ...m, poses })).not.toBe(h);
+    expect(referenceSha256({ ...m, fps: 60 })).not.toBe(h);
+    expect(referenceSha256({ ...m })).toBe(h);
+  });
+});
