@@ -10,8 +10,8 @@
 // tracker's TypeScript (selection, rollback, the prior's glue), the
 // reference motion, the settings and the model: the key holds the batch's
 // run key (the same rule `mocon batch` uses to skip complete items) plus the
-// rest. Any change to web/src is a new key: stale runs are redone, never
-// reused.
+// rest. Any change to web/src outside the front end (ui/, view/) is a new
+// key: stale runs are redone, never reused.
 import { existsSync, mkdirSync, readdirSync, readFileSync } from 'node:fs';
 import { join, relative } from 'node:path';
 
@@ -37,13 +37,18 @@ export interface RunCacheKey {
   reference: string;
   /** sha256 of the prior's .onnx and .json (prior method only) */
   prior: string | null;
-  /** sha256 of web/src's TypeScript (sourcesSha256) */
+  /** sha256 of web/src's TypeScript but the front end's (sourcesSha256) */
   sources: string;
 }
 
-/** sha256 over every .ts file under dir, by sorted relative path and content. */
+/**
+ * sha256 over the .ts files under dir (web/src), by sorted relative path and
+ * content, leaving out the front end's ui/ and view/: the Node evaluation
+ * never loads them, and work on the app should not throw away hours of runs.
+ */
 export function sourcesSha256(dir: string): string {
-  const files = (readdirSync(dir, { recursive: true }) as string[]).filter((f) => f.endsWith('.ts')).map((f) => f.split('\\').join('/')).sort();
+  const files = (readdirSync(dir, { recursive: true }) as string[]).map((f) => f.split('\\').join('/'))
+    .filter((f) => f.endsWith('.ts') && !/^(ui|view)\//.test(f)).sort();
   return sha256Hex(files.map((f) => `${f}\0${readFileSync(join(dir, f), 'utf8')}\0`).join(''));
 }
 

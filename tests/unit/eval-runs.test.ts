@@ -60,7 +60,7 @@ describe('eval run cache', () => {
     expect(reason(d, key())).toMatch(/run: expected the fields/);
   });
 
-  it('changes the sources hash with any TypeScript file under the tree, not with other files', () => {
+  it('changes the sources hash with a TypeScript file under the tree, not with other files or the front end', () => {
     const d = dir();
     mkdirSync(join(d, 'tracking'));
     writeFileSync(join(d, 'tracking/a.ts'), 'export const a = 1;\n');
@@ -68,6 +68,8 @@ describe('eval run cache', () => {
     const h = sourcesSha256(d);
     expect(h).toMatch(/^[0-9a-f]{64}$/);
     writeFileSync(join(d, 'notes.md'), 'not code');
+    mkdirSync(join(d, 'ui'));
+    writeFileSync(join(d, 'ui/panel.ts'), 'export const front = 1;\n');
     expect(sourcesSha256(d)).toBe(h);
     writeFileSync(join(d, 'tracking/a.ts'), 'export const a = 2;\n');
     expect(sourcesSha256(d)).not.toBe(h);
