@@ -39,6 +39,12 @@ export interface Run {
   input: Plausibility;
 }
 
+/** Every field of a Run, checked by the compiler: the run cache redoes a kept run that lacks one (scripts/eval-runs.ts). */
+export const RUN_FIELDS: Record<keyof Run, true> = {
+  clip: true, method: true, samples: true, seed: true, success: true, failedFrames: true, fellAt: true, frames: true, seconds: true, rollouts: true,
+  samplesPerSecond: true, retries: true, hash: true, mpjpeMm: true, paMpjpeMm: true, globalMpjpeMm: true, accelErrorMmPerFrame2: true, output: true, input: true,
+};
+
 export interface Unavailable {
   method: MethodName;
   reason: string;

@@ -22,7 +22,7 @@ import type { CharacterOptions } from '../web/src/engine/core';
 import type { ReferenceMotion } from '../web/src/motion/types';
 import { specPathOf } from '../web/src/prior/load-node';
 import type { MethodName } from '../web/src/tracking/methods';
-import type { Run } from './eval-report';
+import { RUN_FIELDS, type Run } from './eval-report';
 
 export const RUN_FORMAT = 'mocon-eval-run/1';
 
@@ -87,10 +87,14 @@ export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
   if (canonicalJson(record.key) !== canonicalJson(key)) return { run: null, reason: `${where}: key: not this run's` };
   const r = record.run;
   const s = key.run.settings as { samples: number; seed: number };
-  const fieldsOk = r && r.clip === key.clip && r.method === key.method && r.samples === s.samples && r.seed === s.seed &&
-    typeof r.success === 'boolean' && typeof r.hash === 'string' && typeof r.mpjpeMm === 'number' && Array.isArray(r.failedFrames) &&
-    typeof r.output === 'object' && typeof r.input === 'object';
-  if (!fieldsOk) return { run: null, reason: `${where}: run: expected the fields of a run of ${key.clip} ${key.method} N=${s.samples} seed ${s.seed}` };
+  const missing = r && typeof r === 'object' ? Object.keys(RUN_FIELDS).filter((f) => !(f in r)) : ['all'];
+  const fieldsOk = missing.length === 0 && r!.clip === key.clip && r!.method === key.method && r!.samples === s.samples && r!.seed === s.seed &&
+    typeof r!.success === 'boolean' && typeof r!.hash === 'string' && typeof r!.mpjpeMm === 'number' && Array.isArray(r!.failedFrames) &&
+    typeof r!.output === 'object' && typeof r!.input === 'object';
+  if (!fieldsOk) {
+    const lacks = missing.length && missing[0] !== 'all' ? ` (it lacks ${missing.join(', ')})` : '';
+    return { run: null, reason: `${where}: run: expected the fields of a run of ${key.clip} ${key.method} N=${s.samples} seed ${s.seed}${lacks}` };
+  }
   return { run: r as Run };
 }
 
