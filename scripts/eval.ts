@@ -19,6 +19,7 @@ import { availableParallelism, cpus } from 'node:os';
 import { dirname, relative, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
+import { runKey } from '../web/src/cli/batch';
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
@@ -36,7 +37,6 @@ import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
 import { cachedRun, keepRun, priorSha256, referenceSha256, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
-import { runKey } from '../web/src/cli/batch';
 import { BENCH_TRACKING, benchTrackingSection, liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
