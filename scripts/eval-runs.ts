@@ -87,14 +87,14 @@ export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
   if (canonicalJson(record.key) !== canonicalJson(key)) return { run: null, reason: `${where}: key: not this run's` };
   const r = record.run;
   const s = key.run.settings as { samples: number; seed: number };
-  const missing = r && typeof r === 'object' ? Object.keys(RUN_FIELDS).filter((f) => !(f in r)) : ['all'];
-  const fieldsOk = missing.length === 0 && r!.clip === key.clip && r!.method === key.method && r!.samples === s.samples && r!.seed === s.seed &&
-    typeof r!.success === 'boolean' && typeof r!.hash === 'string' && typeof r!.mpjpeMm === 'number' && Array.isArray(r!.failedFrames) &&
-    typeof r!.output === 'object' && typeof r!.input === 'object';
-  if (!fieldsOk) {
-    const lacks = missing.length && missing[0] !== 'all' ? ` (it lacks ${missing.join(', ')})` : '';
-    return { run: null, reason: `${where}: run: expected the fields of a run of ${key.clip} ${key.method} N=${s.samples} seed ${s.seed}${lacks}` };
-  }
+  const expected = `${where}: run: expected the fields of a run of ${key.clip} ${key.method} N=${s.samples} seed ${s.seed}`;
+  if (!r || typeof r !== 'object') return { run: null, reason: expected };
+  const missing = Object.keys(RUN_FIELDS).filter((f) => !(f in r));
+  if (missing.length) return { run: null, reason: `${expected} (it lacks ${missing.join(', ')})` };
+  const fieldsOk = r.clip === key.clip && r.method === key.method && r.samples === s.samples && r.seed === s.seed &&
+    typeof r.success === 'boolean' && typeof r.hash === 'string' && typeof r.mpjpeMm === 'number' && Array.isArray(r.failedFrames) &&
+    typeof r.output === 'object' && typeof r.input === 'object';
+  if (!fieldsOk) return { run: null, reason: expected };
   return { run: r as Run };
 }
 

@@ -56,6 +56,8 @@ describe('eval run cache', () => {
     expect(reason(d, key())).toMatch(/key: not this run's/);
     writeFileSync(path, JSON.stringify({ ...JSON.parse(text), run: { ...run, seed: 8 } }));
     expect(reason(d, key())).toMatch(/run: expected the fields of a run of lift-leg gaussian N=1000 seed 7/);
+    writeFileSync(path, JSON.stringify({ ...JSON.parse(text), run: 'a run' }));
+    expect(reason(d, key())).toMatch(/run: expected the fields of a run of lift-leg gaussian N=1000 seed 7$/);
     const { fellAt: _, ...older } = run;
     writeFileSync(path, JSON.stringify({ ...JSON.parse(text), run: older }));
     expect(reason(d, key())).toMatch(/\(it lacks fellAt\)$/);
