@@ -76,7 +76,8 @@ export type CacheLookup = { run: Run } | { run: null; reason: string };
 export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
   const path = runFile(dir, key);
   if (!existsSync(path)) return { run: null, reason: 'not in the run cache' };
-  const where = relative(process.cwd(), path) || path;
+  const rel = relative(process.cwd(), path);
+  const where = rel && !rel.startsWith('..') ? rel : path;
   let record: { format?: unknown; key?: unknown; run?: Partial<Run> };
   try {
     record = JSON.parse(readFileSync(path, 'utf8'));
