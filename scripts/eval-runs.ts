@@ -12,8 +12,8 @@
 // run key (the same rule `mocon batch` uses to skip complete items) plus the
 // rest. Any change to web/src outside the front end (ui/, view/) is a new
 // key: stale runs are redone, never reused.
-import { existsSync, mkdirSync, readdirSync, readFileSync } from 'node:fs';
-import { join, relative } from 'node:path';
+import { existsSync, mkdirSync, readdirSync, readFileSync, statSync } from 'node:fs';
+import { join, relative, resolve } from 'node:path';
 
 import { canonicalJson, writeFileAtomic } from '../web/src/batch/sidecar';
 import { sha256Hex } from '../web/src/batch/manifest';
@@ -25,6 +25,20 @@ import type { MethodName } from '../web/src/tracking/methods';
 import { RUN_FIELDS, type Run } from './eval-report';
 
 export const RUN_FORMAT = 'mocon-eval-run/1';
+
+/** A path as messages show it: relative to base when inside it, else absolute. */
+export function shownPath(path: string, base: string): string {
+  const rel = relative(base, path);
+  return rel && !rel.startsWith('..') ? rel : path;
+}
+
+/** The --runs argument: a directory, or a path where one can be made. */
+export function runsDirArg(v: string): string {
+  if (v.trim() === '') throw new Error(`--runs: expected a directory, got ''`);
+  const dir = resolve(v);
+  if (existsSync(dir) && !statSync(dir).isDirectory()) throw new Error(`--runs: expected a directory, got the file ${v}`);
+  return dir;
+}
 
 export interface RunCacheKey {
   format: typeof RUN_FORMAT;
@@ -76,8 +90,7 @@ export type CacheLookup = { run: Run } | { run: null; reason: string };
 export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
   const path = runFile(dir, key);
   if (!existsSync(path)) return { run: null, reason: 'not in the run cache' };
-  const rel = relative(process.cwd(), path);
-  const where = rel && !rel.startsWith('..') ? rel : path;
+  const where = shownPath(path, process.cwd());
   let record: { format?: unknown; key?: unknown; run?: Partial<Run> };
   try {
     record = JSON.parse(readFileSync(path, 'utf8'));

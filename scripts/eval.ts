@@ -16,7 +16,7 @@
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
-import { dirname, relative, resolve } from 'node:path';
+import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
 import { runKey } from '../web/src/cli/batch';
@@ -36,7 +36,7 @@ import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
-import { cachedRun, keepRun, priorSha256, referenceSha256, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
+import { cachedRun, keepRun, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
 import { BENCH_TRACKING, benchTrackingSection, liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
@@ -191,7 +191,7 @@ export function parseOptions(argv: string[]): Options {
   const saved = intArg('saved', a.saved ?? String(m.saved));
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
-  const runsDir = a.runs === undefined ? null : resolve(a.runs);
+  const runsDir = a.runs === undefined ? null : runsDirArg(a.runs);
   return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, command };
 }
 
@@ -305,8 +305,7 @@ function failureLine(o: Options): string {
 // how many runs came from the run cache (--runs): the wall time covers only the others
 function cacheLine(o: Options, runs: Run[], cached: number): string {
   if (!o.runsDir) return '';
-  const rel = relative(repoRoot, o.runsDir);
-  const dir = rel === '' || rel.startsWith('..') ? o.runsDir : rel;
+  const dir = shownPath(o.runsDir, repoRoot);
   if (cached === 0) return ` Every run was kept in the run cache \`${dir}\`.`;
   return ` ${cached} of the ${runs.length} runs were taken from the run cache \`${dir}\` (tracked earlier by the same engine, code and settings; the time above does not include theirs).`;
 }

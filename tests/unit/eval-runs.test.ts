@@ -7,7 +7,8 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
-import { cachedRun, keepRun, referenceSha256, runFile, sourcesSha256, RUN_FORMAT, type RunCacheKey } from '../../scripts/eval-runs';
+import { parseOptions } from '../../scripts/eval';
+import { cachedRun, keepRun, referenceSha256, runFile, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from '../../scripts/eval-runs';
 import type { Run } from '../../scripts/eval-report';
 import type { ReferenceMotion } from '../../web/src/motion/types';
 
@@ -88,5 +89,21 @@ describe('eval run cache', () => {
     expect(referenceSha256({ ...m, poses })).not.toBe(h);
     expect(referenceSha256({ ...m, fps: 60 })).not.toBe(h);
     expect(referenceSha256({ ...m })).toBe(h);
+  });
+
+  it('takes --runs only as a directory, and says so of a file or an empty path', () => {
+    const d = dir();
+    const file = join(d, 'runs.txt');
+    writeFileSync(file, 'not a directory');
+    expect(() => parseOptions(['--lift-leg', '--runs', file])).toThrow(`--runs: expected a directory, got the file ${file}`);
+    expect(() => parseOptions(['--lift-leg', '--runs', ''])).toThrow("--runs: expected a directory, got ''");
+    expect(parseOptions(['--lift-leg', '--runs', join(d, 'new')]).runsDir).toBe(join(d, 'new'));
+    expect(parseOptions(['--lift-leg']).runsDir).toBeNull();
+  });
+
+  it('shows paths inside the base relative to it, others whole', () => {
+    expect(shownPath('/a/b/c.json', '/a')).toBe('b/c.json');
+    expect(shownPath('/x/c.json', '/a')).toBe('/x/c.json');
+    expect(shownPath('/a', '/a')).toBe('/a');
   });
 });
