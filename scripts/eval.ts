@@ -12,6 +12,7 @@
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
+//   npm run eval -- --lift-leg --runs .cache/eval-runs --workers 1 --shard 0/2   (and 1/2 beside it: one process per core; then without --shard for the report)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -19,6 +20,7 @@ import { availableParallelism, cpus } from 'node:os';
 import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
+import { parseShard, type Shard } from '../web/src/batch/manifest';
 import { runKey } from '../web/src/cli/batch';
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
@@ -97,6 +99,8 @@ interface Options {
   saved: number;
   /** the run cache (--runs; scripts/eval-runs.ts), null: every run is tracked */
   runsDir: string | null;
+  /** --shard i/n: track only seeds s with (s - 1) mod n = i into the run cache, and report nothing */
+  shard: Shard | null;
   command: string;
 }
 
@@ -158,6 +162,7 @@ export function parseOptions(argv: string[]): Options {
       saved: { type: 'string' },
       mode: { type: 'string' },
       runs: { type: 'string' },
+      shard: { type: 'string' },
     },
   });
   const quick = a.quick ?? false;
@@ -192,7 +197,10 @@ export function parseOptions(argv: string[]): Options {
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
   const runsDir = a.runs === undefined ? null : runsDirArg(a.runs);
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, command };
+  // shards share their runs through the cache; a report needs all of them
+  if (a.shard !== undefined && runsDir === null) throw new Error('--shard: needs --runs DIR (the shards keep their runs there; an invocation without --shard reports them)');
+  const shard = a.shard === undefined ? null : parseShard(a.shard);
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, shard, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -234,6 +242,12 @@ function reportOrder(runs: Run[], o: Options): Run[] {
   });
 }
 
+/** Seeds 1 … M, or with --shard i/n those s with (s - 1) mod n = i: the shards of one M are disjoint and cover it. */
+export function seedsToRun(o: Pick<Options, 'seeds' | 'shard'>): number[] {
+  const all = Array.from({ length: o.seeds }, (_, k) => k + 1);
+  return o.shard ? all.filter((s) => (s - 1) % o.shard!.count === o.shard!.index) : all;
+}
+
 async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number }> {
   const character = core.buildCharacter();
   const sim = character.simulate();
@@ -246,7 +260,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
       const reference = referenceSha256(motion);
       const [first, last] = o.frames ?? clip.frames;
       // seeds outermost: an evaluation stopped early leaves every method with about as many seeds
-      for (let seed = 1; seed <= o.seeds; seed++) {
+      for (const seed of seedsToRun(o)) {
         for (const spec of o.methods) {
           const m = loaded.find((x) => x.name === spec.name)!;
           if (!m.available) continue;
@@ -346,6 +360,11 @@ async function main(): Promise<void> {
     for (const m of loaded) if (m.available) await m.release();
   }
   const seconds = (performance.now() - t0) / 1000;
+  if (o.shard) {
+    process.stdout.write(`shard ${o.shard.index}/${o.shard.count}: ${runs.length} runs (${cached} from the run cache) kept in ${shownPath(o.runsDir!, repoRoot)}, ` +
+      `${seconds.toFixed(0)} s; no tables written: the same command without --shard reports every seed from the cache\n`);
+    return;
+  }
 
   const marks = o.liftLeg ? LIFT : MAIN;
   const note = cacheLine(o, runs, cached);

@@ -2,10 +2,14 @@
 // grouping by clip × method × budget, success rates with their intervals,
 // the lift-leg table beside the seed's Table 5, sections of docs/eval.md
 // replaced without touching the rest, and the option defaults.
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
 import { describe, expect, it } from 'vitest';
 
 import { BENCH_TRACKING, benchTrackingSection, groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
-import { parseOptions } from '../../scripts/eval';
+import { parseOptions, seedsToRun } from '../../scripts/eval';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
 const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: null };
@@ -108,6 +112,21 @@ describe('eval options', () => {
     expect(o.seeds).toBe(100);
     expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000] }]);
     expect(parseOptions(['--lift-leg', '--seeds', '3', '--samples', '250']).command).toBe('npm run eval -- --lift-leg --seeds 3 --samples 250');
+  });
+
+  it('--shard i/n splits the seeds between processes that share one --runs DIR: disjoint, covering 1 … M', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'mocon-eval-shard-'));
+    try {
+      expect(seedsToRun(parseOptions(['--lift-leg', '--seeds', '5']))).toEqual([1, 2, 3, 4, 5]);
+      const shards = [0, 1, 2].map((i) => seedsToRun(parseOptions(['--lift-leg', '--seeds', '7', '--runs', dir, '--shard', `${i}/3`])));
+      expect(shards).toEqual([[1, 4, 7], [2, 5], [3, 6]]);
+      expect(shards.flat().sort((a, b) => a - b)).toEqual([1, 2, 3, 4, 5, 6, 7]);
+      expect(() => parseOptions(['--lift-leg', '--shard', '0/2'])).toThrow(/--shard: needs --runs DIR/);
+      expect(() => parseOptions(['--lift-leg', '--runs', dir, '--shard', '2/2'])).toThrow(/--shard 2\/2: i must be in \[0, 1\]/);
+      expect(() => parseOptions(['--lift-leg', '--runs', dir, '--shard', 'half'])).toThrow(/--shard must look like i\/n/);
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
   });
 
   it('--gain-scale and --weights set the tracking character and the cost; the defaults are Table 1 and DEFAULT_WEIGHTS', () => {
