@@ -100,7 +100,7 @@ test('timeline: space, arrows, Home/End, loop and stop at the end; screenshot ex
   expect(problems).toEqual([]);
 });
 
-test('a tracked clip: ghost beside or overlaid; .npz, .json and .bvh exports load back through the file picker', async ({ page }, testInfo) => {
+test('a tracked clip: ghost beside or overlaid; .npz, .json and .bvh exports load back through the file picker, which offers them', async ({ page }, testInfo) => {
   test.setTimeout(120_000);
   const problems = watchProblems(page);
   const n = await openWithClip(page, 30); // 0.25 s at 120 fps: 8 frames at 30 Hz
@@ -129,8 +129,11 @@ test('a tracked clip: ghost beside or overlaid; .npz, .json and .bvh exports loa
     paths.push(testInfo.outputPath(download.suggestedFilename()));
     await download.saveAs(paths.at(-1)!);
   }
+  // the picker's dialog offers every format the app writes (its accept list)
+  const accept = (await page.locator('#file-picker').getAttribute('accept'))!.split(',');
   for (const path of paths) {
     const name = path.split('/').pop()!;
+    expect(accept).toContain(name.slice(name.lastIndexOf('.')));
     await page.locator('#file-picker').setInputFiles(path);
     await expect(page.locator('#motion-name')).toHaveText(name, { timeout: 20_000 });
     await expect(page.locator('#motion-frames')).toHaveText(String(n));
