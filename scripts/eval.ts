@@ -330,7 +330,7 @@ function header(o: Options, seconds: number, cacheNote: string): string[] {
     return `${a}–${b} (${((b - a) / 30).toFixed(1)} s)`;
   };
   return [
-    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} workers), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${o.saved}.${cacheNote}`,
+    `Made by \`${o.command}\` on ${new Date().toISOString().slice(0, 10)} (${cpus().length} × ${cpus()[0]?.model ?? 'CPU'}, ${o.workers} worker${o.workers === 1 ? '' : 's'}), ${seconds.toFixed(0)} s in all; ${o.seeds === 1 ? 'seed 1' : `seeds 1–${o.seeds}`}, K = ${o.saved}.${cacheNote}`,
     '',
     '| clip | what | frames at 30 Hz |',
     '|---|---|---|',
