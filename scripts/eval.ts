@@ -245,7 +245,8 @@ function reportOrder(runs: Run[], o: Options): Run[] {
 /** Seeds 1 … M, or with --shard i/n those s with (s - 1) mod n = i: the shards of one M are disjoint and cover it. */
 export function seedsToRun(o: Pick<Options, 'seeds' | 'shard'>): number[] {
   const all = Array.from({ length: o.seeds }, (_, k) => k + 1);
-  return o.shard ? all.filter((s) => (s - 1) % o.shard!.count === o.shard!.index) : all;
+  const { shard } = o;
+  return shard ? all.filter((s) => (s - 1) % shard.count === shard.index) : all;
 }
 
 async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number }> {
