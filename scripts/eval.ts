@@ -21,9 +21,10 @@ import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
 import { parseShard, type Shard } from '../web/src/batch/manifest';
+import type { RunKey } from '../web/src/batch/sidecar';
 import { runKey } from '../web/src/cli/batch';
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
-import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
+import { loadCoreNode, repoRoot, wasmDir } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
@@ -249,10 +250,28 @@ export function seedsToRun(o: Pick<Options, 'seeds' | 'shard'>): number[] {
   return shard ? all.filter((s) => (s - 1) % shard.count === shard.index) : all;
 }
 
+/**
+ * The main thread keeps the engine it loaded at the start (references,
+ * metrics) while each run's sampler workers load the wasm file again. A
+ * rebuild during an evaluation would mix two engines in one report and keep
+ * a run under a key its metrics were not made with, so every run's key, made
+ * before and again after it is tracked, must name the engine of the first.
+ */
+export function sameEngineGuard(wasmPath: string): (key: RunKey) => void {
+  let first: string | null = null;
+  return (key) => {
+    first ??= key.engine.wasmSha256;
+    if (key.engine.wasmSha256 !== first) {
+      throw new Error(`${wasmPath} changed while the evaluation ran (rebuilt?): stopping; runs finished before are kept with --runs; rerun to do the rest with the new engine`);
+    }
+  };
+}
+
 async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number }> {
   const character = core.buildCharacter();
   const sim = character.simulate();
-  const base = o.runsDir ? cacheBase(core, o, loaded) : null;
+  const base = cacheBase(core, o, loaded);
+  const sameEngine = sameEngineGuard(resolve(wasmDir(), 'mocon_core.wasm'));
   const runs: Run[] = [];
   let cached = 0;
   try {
@@ -267,11 +286,13 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
           if (!m.available) continue;
           for (const samples of spec.budgets) {
             const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true };
-            const key: RunCacheKey | null = base && {
-              format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await runKey(core, settings, base.mjcf, null, false, o.weights),
+            const engineKey = (): Promise<RunKey> => runKey(core, settings, base.mjcf, null, false, o.weights);
+            const key: RunCacheKey = {
+              format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await engineKey(),
               character: o.character, reference, prior: spec.name === 'prior' ? base.prior : null, sources: base.sources,
             };
-            const hit = key && cachedRun(o.runsDir!, key);
+            sameEngine(key.run);
+            const hit = o.runsDir === null ? null : cachedRun(o.runsDir, key);
             if (hit?.run) {
               runs.push(hit.run);
               cached++;
@@ -287,7 +308,8 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
               accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, output: plausibility(r.output), input: plausibility(r.reference),
             };
-            if (key) keepRun(o.runsDir!, key, run);
+            sameEngine(await engineKey());
+            if (o.runsDir !== null) keepRun(o.runsDir, key, run);
             runs.push(run);
             const why = hit && hit.reason !== 'not in the run cache' ? ` (redone: ${hit.reason})` : '';
             process.stderr.write(runLine(run, why));

@@ -2,14 +2,16 @@
 // grouping by clip × method × budget, success rates with their intervals,
 // the lift-leg table beside the seed's Table 5, sections of docs/eval.md
 // replaced without touching the rest, and the option defaults.
-import { mkdtempSync, rmSync } from 'node:fs';
+import { appendFileSync, copyFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
 import { describe, expect, it } from 'vitest';
 
 import { BENCH_TRACKING, benchTrackingSection, groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
-import { parseOptions, seedsToRun } from '../../scripts/eval';
+import { parseOptions, sameEngineGuard, seedsToRun } from '../../scripts/eval';
+import { runKey } from '../../web/src/cli/batch';
+import { loadCoreNode, wasmDir } from '../../web/src/engine/load-node';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
 const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: null };
@@ -125,6 +127,31 @@ describe('eval options', () => {
       expect(() => parseOptions(['--lift-leg', '--runs', dir, '--shard', '2/2'])).toThrow(/--shard 2\/2: i must be in \[0, 1\]/);
       expect(() => parseOptions(['--lift-leg', '--runs', dir, '--shard', 'half'])).toThrow(/--shard must look like i\/n/);
     } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
+  });
+
+  it('stops when the wasm file changes between runs: each run key hashes the file again', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'mocon-eval-engine-'));
+    const saved = process.env.MOCON_WASM_DIR;
+    try {
+      for (const f of ['mocon_core.js', 'mocon_core.wasm']) copyFileSync(join(wasmDir(), f), join(dir, f));
+      process.env.MOCON_WASM_DIR = dir;
+      const core = await loadCoreNode();
+      const c = core.buildCharacter();
+      const key = () => runKey(core, { samples: 8, seed: 1 }, c.mjcf);
+      const wasm = join(dir, 'mocon_core.wasm');
+      const sameEngine = sameEngineGuard(wasm);
+      sameEngine(await key());
+      sameEngine(await key());
+      // a rebuild: still a valid module (an empty custom section named "x"), other bytes
+      appendFileSync(wasm, Uint8Array.of(0, 2, 1, 0x78));
+      const after = await key();
+      expect(() => sameEngine(after)).toThrow(`${wasm} changed while the evaluation ran (rebuilt?): stopping`);
+      c.free();
+    } finally {
+      if (saved === undefined) delete process.env.MOCON_WASM_DIR;
+      else process.env.MOCON_WASM_DIR = saved;
       rmSync(dir, { recursive: true, force: true });
     }
   });
