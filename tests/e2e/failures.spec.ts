@@ -58,5 +58,11 @@ test('frames that fail are listed and marked on the timeline, the result still s
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/);
   await expect(page.locator('#export-npz')).toBeEnabled();
   await expect(page.locator('#messages')).toBeHidden();
+  // The metrics' own test of the run (PHC's: the joints far from the input's)
+  // in words that do not read like the status's "fell" (the pelvis down).
+  const verdict = page.locator('#metrics tbody tr').last().locator('td');
+  await expect(verdict.first()).toHaveText('run');
+  await expect(verdict.last()).toHaveText(/^failed at frame \d+: (joints over 0\.5 m from the input's|the tracker gave up on it)$/);
+  expect(Number(/frame (\d+)/.exec((await verdict.last().textContent())!)![1])).toBeGreaterThanOrEqual(LEAP_AT - 1);
   expect(problems).toEqual([]);
 });
