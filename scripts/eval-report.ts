@@ -187,20 +187,43 @@ export const TABLE5: readonly { method: MethodName; paper: string; rate: number 
   { method: 'gaussian', paper: 'Liu et al. 2010', rate: 0.83 },
 ];
 
-/** Our lift-leg success rates beside the paper's, one row per method and budget. */
+/** "46.1–59.2", or one value when all are the same, "–" when there are none */
+function rangeText(xs: readonly number[], digits: number): string {
+  const v = xs.filter((x) => Number.isFinite(x));
+  if (v.length === 0) return '–';
+  const [lo, hi] = [fmt(Math.min(...v), digits), fmt(Math.max(...v), digits)];
+  return lo === hi ? lo : `${lo}–${hi}`;
+}
+
+/**
+ * Our lift-leg success rates beside the paper's, one row per method and
+ * budget, with what tells the methods apart when the rates do not: where
+ * they fell, how closely and how plausibly they tracked (means and ranges
+ * over the seeds; a run that fell is measured up to its fall).
+ */
 export function liftLegTable(runs: readonly Run[], unavailable: readonly Unavailable[]): string[] {
-  const lines = ['| method (ours) | paper\'s counterpart | paper: success rate | samples | ours: success rate (95 % CI) | runs without a fall | MPJPE mm | s per run |', '|---|---|---:|---:|---|---:|---:|---:|'];
+  const lines = [
+    '| method (ours) | paper\'s counterpart | paper: success rate | samples | ours: success rate (95 % CI) | runs without a fall | falls at | MPJPE mm, mean (range) | max penetration mm | foot skating, output / input | s per run |',
+    '|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|',
+  ];
+  const empty = (paper: string, why: string): string => `| ${paper} | – | ${why} |${' – |'.repeat(6)}`;
   for (const row of TABLE5) {
-    const paper = `${row.paper} | ${(100 * row.rate).toFixed(0)} %`;
+    const paper = `${row.method} | ${row.paper} | ${(100 * row.rate).toFixed(0)} %`;
     const u = unavailable.find((x) => x.method === row.method);
     if (u) {
-      lines.push(`| ${row.method} | ${paper} | – | not run: ${u.reason} | – | – | – |`);
+      lines.push(empty(paper, `not run: ${u.reason}`));
       continue;
     }
     const groups = groupRuns(runs.filter((r) => r.method === row.method));
-    if (groups.length === 0) lines.push(`| ${row.method} | ${paper} | – | not asked for (--methods) | – | – | – |`);
+    if (groups.length === 0) lines.push(empty(paper, 'not asked for (--methods)'));
     for (const g of groups) {
-      lines.push(`| ${row.method} | ${paper} | ${g.samples} | ${rateText(g.runs.map((r) => r.success))} | ${withoutFall(g.runs)} | ${fmt(mean(g.runs.map((r) => r.mpjpeMm)))} | ${fmt(mean(g.runs.map((r) => r.seconds)), 0)} |`);
+      const rs = g.runs;
+      const falls = rs.flatMap((r) => (r.fellAt === null ? [] : [r.fellAt]));
+      const mpjpe = rs.map((r) => r.mpjpeMm);
+      lines.push(
+        `| ${paper} | ${g.samples} | ${rateText(rs.map((r) => r.success))} | ${withoutFall(rs)} | ${rangeText(falls, 0)} | ${fmt(mean(mpjpe))} (${rangeText(mpjpe, 1)}) | ` +
+          `${rangeText(rs.map((r) => r.output.penetrationMaxMm), 1)} | ${fmt(meanOf(rs.map((r) => r.output.skating)), 3)} / ${fmt(meanOf(rs.map((r) => r.input.skating)), 3)} | ${fmt(mean(rs.map((r) => r.seconds)), 0)} |`,
+      );
     }
   }
   return lines;

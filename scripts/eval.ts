@@ -1,7 +1,8 @@
 // npm run eval: tracking quality per clip × method × sample budget over seeds,
 // with the shared metrics, into its sections of docs/eval.md (the rest of the
 // file is left as it is) and docs/eval.json; with --lift-leg the seed's
-// Table 5 protocol into docs/eval-lift-leg.json and its section.
+// Table 5 protocol into docs/eval-lift-leg.json and its section (another
+// --mode: its own section and JSON beside the default mode's, reportPlace).
 //   npm run eval                        clips demo,01_01; gaussian=1000, cmaes=1000, prior=1000/250/100; 10 seeds
 //   npm run eval -- --quick             every method once on a few frames (npm test), into .cache/eval-quick/
 //   npm run eval -- --lift-leg          lift leg, every method at N = 1000, 100 seeds
@@ -76,8 +77,23 @@ const LIFT_LEG_CLIP: ClipDef = {
   load: (com) => liftLegFromBvh(readFileSync(motionFile('Boxing_Toes.bvh'), 'utf8'), com),
 };
 
-const MAIN = { begin: '<!-- eval:begin (scripts/eval.ts) -->', end: '<!-- eval:end -->' };
-const LIFT = { begin: '<!-- lift-leg:begin (scripts/eval.ts --lift-leg) -->', end: '<!-- lift-leg:end -->' };
+/**
+ * Where a report goes: its section of BASE.md (between its markers) and its
+ * JSON beside it. The main tables and the lift leg each have one per control
+ * mode, the default mode's under the plain names, so that a report of
+ * another mode into docs/ stands beside the default's instead of replacing it.
+ */
+export function reportPlace(o: Pick<Options, 'liftLeg' | 'mode' | 'outBase'>): { title: string; begin: string; end: string; json: string } {
+  const other = o.mode === DEFAULT_MODE ? null : o.mode;
+  const name = (o.liftLeg ? 'lift-leg' : 'eval') + (other ? `-${other}` : '');
+  const flags = [o.liftLeg ? '--lift-leg' : '', other ? `--mode ${other}` : ''].filter(Boolean).join(' ');
+  return {
+    title: (o.liftLeg ? 'Lift leg (seed Table 5)' : 'Tracking per clip, method and sample budget') + (other ? `, ${other} mode` : ''),
+    begin: `<!-- ${name}:begin (scripts/eval.ts${flags ? ' ' + flags : ''}) -->`,
+    end: `<!-- ${name}:end -->`,
+    json: `${o.outBase}${o.liftLeg ? '-lift-leg' : ''}${other ? `-${other}` : ''}.json`,
+  };
+}
 
 interface Options {
   quick: boolean;
@@ -389,17 +405,15 @@ async function main(): Promise<void> {
     return;
   }
 
-  const marks = o.liftLeg ? LIFT : MAIN;
+  const place = reportPlace(o);
   const note = cacheLine(o, runs, cached);
-  const body = o.liftLeg
-    ? ['## Lift leg (seed Table 5)', '', ...header(o, seconds, note), ...liftLegTable(runs, unavailable), '', ...runsTable(runs)]
-    : ['## Tracking per clip, method and sample budget', '', ...header(o, seconds, note), ...trackingTables(runs, unavailable)];
-  const section = [marks.begin, ...body, marks.end].join('\n');
+  const tables = o.liftLeg ? [...liftLegTable(runs, unavailable), '', ...runsTable(runs)] : trackingTables(runs, unavailable);
+  const section = [place.begin, `## ${place.title}`, '', ...header(o, seconds, note), ...tables, place.end].join('\n');
   const mdPath = `${o.outBase}.md`;
-  const jsonPath = o.liftLeg ? `${o.outBase}-lift-leg.json` : `${o.outBase}.json`;
+  const jsonPath = place.json;
   mkdirSync(dirname(mdPath), { recursive: true });
   const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
-  writeFileSync(mdPath, replaceSection(md, marks.begin, marks.end, section));
+  writeFileSync(mdPath, replaceSection(md, place.begin, place.end, section));
   const { methods, clips, frames, workers, seeds, command, mode, character, weights, saved } = o;
   const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
   const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, character, weights, costBound, seconds, cachedRuns: cached, unavailable, runs }, null, 1) + '\n';

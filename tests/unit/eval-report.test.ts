@@ -9,7 +9,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
 import { BENCH_TRACKING, benchTrackingSection, groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
-import { parseOptions, sameEngineGuard, seedsToRun } from '../../scripts/eval';
+import { parseOptions, reportPlace, sameEngineGuard, seedsToRun } from '../../scripts/eval';
 import { runKey } from '../../web/src/cli/batch';
 import { loadCoreNode, wasmDir } from '../../web/src/engine/load-node';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
@@ -59,10 +59,12 @@ describe('eval tables', () => {
   it('puts the lift-leg rates beside the paper\'s 97 / 90 / 83 %', () => {
     const lift = [run('lift-leg', 'gaussian', 1000, 1, true), run('lift-leg', 'gaussian', 1000, 2, true), run('lift-leg', 'cmaes', 1000, 1, false)];
     const md = liftLegTable(lift, [{ method: 'prior', reason: 'models/prior.onnx not found' }]).join('\n');
-    expect(md).toContain('| prior | Neural MoCon | 97 % | – | not run: models/prior.onnx not found | – | – | – |');
-    expect(md).toContain('| cmaes | Liu et al. 2015 | 90 % | 1000 | 0/1 = 0 % (0–79 %) | 0/1 | 41.0 | 10 |');
-    expect(md).toContain('| gaussian | Liu et al. 2010 | 83 % | 1000 | 2/2 = 100 % (34–100 %) | 2/2 | 41.5 | 10 |');
-    expect(liftLegTable([], []).join('\n')).toContain('| gaussian | Liu et al. 2010 | 83 % | – | not asked for (--methods) | – | – | – |');
+    expect(md).toContain('| prior | Neural MoCon | 97 % | – | not run: models/prior.onnx not found | – | – | – | – | – | – |');
+    // falls at: the frames where the runs fell; MPJPE: mean (range) over seeds; penetration: range of the runs' max; skating: output / input
+    expect(md).toContain('| cmaes | Liu et al. 2015 | 90 % | 1000 | 0/1 = 0 % (0–79 %) | 0/1 | 14 | 41.0 (41.0) | 5.0 | 0.100 / 0.100 | 10 |');
+    expect(md).toContain('| gaussian | Liu et al. 2010 | 83 % | 1000 | 2/2 = 100 % (34–100 %) | 2/2 | – | 41.5 (41.0–42.0) | 5.0 | 0.100 / 0.100 | 10 |');
+    expect(liftLegTable([], []).join('\n')).toContain('| gaussian | Liu et al. 2010 | 83 % | – | not asked for (--methods) | – | – | – | – | – | – |');
+    for (const line of md.split('\n')) expect(line.split('|')).toHaveLength(13);
   });
 
   it('renders docs/benchmarks.md\'s copy of the success table from docs/eval.json, between its markers, or says why it cannot', () => {
@@ -129,6 +131,25 @@ describe('eval options', () => {
     } finally {
       rmSync(dir, { recursive: true, force: true });
     }
+  });
+
+  it('a report of another control mode has its own section and JSON, so it does not replace the default mode\'s', () => {
+    const place = (...argv: string[]) => reportPlace(parseOptions(argv));
+    // the default (paper) mode keeps the names docs/eval.md has always had
+    expect(place()).toEqual({ title: 'Tracking per clip, method and sample budget', begin: '<!-- eval:begin (scripts/eval.ts) -->', end: '<!-- eval:end -->', json: expect.stringMatching(/docs\/eval\.json$/) });
+    expect(place('--lift-leg')).toMatchObject({ begin: '<!-- lift-leg:begin (scripts/eval.ts --lift-leg) -->', end: '<!-- lift-leg:end -->', json: expect.stringMatching(/docs\/eval-lift-leg\.json$/) });
+    const robust = place('--lift-leg', '--mode', 'robust');
+    expect(robust).toMatchObject({ title: 'Lift leg (seed Table 5), robust mode', begin: '<!-- lift-leg-robust:begin (scripts/eval.ts --lift-leg --mode robust) -->', end: '<!-- lift-leg-robust:end -->' });
+    expect(robust.json).toMatch(/docs\/eval-lift-leg-robust\.json$/);
+    expect(place('--mode', 'robust', '--methods', 'gaussian', '--out', '/tmp/x/e').json).toBe('/tmp/x/e-robust.json');
+    // both sections in one file: each report replaces only its own
+    const paperSection = `${place('--lift-leg').begin}\npaper\n${place('--lift-leg').end}`;
+    let md = replaceSection('# Evaluation\n', place('--lift-leg').begin, place('--lift-leg').end, paperSection);
+    md = replaceSection(md, robust.begin, robust.end, `${robust.begin}\nrobust 1\n${robust.end}`);
+    md = replaceSection(md, robust.begin, robust.end, `${robust.begin}\nrobust 2\n${robust.end}`);
+    expect(md).toContain(paperSection);
+    expect(md).toContain('robust 2');
+    expect(md).not.toContain('robust 1');
   });
 
   it('stops when the wasm file changes between runs: each run key hashes the file again', async () => {
