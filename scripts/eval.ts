@@ -14,6 +14,7 @@
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --workers 1 --shard 0/2   (and 1/2 beside it: one process per core; then without --shard for the report)
+//   npm run eval -- --lift-leg --runs .cache/eval-runs --cached   (tracks nothing: reports the seeds 1 … k whose every run is in the cache)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -118,6 +119,8 @@ interface Options {
   runsDir: string | null;
   /** --shard i/n: track only seeds s with (s - 1) mod n = i into the run cache, and report nothing */
   shard: Shard | null;
+  /** --cached: track nothing; report the first seeds whose every run is in the run cache */
+  cachedOnly: boolean;
   command: string;
 }
 
@@ -180,6 +183,7 @@ export function parseOptions(argv: string[]): Options {
       mode: { type: 'string' },
       runs: { type: 'string' },
       shard: { type: 'string' },
+      cached: { type: 'boolean', default: false },
     },
   });
   const quick = a.quick ?? false;
@@ -217,7 +221,10 @@ export function parseOptions(argv: string[]): Options {
   // shards share their runs through the cache; a report needs all of them
   if (a.shard !== undefined && runsDir === null) throw new Error('--shard: needs --runs DIR (the shards keep their runs there; an invocation without --shard reports them)');
   const shard = a.shard === undefined ? null : parseShard(a.shard);
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, shard, command };
+  const cachedOnly = a.cached ?? false;
+  if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
+  if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -283,12 +290,35 @@ export function sameEngineGuard(wasmPath: string): (key: RunKey) => void {
   };
 }
 
-async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number }> {
+/** A run that --cached looked for and the run cache did not have, and why. */
+interface Missing {
+  seed: number;
+  run: string;
+  reason: string;
+}
+
+/**
+ * --cached: the seeds 1 … k before the first one that lacks a run, so that
+ * every method reports the same seeds; the runs of later seeds are left out.
+ * `lacks` names the runs the next seed needs, `why` adds the cache's reasons.
+ */
+export function completeSeeds(runs: Run[], missing: Missing[], seeds: number): { seeds: number; runs: Run[]; lacks: string; why: string } {
+  if (missing.length === 0) return { seeds, runs, lacks: '', why: `every run of seeds 1–${seeds} is in the cache` };
+  const gap = Math.min(...missing.map((m) => m.seed));
+  const next = missing.filter((m) => m.seed === gap);
+  const lacks = `seed ${gap} lacks ${next.map((m) => m.run).join(', ')}`;
+  const why = `seed ${gap} lacks ${next.map((m) => `${m.run} (${m.reason})`).join(', ')}`;
+  if (gap === 1) throw new Error(`--cached: no seed has every run in the run cache: ${why}`);
+  return { seeds: gap - 1, runs: runs.filter((r) => r.seed < gap), lacks, why };
+}
+
+async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number; missing: Missing[] }> {
   const character = core.buildCharacter();
   const sim = character.simulate();
   const base = cacheBase(core, o, loaded);
   const sameEngine = sameEngineGuard(resolve(wasmDir(), 'mocon_core.wasm'));
   const runs: Run[] = [];
+  const missing: Missing[] = [];
   let cached = 0;
   try {
     for (const clip of o.clips) {
@@ -315,6 +345,10 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               process.stderr.write(runLine(hit.run, ' (run cache)'));
               continue;
             }
+            if (o.cachedOnly) {
+              missing.push({ seed, run: `${clip.name} ${spec.name} N=${samples}`, reason: hit && !hit.run ? hit.reason : 'not in the run cache' });
+              continue;
+            }
             const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...m.hooks, options: o.character, weights: o.weights });
             const r = evaluateTracking(result, ref, sim);
             const run: Run = {
@@ -337,7 +371,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
     sim.free();
     character.free();
   }
-  return { runs: reportOrder(runs, o), cached };
+  return { runs: reportOrder(runs, o), cached, missing };
 }
 
 function characterLine(o: Options): string {
@@ -393,12 +427,23 @@ async function main(): Promise<void> {
   const t0 = performance.now();
   let runs: Run[];
   let cached: number;
+  let missing: Missing[];
   try {
-    ({ runs, cached } = await runAll(core, o, loaded));
+    ({ runs, cached, missing } = await runAll(core, o, loaded));
   } finally {
     for (const m of loaded) if (m.available) await m.release();
   }
   const seconds = (performance.now() - t0) / 1000;
+  let cachedNote = '';
+  let seeds = o.seeds;
+  if (o.cachedOnly) {
+    const complete = completeSeeds(runs, missing, o.seeds);
+    process.stderr.write(`eval: --cached: reporting seeds 1–${complete.seeds} of 1–${o.seeds}: ${complete.why}\n`);
+    runs = complete.runs;
+    cached = runs.length;
+    if (complete.lacks) cachedNote = ` With \`--cached\`, the seeds before the first that lacks a run: ${complete.lacks}.`;
+    seeds = complete.seeds;
+  }
   if (o.shard) {
     process.stdout.write(`shard ${o.shard.index}/${o.shard.count}: ${runs.length} runs (${cached} from the run cache) kept in ${shownPath(o.runsDir!, repoRoot)}, ` +
       `${seconds.toFixed(0)} s; no tables written: the same command without --shard reports every seed from the cache\n`);
@@ -406,15 +451,15 @@ async function main(): Promise<void> {
   }
 
   const place = reportPlace(o);
-  const note = cacheLine(o, runs, cached);
+  const note = cacheLine(o, runs, cached) + cachedNote;
   const tables = o.liftLeg ? [...liftLegTable(runs, unavailable), '', ...runsTable(runs)] : trackingTables(runs, unavailable);
-  const section = [place.begin, `## ${place.title}`, '', ...header(o, seconds, note), ...tables, place.end].join('\n');
+  const section = [place.begin, `## ${place.title}`, '', ...header({ ...o, seeds }, seconds, note), ...tables, place.end].join('\n');
   const mdPath = `${o.outBase}.md`;
   const jsonPath = place.json;
   mkdirSync(dirname(mdPath), { recursive: true });
   const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
   writeFileSync(mdPath, replaceSection(md, place.begin, place.end, section));
-  const { methods, clips, frames, workers, seeds, command, mode, character, weights, saved } = o;
+  const { methods, clips, frames, workers, command, mode, character, weights, saved } = o;
   const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
   const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, character, weights, costBound, seconds, cachedRuns: cached, unavailable, runs }, null, 1) + '\n';
   writeFileSync(jsonPath, json);

@@ -1,15 +1,18 @@
 // The evaluation's run cache (scripts/eval-runs.ts): a kept run comes back
 // only under the key it was kept with; a change to the settings, the
 // reference, the engine or web/src's code is another key; a damaged record
-// is reported, with its file, and redone.
-import { mkdtempSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+// is reported, with its file, and redone. --cached reports the complete
+// seeds from the cache and tracks nothing.
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
-import { parseOptions } from '../../scripts/eval';
+import { completeSeeds, parseOptions } from '../../scripts/eval';
 import { cachedRun, keepRun, referenceSha256, runFile, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from '../../scripts/eval-runs';
 import type { Run } from '../../scripts/eval-report';
+import { repoRoot } from '../../web/src/engine/load-node';
 import type { ReferenceMotion } from '../../web/src/motion/types';
 
 const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: null };
@@ -106,4 +109,45 @@ describe('eval run cache', () => {
     expect(shownPath('/x/c.json', '/a')).toBe('/x/c.json');
     expect(shownPath('/a', '/a')).toBe('/a');
   });
+
+  it('--cached reports seeds 1 … k, those before the first seed that lacks a run, the same for every method', () => {
+    const r = (method: Run['method'], seed: number): Run => ({ ...run, method, seed });
+    const runs = [1, 2, 3, 5].flatMap((s) => [r('gaussian', s), r('cmaes', s)]).concat(r('gaussian', 4));
+    const missing = [{ seed: 4, run: 'lift-leg cmaes N=1000', reason: 'not in the run cache' }, { seed: 6, run: 'lift-leg gaussian N=1000', reason: 'not in the run cache' }];
+    const c = completeSeeds(runs, missing, 6);
+    expect(c.seeds).toBe(3);
+    expect(c.runs.map((x) => `${x.method}${x.seed}`)).toEqual(['gaussian1', 'cmaes1', 'gaussian2', 'cmaes2', 'gaussian3', 'cmaes3']);
+    expect(c.lacks).toBe('seed 4 lacks lift-leg cmaes N=1000');
+    expect(c.why).toBe('seed 4 lacks lift-leg cmaes N=1000 (not in the run cache)');
+    expect(completeSeeds(runs, [], 5)).toMatchObject({ seeds: 5, lacks: '' });
+    expect(() => completeSeeds(runs, [{ seed: 1, run: 'lift-leg prior N=1000', reason: 'x.json: run.seed: expected a number' }], 6))
+      .toThrow('--cached: no seed has every run in the run cache: seed 1 lacks lift-leg prior N=1000 (x.json: run.seed: expected a number)');
+    const d = dir();
+    expect(() => parseOptions(['--lift-leg', '--cached'])).toThrow('--cached: needs --runs DIR');
+    expect(() => parseOptions(['--lift-leg', '--cached', '--runs', d, '--shard', '0/2'])).toThrow('--cached: reports, and a --shard process tracks');
+  });
+
+  it('--cached tracks nothing: a shard keeps seed 1 of 2, the report has seed 1 and says what seed 2 lacks; an empty cache is an error', () => {
+    const d = dir();
+    const evalArgs = ['tsx', 'scripts/eval.ts', '--quick', '--methods', 'gaussian', '--frames', '0:3', '--seeds', '2', '--workers', '1', '--runs', d, '--out', join(d, 'eval')];
+    const evaluate = (...more: string[]) => spawnSync('npx', [...evalArgs, ...more], { cwd: repoRoot, encoding: 'utf8', timeout: 120_000 });
+    const shard = evaluate('--shard', '0/2');
+    expect(shard.status, shard.stderr).toBe(0);
+    const kept = readdirSync(d).filter((f) => f.endsWith('.json'));
+    expect(kept).toHaveLength(1);
+    const report = evaluate('--cached');
+    expect(report.status, report.stderr).toBe(0);
+    expect(report.stderr).toContain('eval: --cached: reporting seeds 1–1 of 1–2: seed 2 lacks demo gaussian N=60 (not in the run cache)');
+    const json = JSON.parse(readFileSync(join(d, 'eval.json'), 'utf8'));
+    expect(json).toMatchObject({ seeds: 1, cachedRuns: 1 });
+    expect(json.runs.map((x: Run) => x.seed)).toEqual([1]);
+    expect(readFileSync(join(d, 'eval.md'), 'utf8')).toContain('seed 1, K = 20. 1 of the 1 runs were taken from the run cache');
+    // nothing was tracked: the cache holds the shard's run only
+    expect(readdirSync(d).filter((f) => f.startsWith('demo-'))).toEqual(kept);
+    const empty = dir();
+    const none = spawnSync('npx', [...evalArgs.slice(0, -4), '--runs', empty, '--out', join(empty, 'eval'), '--cached'], { cwd: repoRoot, encoding: 'utf8', timeout: 120_000 });
+    expect(none.status).toBe(1);
+    expect(none.stderr).toContain('eval: --cached: no seed has every run in the run cache: seed 1 lacks demo gaussian N=60 (not in the run cache)');
+    expect(readdirSync(empty)).toEqual([]);
+  }, 240_000);
 });
