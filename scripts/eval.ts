@@ -253,6 +253,25 @@ function runLine(run: Run, note: string): string {
     `MPJPE ${run.mpjpeMm.toFixed(1)} mm, ${(run.rollouts / (run.frames - 1)).toFixed(0)} rollouts/frame, ${run.seconds.toFixed(1)} s${note}\n`;
 }
 
+/**
+ * Progress of a long evaluation: "[k/n]" before each run's line and, once a
+ * run has been tracked, the time the runs not yet reached would take at this
+ * invocation's pace (runs found in the run cache take none).
+ */
+export function progress(total: number): (trackedSeconds: number | null) => string {
+  let done = 0, tracked = 0, seconds = 0;
+  return (s) => {
+    done++;
+    if (s !== null) {
+      tracked++;
+      seconds += s;
+    }
+    const left = (total - done) * (tracked ? seconds / tracked : 0);
+    const time = left >= 5400 ? `${(left / 3600).toFixed(1)} h` : left >= 90 ? `${Math.ceil(left / 60)} min` : `${Math.ceil(left)} s`;
+    return `[${done}/${total}${left > 0 ? `, about ${time} left if the rest are tracked` : ''}] `;
+  };
+}
+
 /** Runs in report order (clip, method, budget, seed), whatever order they ran in. */
 function reportOrder(runs: Run[], o: Options): Run[] {
   const rank = (r: Run): number[] => {
@@ -320,6 +339,8 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
   const runs: Run[] = [];
   const missing: Missing[] = [];
   let cached = 0;
+  const budgets = o.methods.filter((spec) => loaded.find((x) => x.name === spec.name)!.available).reduce((n, spec) => n + spec.budgets.length, 0);
+  const step = progress(o.clips.length * seedsToRun(o).length * budgets);
   try {
     for (const clip of o.clips) {
       const motion = clip.load(centreOfMassOf(character, sim));
@@ -342,10 +363,11 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
             if (hit?.run) {
               runs.push(hit.run);
               cached++;
-              process.stderr.write(runLine(hit.run, ' (run cache)'));
+              process.stderr.write(step(null) + runLine(hit.run, ' (run cache)'));
               continue;
             }
             if (o.cachedOnly) {
+              step(null);
               missing.push({ seed, run: `${clip.name} ${spec.name} N=${samples}`, reason: hit && !hit.run ? hit.reason : 'not in the run cache' });
               continue;
             }
@@ -362,7 +384,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
             if (o.runsDir !== null) keepRun(o.runsDir, key, run);
             runs.push(run);
             const why = hit && hit.reason !== 'not in the run cache' ? ` (redone: ${hit.reason})` : '';
-            process.stderr.write(runLine(run, why));
+            process.stderr.write(step(run.seconds) + runLine(run, why));
           }
         }
       }

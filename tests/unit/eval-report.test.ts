@@ -9,7 +9,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
 import { BENCH_TRACKING, benchTrackingSection, groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
-import { parseOptions, reportPlace, sameEngineGuard, seedsToRun } from '../../scripts/eval';
+import { parseOptions, progress, reportPlace, sameEngineGuard, seedsToRun } from '../../scripts/eval';
 import { runKey } from '../../web/src/cli/batch';
 import { loadCoreNode, wasmDir } from '../../web/src/engine/load-node';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
@@ -150,6 +150,17 @@ describe('eval options', () => {
     expect(md).toContain(paperSection);
     expect(md).toContain('robust 2');
     expect(md).not.toContain('robust 1');
+  });
+
+  it('counts the runs and says how long the rest would take at the pace of the runs it tracked, not of those from the cache', () => {
+    const step = progress(4);
+    expect(step(null)).toBe('[1/4] ');
+    expect(step(100)).toBe('[2/4, about 4 min left if the rest are tracked] ');
+    expect(step(null)).toBe('[3/4, about 2 min left if the rest are tracked] ');
+    expect(step(300)).toBe('[4/4] ');
+    expect(progress(3)(9.5)).toBe('[1/3, about 19 s left if the rest are tracked] ');
+    const long = progress(300);
+    expect(long(216)).toBe('[1/300, about 17.9 h left if the rest are tracked] ');
   });
 
   it('stops when the wasm file changes between runs: each run key hashes the file again', async () => {
