@@ -80,6 +80,9 @@ export function runFile(dir: string, key: RunCacheKey): string {
   return join(dir, `${key.clip}-${key.method}-${s.samples}-seed${s.seed}-${sha256Hex(canonicalJson(key)).slice(0, 16)}.json`);
 }
 
+/** The reason a lookup gives when the run was never kept (anything else: the kept file was unusable). */
+export const NOT_CACHED = 'not in the run cache';
+
 export type CacheLookup = { run: Run } | { run: null; reason: string };
 
 /**
@@ -89,7 +92,7 @@ export type CacheLookup = { run: Run } | { run: null; reason: string };
  */
 export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
   const path = runFile(dir, key);
-  if (!existsSync(path)) return { run: null, reason: 'not in the run cache' };
+  if (!existsSync(path)) return { run: null, reason: NOT_CACHED };
   const where = shownPath(path, process.cwd());
   let record: { format?: unknown; key?: unknown; run?: Partial<Run> };
   try {

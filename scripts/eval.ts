@@ -41,7 +41,7 @@ import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
-import { cachedRun, keepRun, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
+import { cachedRun, keepRun, NOT_CACHED, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
 import { BENCH_TRACKING, benchTrackingSection, liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
@@ -368,7 +368,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
             }
             if (o.cachedOnly) {
               step(null);
-              missing.push({ seed, run: `${clip.name} ${spec.name} N=${samples}`, reason: hit && !hit.run ? hit.reason : 'not in the run cache' });
+              missing.push({ seed, run: `${clip.name} ${spec.name} N=${samples}`, reason: hit && !hit.run ? hit.reason : NOT_CACHED });
               continue;
             }
             const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...m.hooks, options: o.character, weights: o.weights });
@@ -383,7 +383,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
             sameEngine(await engineKey());
             if (o.runsDir !== null) keepRun(o.runsDir, key, run);
             runs.push(run);
-            const why = hit && hit.reason !== 'not in the run cache' ? ` (redone: ${hit.reason})` : '';
+            const why = hit && hit.reason !== NOT_CACHED ? ` (redone: ${hit.reason})` : '';
             process.stderr.write(step(run.seconds) + runLine(run, why));
           }
         }
