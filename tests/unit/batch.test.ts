@@ -131,6 +131,20 @@ describe('run key', () => {
     expect(robust.engine.characterSha256).not.toBe(paper.engine.characterSha256);
     expect({ ...robust.engine, characterSha256: null }).toEqual({ ...paper.engine, characterSha256: null });
   });
+
+  it('holds the lineage ρ of --lineage; at 0 it has none, as the sidecars written before it', async () => {
+    const core = await loadCoreNode();
+    const ch = core.buildCharacter();
+    try {
+      const keyOf = (lineage?: string) => runKey(core, trackSettings({ samples: '100', seed: '3', lineage }, 1).settings, ch.mjcf);
+      const json = async (lineage?: string) => JSON.parse(JSON.stringify(await keyOf(lineage))) as RunKey;
+      expect(Object.keys((await json()).settings)).not.toContain('lineage');
+      expect(await json('0')).toEqual(await json());
+      expect((await json('0.9')).settings.lineage).toBe(0.9);
+    } finally {
+      ch.free();
+    }
+  });
 });
 
 describe('sidecars and completeness', () => {

@@ -139,7 +139,7 @@ describe('online CMA-ES in the tracker', () => {
         qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), starts: 2, states, keep: 4,
       };
       // N = 60, K = 4: 4 runs of 2 generations, alternating over the 2 start states
-      const out = await cmaesSampler()({ ref, pool, base, samples: 60 });
+      const out = await cmaesSampler()({ ref, pool, base, samples: 60, lineage: new Float64Array(2 * 51) });
       expect(out.records.map((r) => r[RECORD.sample])).toEqual([0, 1, 2, 3]);
       expect(out.records.map((r) => r[RECORD.start])).toEqual([0, 1, 0, 1]);
       expect(out.evaluated).toBe(4 * (6 * 2 + 1));

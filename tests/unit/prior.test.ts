@@ -64,8 +64,8 @@ describe('prior inputs and outputs', () => {
 
   it('gives finite means and positive stds per start state, the same bits on every call', async () => {
     const dist = priorDistribution((x) => model.run(x));
-    const a = await dist(ref, 60, startStates(60, 20), 20);
-    const b = await dist(ref, 60, startStates(60, 20), 20);
+    const a = await dist(ref, 60, startStates(60, 20), 20, new Float64Array(20 * 51));
+    const b = await dist(ref, 60, startStates(60, 20), 20, new Float64Array(20 * 51));
     expect(a.mean.length).toBe(20 * 51);
     expect(a.mean.every(Number.isFinite)).toBe(true);
     expect(a.std.every((s) => s > 0 && s < 3)).toBe(true);

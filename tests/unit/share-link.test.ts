@@ -8,9 +8,9 @@ import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/shar
 import { defaultSettings } from '../../web/src/ui/settings';
 import type { ModeName } from '../../web/src/tracking/modes';
 
-const state = (prior: boolean, refine = false, mode: ModeName = 'paper'): ShareState => ({
+const state = (prior: boolean, refine = false, mode: ModeName = 'paper', lineage = 0): ShareState => ({
   source: { kind: 'demo' },
-  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior, refine, mode },
+  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior, refine, mode, lineage },
   run: true,
 });
 
@@ -60,5 +60,20 @@ describe('share link', () => {
     expect(defaultSettings(true)).toMatchObject({ mode: 'paper', saved: 20 });
     expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&mode=fast', false))
       .toThrow("shared link: mode: one of paper, robust expected, got 'fast'");
+  });
+
+  it('carries the lineage ρ; links without it draw offsets afresh; a bad one, or one beside the prior, names the field', () => {
+    const text = encodeShare(state(false, false, 'robust', 0.9));
+    expect(text).toContain('lineage=0.9');
+    expect(decodeShare(text, true)).toEqual(state(false, false, 'robust', 0.9));
+    expect(encodeShare(state(false))).not.toContain('lineage');
+    const plain = '#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&prior=0';
+    expect(decodeShare(plain, false)!.settings.lineage).toBe(0);
+    expect(defaultSettings(true).lineage).toBe(0);
+    for (const bad of ['1', '-0.1', 'x', '', 'NaN', 'Infinity']) {
+      expect(() => decodeShare(`${plain}&lineage=${bad}`, false)).toThrow(`shared link: lineage: must be a number in [0, 0.99], got '${bad}'`);
+    }
+    expect(() => decodeShare(`${plain.replace('prior=0', 'prior=1')}&lineage=0.9`, true))
+      .toThrow(/^shared link: lineage: applies to Gaussian sampling: switch the prior off/);
   });
 });

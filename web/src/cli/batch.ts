@@ -71,6 +71,8 @@ export async function runKey(
       ...s, last: Number.isFinite(s.last) ? s.last : null, costBound: Number.isFinite(s.costBound) ? s.costBound : null,
       // only the evaluation stops at a fall; off: no key (earlier sidecars stay complete)
       stopAtFall: s.stopAtFall || undefined,
+      // offsets drawn afresh (lineage 0): no key (earlier sidecars stay complete)
+      lineage: s.lineage || undefined,
       weights, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
       // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
       scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,

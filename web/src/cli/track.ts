@@ -17,7 +17,7 @@ import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
 import { DEFAULT_MODE, fallHint, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeControl, type ModeName } from '../tracking/modes';
-import { DEFAULT_SETTINGS, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { DEFAULT_SETTINGS, MAX_LINEAGE, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
 import { refineChange } from './refine';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import type { Core } from '../engine/core';
@@ -39,11 +39,21 @@ export interface TrackOptions {
   scene?: string;
   /** --refine: refine the tracked frames kinematically first (seed Sec. 1.5) */
   refine?: boolean;
+  /** --lineage RHO: offsets that follow their lineage (Gaussian sampling only); absent: 0 */
+  lineage?: string;
 }
 
 function int(name: string, v: string, min: number, max: number): number {
   const n = Number(v);
   if (!Number.isInteger(n) || n < min || n > max) throw new Error(`--${name} must be an integer in [${min}, ${max}], got '${v}'`);
+  return n;
+}
+
+/** --lineage: ρ in [0, MAX_LINEAGE]. */
+export function parseLineage(v: string | undefined): number {
+  if (v === undefined) return 0;
+  const n = Number(v);
+  if (v.trim() === '' || !(n >= 0 && n <= MAX_LINEAGE)) throw new Error(`--lineage must be a number in [0, ${MAX_LINEAGE}] (e.g. 0.9), got '${v}'`);
   return n;
 }
 
@@ -63,7 +73,7 @@ export function parseFrames(v: string | undefined): [number, number] {
  * checked (shared with `mocon batch`); `settings` is under the mode already.
  */
 export function trackSettings(
-  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode'>, defaultWorkers = availableParallelism(),
+  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode' | 'lineage'>, defaultWorkers = availableParallelism(),
 ): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; mode: ModeName; control: ModeControl; workers: number } {
   const mode = modeNamed(o.mode ?? DEFAULT_MODE, '--mode');
   const samples = int('samples', o.samples, 1, 1_000_000);
@@ -72,8 +82,9 @@ export function trackSettings(
   const seed = int('seed', o.seed, 0, 2 ** 31 - 1);
   const workers = int('workers', o.workers ?? String(defaultWorkers), 1, 64);
   const [first, last] = parseFrames(o.frames);
-  const run = underMode(mode, { samples, saved, seed, first, last });
-  return { settings: { ...run.settings, samples, saved, seed, first, last }, mode, control: { options: run.options, weights: run.weights }, workers };
+  const lineage = parseLineage(o.lineage);
+  const run = underMode(mode, { samples, saved, seed, first, last, lineage });
+  return { settings: { ...run.settings, samples, saved, seed, first, last, lineage }, mode, control: { options: run.options, weights: run.weights }, workers };
 }
 
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
@@ -126,6 +137,10 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   // Before the prior and the pool start: a bad scene stops the run at once, nothing written.
   const scene = o.scene === undefined ? null : await sceneFromArg(core, o.scene, (p) => readFileSync(p));
   const prior = await nodePrior(o.prior);
+  if (settings.lineage && prior.distribution) {
+    await prior.release();
+    throw new Error(`--lineage ${settings.lineage}: applies to Gaussian sampling, not to the prior (${prior.label}), which was trained on offsets drawn afresh each frame: add --no-prior (docs/tracking.md)`);
+  }
   const session = await withGracefulStop('stopping after this frame', log, (signal) =>
     trackWithProgress(core, motion, settings, workers, { quiet: o.quiet, signal, distribution: prior.distribution, scene, refine: o.refine, control }))
     .finally(() => prior.release());
@@ -154,7 +169,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
       ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
       ` | ${o.out}\nmode: ${modeSummary(mode, settings.saved)}` +
       (hint ? `\nhint: ${hint}: --mode robust` : '') +
-      `\nsampling: ${prior.label}\nscene: ${sceneSummary(scene)}${balanceLine}` +
+      `\nsampling: ${prior.label}${settings.lineage ? `, offsets following their lineage (ρ ${settings.lineage})` : ''}\nscene: ${sceneSummary(scene)}${balanceLine}` +
       (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
       `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
@@ -167,7 +182,8 @@ export function trackerOptions(cmd: Command): Command {
     .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
     .option('--saved <k>', `saved start states per frame (default: ${MODE_NAMES.map((m) => `${MODES[m].saved} in ${m} mode`).join(', ')})`)
     .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))
-    .option('--mode <mode>', `control mode: ${MODE_NAMES.join(' or ')} (docs/tracking.md, "Control modes")`, DEFAULT_MODE);
+    .option('--mode <mode>', `control mode: ${MODE_NAMES.join(' or ')} (docs/tracking.md, "Control modes")`, DEFAULT_MODE)
+    .option('--lineage <rho>', 'Gaussian sampling: keep this share of the offset that made each start state (0 to 0.99; 0.9: smoother output, a few mm more MPJPE; docs/tracking.md)');
 }
 
 export function registerTrack(program: Command): void {

@@ -46,23 +46,51 @@ export interface TrackSettings {
    * tracking goes on so the output covers the whole range (the CLI, the app)
    */
   stopAtFall: boolean;
+  /**
+   * ρ in [0, 1): how much of the offset that made each start state its next
+   * samples keep (Gaussian sampling only). 0 draws every frame afresh (the
+   * seed's SAMCON); 0.9 makes the output smoother at the price of a few mm
+   * MPJPE (docs/tracking.md, "Offsets that follow their lineage").
+   */
+  lineage: number;
 }
 
 export const DEFAULT_SETTINGS: TrackSettings = {
   samples: 1000, saved: 20, seed: 1, first: 0, last: Infinity,
-  costBound: 25, fallDrop: 0.35, rollback: 5, retries: 2, stopAtFall: false,
+  costBound: 25, fallDrop: 0.35, rollback: 5, retries: 2, stopAtFall: false, lineage: 0,
 };
 
-/** Sampling distribution per start state: mean and std of the 51-D offset (K × 51 each). */
-export type Distribution = (ref: TrackingReference, frame: number, states: Float64Array, k: number) => Promise<{ mean: Float64Array; std: Float64Array }> | { mean: Float64Array; std: Float64Array };
+/**
+ * Sampling distribution per start state: mean and std of the 51-D offset
+ * (K × 51 each). `lineage` holds the offset that made each start state
+ * (K × 51; zeros for the state taken from the reference).
+ */
+export type Distribution = (ref: TrackingReference, frame: number, states: Float64Array, k: number, lineage: Float64Array) => Promise<{ mean: Float64Array; std: Float64Array }> | { mean: Float64Array; std: Float64Array };
 
-export function gaussianAroundReference(std: Record<string, [number, number, number]> = DEFAULT_STD): Distribution {
-  return (ref, _frame, _states, k) => {
+/** The largest lineage ρ the tracker takes: at 1 the offsets would never change. */
+export const MAX_LINEAGE = 0.99;
+
+/**
+ * A Gaussian around the reference, `std` per joint. With ρ > 0 its mean is ρ
+ * × the offset that made the start state and its spread std × √(1 − ρ²): the
+ * same spread over a run, but consecutive PD targets along a lineage move by
+ * about √(2 − 2ρ) std instead of √2 std (an AR(1) process per lineage).
+ */
+export function gaussianAroundReference(std: Record<string, [number, number, number]> = DEFAULT_STD, rho = 0): Distribution {
+  if (!(rho >= 0 && rho <= MAX_LINEAGE)) throw new Error(`lineage: a number in [0, ${MAX_LINEAGE}] expected, got ${rho}`);
+  const shrink = Math.sqrt(1 - rho * rho);
+  return (ref, _frame, _states, k, lineage) => {
     const one = new Float64Array(TARGET_DOF);
     ref.description.joints.forEach((j, i) => one.set(std[j.name] ?? [0, 0, 0], 3 * i));
     const s = new Float64Array(k * TARGET_DOF);
     for (let i = 0; i < k; i++) s.set(one, i * TARGET_DOF);
-    return { mean: new Float64Array(k * TARGET_DOF), std: s };
+    const mean = new Float64Array(k * TARGET_DOF);
+    // ρ = 0 leaves mean and std untouched: the same bits as before lineages existed
+    if (rho > 0) {
+      for (let i = 0; i < mean.length; i++) mean[i] = rho * lineage[i];
+      for (let i = 0; i < s.length; i++) s[i] *= shrink;
+    }
+    return { mean, std: s };
   };
 }
 
@@ -123,6 +151,8 @@ export interface FrameJob {
   base: Omit<RunMessage, 'id' | 'type' | 'first' | 'count' | 'mean' | 'std'>;
   /** the sample budget of this attempt (N, doubled on retries) */
   samples: number;
+  /** the offset that made each start state (K × 51; zeros for the state taken from the reference) */
+  lineage: Float64Array;
 }
 
 /** What a frame's sampling gives the selection: end-state records (RECORD layout) and the rollouts it simulated. */
@@ -148,8 +178,8 @@ export interface TrackHooks {
 
 /** N samples split over the K start states, drawn from `distribution`, in batches over the pool. */
 export function distributionSampler(distribution: Distribution): FrameSampler {
-  return async ({ ref, pool, base, samples }) => {
-    const { mean, std } = await distribution(ref, base.frame - 1, base.states, base.starts);
+  return async ({ ref, pool, base, samples, lineage }) => {
+    const { mean, std } = await distribution(ref, base.frame - 1, base.states, base.starts, lineage);
     // several batches per worker so uneven rollouts (contacts cost more) even out
     const chunks = Math.min(samples, pool.size * 8);
     const ranges = Array.from({ length: chunks }, (_, c) => {
@@ -176,7 +206,10 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
   if (!(settings.samples >= 1 && settings.saved >= 1 && settings.saved <= settings.samples)) {
     throw new Error(`samples (${settings.samples}) and saved states (${settings.saved}) must satisfy 1 <= saved <= samples`);
   }
-  const frameSampler = hooks.sampler ?? distributionSampler(hooks.distribution ?? gaussianAroundReference());
+  if (settings.lineage !== 0 && (hooks.sampler || hooks.distribution)) {
+    throw new Error(`lineage ${settings.lineage}: applies to the tracker's own Gaussian sampling, not to a prior or another method (docs/tracking.md)`);
+  }
+  const frameSampler = hooks.sampler ?? distributionSampler(hooks.distribution ?? gaussianAroundReference(DEFAULT_STD, settings.lineage));
   const S = pool.stateSize;
   const t0 = performance.now();
 
@@ -212,7 +245,11 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
       qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
       stepQuats, starts: k, states, keep: settings.saved,
     };
-    const { records: pooled, costs, evaluated: simulated } = await frameSampler({ ref, pool, base, samples });
+    const lineage = new Float64Array(k * TARGET_DOF);
+    elites.forEach((e, i) => {
+      if (e.record) lineage.set(e.record.subarray(RECORD.offset, RECORD.offset + TARGET_DOF), i * TARGET_DOF);
+    });
+    const { records: pooled, costs, evaluated: simulated } = await frameSampler({ ref, pool, base, samples, lineage });
     evaluated += simulated;
 
     // K best over all batches; equal costs ordered by sample id, so the split

@@ -5,6 +5,7 @@
 // number of saved states into that field.
 
 import { DEFAULT_MODE, MODES, isModeName, modeSummary, unknownMode, type ModeName } from '../tracking/modes';
+import { MAX_LINEAGE } from '../tracking/tracker';
 import { input, select } from './dom';
 
 export interface Settings {
@@ -20,10 +21,12 @@ export interface Settings {
   refine: boolean;
   /** control mode (web/src/tracking/modes.ts; `mocon track --mode`) */
   mode: ModeName;
+  /** offsets that follow their lineage, ρ (Gaussian sampling only; `mocon track --lineage`) */
+  lineage: number;
 }
 
 export const defaultSettings = (priorAvailable: boolean): Settings =>
-  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: priorAvailable, refine: false, mode: DEFAULT_MODE });
+  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: priorAvailable, refine: false, mode: DEFAULT_MODE, lineage: 0 });
 
 export class SettingsError extends Error {
   constructor(readonly field: string, message: string) {
@@ -40,6 +43,12 @@ function int(field: string, v: string, min: number, max: number): number {
   return n;
 }
 
+function fraction(field: string, v: string, max: number): number {
+  const n = Number(v.trim());
+  if (v.trim() === '' || !(n >= 0 && n <= max)) throw new SettingsError(field, `must be a number in [0, ${max}], got '${v}'`);
+  return n;
+}
+
 /** "A:B", inclusive, B > A. */
 export function parseFrameRange(field: string, v: string): [number, number] {
   const m = /^\s*(\d+)\s*:\s*(\d+)\s*$/.exec(v);
@@ -51,7 +60,10 @@ export function parseFrameRange(field: string, v: string): [number, number] {
   return [a, b];
 }
 
-/** What a form or a link gives; prior and refine: '1', '0', or null for the default; mode: a mode's name or null for the default. */
+/**
+ * What a form or a link gives; prior and refine: '1', '0', or null for the
+ * default; mode: a mode's name or null for the default; lineage: ρ or null for 0.
+ */
 export interface RawSettings {
   samples: string;
   saved: string;
@@ -60,6 +72,7 @@ export interface RawSettings {
   prior: string | null;
   refine: string | null;
   mode: string | null;
+  lineage: string | null;
 }
 
 /** Checks a full settings object (from the form or a link). */
@@ -76,7 +89,11 @@ export function validateSettings(raw: RawSettings, priorAvailable: boolean, pref
   }
   if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new SettingsError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
   if (raw.mode !== null && !isModeName(raw.mode)) throw new SettingsError(`${prefix}mode`, unknownMode(raw.mode));
-  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? DEFAULT_MODE };
+  const lineage = raw.lineage === null ? 0 : fraction(`${prefix}lineage`, raw.lineage, MAX_LINEAGE);
+  if (lineage > 0 && prior) {
+    throw new SettingsError(`${prefix}lineage`, 'applies to Gaussian sampling: switch the prior off (it was trained on offsets drawn afresh each frame), or set 0');
+  }
+  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? DEFAULT_MODE, lineage };
 }
 
 /** The settings the tracker takes (the prior, the refinement and the mode travel in the request on their own). */
@@ -95,6 +112,7 @@ export class SettingsForm {
     prior: input('track-prior'),
     refine: input('track-refine'),
     mode: select('track-mode'),
+    lineage: input('track-lineage'),
   };
 
   constructor(readonly priorAvailable: boolean) {
@@ -121,7 +139,7 @@ export class SettingsForm {
     const f = this.fields;
     return validateSettings({
       samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value, prior: f.prior.checked ? '1' : '0',
-      refine: f.refine.checked ? '1' : '0', mode: f.mode.value,
+      refine: f.refine.checked ? '1' : '0', mode: f.mode.value, lineage: f.lineage.value,
     }, this.priorAvailable);
   }
 
@@ -133,6 +151,7 @@ export class SettingsForm {
     this.fields.prior.checked = s.prior;
     this.fields.refine.checked = s.refine;
     this.fields.mode.value = s.mode;
+    this.fields.lineage.value = String(s.lineage);
     this.describeMode();
   }
 

@@ -6,7 +6,8 @@
 //   #v=1&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
 // `scene=stairs|box|slope` names a preset scene (absent: the flat ground); a
 // dropped scene mesh is not carried (it stays on the user's machine).
-// `mode=robust` names the control mode (absent: the default, paper).
+// `mode=robust` names the control mode (absent: the default, paper);
+// `lineage=0.9` the offsets' lineage ρ (absent: 0).
 import { deflateSync, inflateSync } from 'fflate';
 
 import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
@@ -78,12 +79,13 @@ export function encodeShare(state: ShareState): string {
   p.set('prior', s.prior ? '1' : '0');
   if (s.refine) p.set('refine', '1');
   if (s.mode !== DEFAULT_MODE) p.set('mode', s.mode);
+  if (s.lineage !== 0) p.set('lineage', String(s.lineage));
   if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'scene', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'scene', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -122,7 +124,7 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   let settings: Settings;
   try {
     settings = validateSettings(
-      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine'), mode: p.get('mode') },
+      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine'), mode: p.get('mode'), lineage: p.get('lineage') },
       priorAvailable);
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
