@@ -7,7 +7,7 @@ import { resolve } from 'node:path';
 
 import { expect, test } from '@playwright/test';
 
-import { bvhHead, cliDemoHash, contextLost, dropFile, pngStats, watchProblems } from './helpers';
+import { bvhHead, cliDemoHash, contextLost, dropFile, expectLinkReproduces, fillTrackForm, pngStats, watchProblems } from './helpers';
 
 const settings = { samples: '48', saved: '6', seed: '7', frames: '0:29' };
 
@@ -30,10 +30,7 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await expect(page.locator('#track-prior')).toBeChecked({ checked: priorBuilt });
   await expect(page.locator('#track-prior')).toBeEnabled({ enabled: priorBuilt });
 
-  await page.fill('#track-samples', settings.samples);
-  await page.fill('#track-saved', settings.saved);
-  await page.fill('#track-seed', settings.seed);
-  await page.fill('#track-frames', settings.frames);
+  await fillTrackForm(page, settings);
   await page.click('#track-start');
   await expect(page.locator('#track-status')).toHaveText(/frames\/s · ETA/, { timeout: 30_000 });
   // The candidates of the frame and their legend (saved = 6 < 8 bodies asked for).
@@ -95,17 +92,13 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await expect(page.locator('#messages')).toBeHidden();
   expect(problems).toEqual([]);
 
-  const fresh = await context.newPage();
-  const freshProblems = watchProblems(fresh);
-  await fresh.goto(link);
-  await expect(fresh.locator('#track-samples')).toHaveValue(settings.samples);
-  await expect(fresh.locator('#track-saved')).toHaveValue(settings.saved);
-  await expect(fresh.locator('#track-seed')).toHaveValue(settings.seed);
-  await expect(fresh.locator('#track-frames')).toHaveValue(settings.frames);
-  await expect(fresh.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
-  await expect(fresh.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
-  expect(await fresh.locator('#track-hash').textContent()).toBe(expected);
-  expect(freshProblems).toEqual([]);
+  await expectLinkReproduces(context, link, expected, async (fresh) => {
+    await expect(fresh.locator('#track-samples')).toHaveValue(settings.samples);
+    await expect(fresh.locator('#track-saved')).toHaveValue(settings.saved);
+    await expect(fresh.locator('#track-seed')).toHaveValue(settings.seed);
+    await expect(fresh.locator('#track-frames')).toHaveValue(settings.frames);
+    await expect(fresh.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  });
 });
 
 test('a dropped BVH loads and shows its frame count; a corrupt one shows an error and keeps it', async ({ page }) => {

@@ -1,11 +1,12 @@
 // Shared pieces of the browser suites: the CLI's hash for the same inputs,
+// filling the track form, a shared link reopened in a fresh page,
 // console/page errors, and PNG statistics decoded by the page itself.
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 
-import { expect, type Page } from '@playwright/test';
+import { expect, type BrowserContext, type Page } from '@playwright/test';
 
 export interface TrackInputs {
   samples: string;
@@ -22,6 +23,36 @@ export function cliDemoHash(s: TrackInputs, extra: string[] = []): string {
   const m = /result hash ([0-9a-f]{64})/.exec(r.stderr);
   if (!m) throw new Error(`the CLI printed no hash (exit ${r.status}): ${r.stderr}`);
   return m[1];
+}
+
+/** Fills the track form's samples, saved states, seed and frames. */
+export async function fillTrackForm(page: Page, s: TrackInputs): Promise<void> {
+  await page.fill('#track-samples', s.samples);
+  await page.fill('#track-saved', s.saved);
+  await page.fill('#track-seed', s.seed);
+  await page.fill('#track-frames', s.frames);
+}
+
+/** Waits for the run's result hash and checks it is `expected`. */
+export async function expectResultHash(page: Page, expected: string): Promise<void> {
+  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
+  expect(await page.locator('#track-hash').textContent()).toBe(expected);
+}
+
+/**
+ * Opens the page's shared link in a fresh page: `restored` checks the form
+ * it shows, then the run the link starts must give `expected`, with no
+ * console or page error.
+ */
+export async function expectLinkReproduces(
+  context: BrowserContext, link: string, expected: string, restored: (fresh: Page) => Promise<void>,
+): Promise<void> {
+  const fresh = await context.newPage();
+  const problems = watchProblems(fresh);
+  await fresh.goto(link);
+  await restored(fresh);
+  await expectResultHash(fresh, expected);
+  expect(problems).toEqual([]);
 }
 
 /** Collects console errors and uncaught page errors from now on. */

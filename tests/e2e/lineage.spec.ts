@@ -4,7 +4,7 @@
 // field named, and nothing starts.
 import { expect, test } from '@playwright/test';
 
-import { cliDemoHash, watchProblems } from './helpers';
+import { cliDemoHash, expectLinkReproduces, expectResultHash, fillTrackForm, watchProblems } from './helpers';
 
 const settings = { samples: '32', saved: '4', seed: '2', frames: '0:5' };
 
@@ -17,10 +17,7 @@ test('lineage 0.9: = CLI hash with --lineage 0.9, differs from 0, restored from 
   await page.goto('/');
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
   await expect(page.locator('#track-lineage')).toHaveValue('0'); // the default, as in the CLI
-  await page.fill('#track-samples', settings.samples);
-  await page.fill('#track-saved', settings.saved);
-  await page.fill('#track-seed', settings.seed);
-  await page.fill('#track-frames', settings.frames);
+  await fillTrackForm(page, settings);
   await page.fill('#track-lineage', '0.9');
 
   const priorBuilt = await page.locator('#track-prior').isEnabled();
@@ -32,18 +29,13 @@ test('lineage 0.9: = CLI hash with --lineage 0.9, differs from 0, restored from 
     await page.uncheck('#track-prior');
   }
   await page.click('#track-start');
-  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
-  expect(await page.locator('#track-hash').textContent()).toBe(expected);
+  await expectResultHash(page, expected);
 
   const link = await page.locator('#share-url').inputValue();
   expect(link).toContain('lineage=0.9');
   expect(problems).toEqual([]);
 
-  const fresh = await context.newPage();
-  const freshProblems = watchProblems(fresh);
-  await fresh.goto(link);
-  await expect(fresh.locator('#track-lineage')).toHaveValue('0.9');
-  await expect(fresh.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
-  expect(await fresh.locator('#track-hash').textContent()).toBe(expected);
-  expect(freshProblems).toEqual([]);
+  await expectLinkReproduces(context, link, expected, async (fresh) => {
+    await expect(fresh.locator('#track-lineage')).toHaveValue('0.9');
+  });
 });

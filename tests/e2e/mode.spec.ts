@@ -3,7 +3,7 @@
 // result hash, not the paper mode's), and the mode travels in the shared link.
 import { expect, test } from '@playwright/test';
 
-import { cliDemoHash, watchProblems } from './helpers';
+import { cliDemoHash, expectLinkReproduces, expectResultHash, fillTrackForm, watchProblems } from './helpers';
 
 const settings = { samples: '32', saved: '4', seed: '2', frames: '0:5' };
 
@@ -20,25 +20,17 @@ test('robust mode: = CLI hash with --mode robust, differs from paper, restored f
   await page.selectOption('#track-mode', 'robust');
   await expect(page.locator('#track-saved')).toHaveValue('400');
   await expect(page.locator('#track-mode')).toHaveAttribute('title', /^robust \(Table 1 gains × 2, 400 saved states, .*only a fall fails a frame\)$/);
-  await page.fill('#track-samples', settings.samples);
-  await page.fill('#track-saved', settings.saved);
-  await page.fill('#track-seed', settings.seed);
-  await page.fill('#track-frames', settings.frames);
+  await fillTrackForm(page, settings);
   if (await page.locator('#track-prior').isEnabled()) await page.uncheck('#track-prior');
   await page.click('#track-start');
-  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
-  expect(await page.locator('#track-hash').textContent()).toBe(expected);
+  await expectResultHash(page, expected);
 
   const link = await page.locator('#share-url').inputValue();
   expect(link).toContain('mode=robust');
   expect(problems).toEqual([]);
 
-  const fresh = await context.newPage();
-  const freshProblems = watchProblems(fresh);
-  await fresh.goto(link);
-  await expect(fresh.locator('#track-mode')).toHaveValue('robust');
-  await expect(fresh.locator('#track-saved')).toHaveValue(settings.saved);
-  await expect(fresh.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
-  expect(await fresh.locator('#track-hash').textContent()).toBe(expected);
-  expect(freshProblems).toEqual([]);
+  await expectLinkReproduces(context, link, expected, async (fresh) => {
+    await expect(fresh.locator('#track-mode')).toHaveValue('robust');
+    await expect(fresh.locator('#track-saved')).toHaveValue(settings.saved);
+  });
 });

@@ -4,7 +4,7 @@
 // readable error that keeps the scene in use.
 import { expect, test, type Page } from '@playwright/test';
 
-import { cliDemoHash, dropFile, pngDiff, viewSettled, watchProblems } from './helpers';
+import { cliDemoHash, dropFile, fillTrackForm, pngDiff, viewSettled, watchProblems } from './helpers';
 
 const settings = { samples: '32', saved: '4', seed: '3', frames: '0:9' };
 
@@ -56,10 +56,7 @@ test('stairs preset: drawn in the view, tracked in (= CLI hash), in the link', a
   expect(changed).toBeGreaterThan(0.1);
   expect(await page.locator('#share-url').inputValue()).toContain('scene=stairs');
 
-  await page.fill('#track-samples', settings.samples);
-  await page.fill('#track-saved', settings.saved);
-  await page.fill('#track-seed', settings.seed);
-  await page.fill('#track-frames', settings.frames);
+  await fillTrackForm(page, settings);
   const t1 = Date.now();
   await page.click('#track-start');
   await expect(page.locator('#scene-select')).toBeDisabled();

@@ -2,7 +2,7 @@
 // same result hash as the Node CLI for the same inputs.
 import { expect, test } from '@playwright/test';
 
-import { cliDemoHash } from './helpers';
+import { cliDemoHash, fillTrackForm } from './helpers';
 
 const settings = { samples: '48', saved: '6', seed: '11', frames: '0:5' };
 
@@ -14,10 +14,7 @@ test('a short demo track in the browser matches the Node CLI bit for bit', async
   });
 
   await page.goto('/');
-  await page.fill('#track-samples', settings.samples);
-  await page.fill('#track-saved', settings.saved);
-  await page.fill('#track-seed', settings.seed);
-  await page.fill('#track-frames', settings.frames);
+  await fillTrackForm(page, settings);
   await page.click('#track-start');
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 60_000 });
   await expect(page.locator('#track-status')).toHaveText(/success: 6 frames/);
