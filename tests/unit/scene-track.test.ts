@@ -7,7 +7,7 @@ import { loadCoreNode } from '../../web/src/engine/load-node';
 import { fkAll } from '../../web/src/motion/fk';
 import { LEG, type Leg } from '../../web/src/motion/lift-leg';
 import type { ReferenceMotion } from '../../web/src/motion/types';
-import { BOX, PRESET_NAMES, presetDescription, sceneSdf } from '../../web/src/scene/index';
+import { BOX, PRESET_NAMES, presetDescription, sceneSdf, xyExtent } from '../../web/src/scene/index';
 import { boxHeight, footStances, onTerrain, placedWalk, WALK_PLACE } from '../../web/src/scene/terrain-motions';
 import { underMode } from '../../web/src/tracking/modes';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
@@ -29,6 +29,14 @@ describe('scene presets', () => {
       ch.free();
       scene.free();
     }
+  });
+
+  it('cover the x-y rectangle of the pelvis: from translations (shifted by the rest pelvis) or from qpos rows', () => {
+    const trans = [1, -2, 0.9, -0.5, 3, 1.0, 0.25, 0, 0.8];
+    expect(xyExtent(trans, 3)).toEqual([-0.5, -2, 1, 3]);
+    expect(xyExtent(trans, 3, [0.1, -1, 7])).toEqual([-0.4, -3, 1.1, 2]);
+    // qpos rows of 5: x, y, z, then two more numbers that are not a position
+    expect(xyExtent([2, 4, 1, 99, -99, -1, 5, 1, 99, -99], 5)).toEqual([-1, 4, 2, 5]);
   });
 
   it('rejects a bad description naming the field', () => {

@@ -11,7 +11,7 @@ import { fkAll } from '../motion/fk';
 import { trim } from '../motion/process';
 import { axisAngleFromQuat } from '../motion/rotation';
 import { POSE_WIDTH, type ReferenceMotion } from '../motion/types';
-import { sceneSdf, type SceneInput } from '../scene/index';
+import { sceneSdf, xyExtent, type SceneInput } from '../scene/index';
 import { at30Hz, clearances, FRAME_RATE, liftOntoGround, poseToQpos } from '../tracking/reference';
 import { parsePosePrior, PRIOR_DIM, type PosePrior } from './prior';
 
@@ -185,18 +185,6 @@ function qposMotion(q: Float64Array, like: ReferenceMotion, character: Character
   return { ...like, trans, poses, meta: { ...like.meta, steps: [...like.meta.steps], warnings: [...(like.meta.warnings ?? [])] } };
 }
 
-/** x-y rectangle the root covers (for the scene SDF's extent). */
-function rootExtent(q: Float64Array, nq: number): [number, number, number, number] {
-  const b: [number, number, number, number] = [Infinity, Infinity, -Infinity, -Infinity];
-  for (let o = 0; o < q.length; o += nq) {
-    b[0] = Math.min(b[0], q[o]);
-    b[1] = Math.min(b[1], q[o + 1]);
-    b[2] = Math.max(b[2], q[o]);
-    b[3] = Math.max(b[3], q[o + 1]);
-  }
-  return b;
-}
-
 type Posed = ReturnType<typeof posed>;
 
 /** A character in the scene (or on the flat ground), its simulation and the scene's SDF over the clip; free() releases all. */
@@ -211,7 +199,7 @@ function posed(core: Core, motion: ReferenceMotion, opts: Pick<RefineOptions, 's
     sim = character.simulate();
     const nq = character.description.nq;
     const qpos = motionQpos(motion, character, nq);
-    const sdf = scene ? sceneSdf(core, scene, rootExtent(qpos, nq)) : null;
+    const sdf = scene ? sceneSdf(core, scene, xyExtent(qpos, nq)) : null;
     const [ch, s] = [character, sim];
     return {
       character: ch, sim: s, nq, qpos, sdf, joints,

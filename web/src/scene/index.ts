@@ -79,6 +79,23 @@ export const SCENE_SDF_MARGIN = 0.5;
 /** Ground beyond the motion's horizontal extent, on every side, metres. */
 const GROUND_BEYOND = 1.5;
 
+/**
+ * The x-y rectangle [x0, y0, x1, y1] of points stored `stride` numbers apart
+ * (x and y first), each moved by `shift` when given: what a motion's pelvis
+ * covers, for sceneSdf.
+ */
+export function xyExtent(points: ArrayLike<number>, stride: number, shift?: ArrayLike<number>): [number, number, number, number] {
+  const b: [number, number, number, number] = [Infinity, Infinity, -Infinity, -Infinity];
+  for (let o = 0; o + 1 < points.length; o += stride) {
+    for (let a = 0; a < 2; a++) {
+      const x = shift ? points[o + a] + shift[a] : points[o + a];
+      b[a] = Math.min(b[a], x);
+      b[a + 2] = Math.max(b[a + 2], x);
+    }
+  }
+  return b;
+}
+
 /** The SDF of a scene over the x-y rectangle [x0, y0, x1, y1] a motion covers (plus GROUND_BEYOND). */
 export function sceneSdf(core: Core, scene: Scene, xy: [number, number, number, number]): SceneSdf {
   const centre: [number, number] = [(xy[0] + xy[2]) / 2, (xy[1] + xy[3]) / 2];

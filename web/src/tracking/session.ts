@@ -2,7 +2,7 @@
 // the Node CLI and the browser's tracker worker (so equal inputs give equal
 // hashes): default character, reference on its ground, pool, tracker.
 import { Scene, type Character, type CharacterOptions, type Core, type Sim } from '../engine/core';
-import { sceneSdf, type SceneInput } from '../scene/index';
+import { sceneSdf, xyExtent, type SceneInput } from '../scene/index';
 import type { ReferenceMotion } from '../motion/types';
 import { refineRange, type RefineResult } from '../refine/index';
 import { SamplerPool, type Spawn } from './pool';
@@ -27,19 +27,6 @@ export interface SessionHooks extends TrackHooks {
   options?: CharacterOptions;
 }
 
-/** x-y rectangle the pelvis covers over the clip. */
-function footprint(motion: ReferenceMotion, pelvisRest: ArrayLike<number>): [number, number, number, number] {
-  const b: [number, number, number, number] = [Infinity, Infinity, -Infinity, -Infinity];
-  for (let f = 0; f < motion.frames; f++) {
-    for (let a = 0; a < 2; a++) {
-      const x = motion.trans[3 * f + a] + pelvisRest[a];
-      b[a] = Math.min(b[a], x);
-      b[a + 2] = Math.max(b[a + 2], x);
-    }
-  }
-  return b;
-}
-
 /**
  * The reference of `motion` for `character`: on its flat ground, or lifted
  * onto `scene` (SDF clearance). What trackMotion tracks and the app's ghost
@@ -47,7 +34,7 @@ function footprint(motion: ReferenceMotion, pelvisRest: ArrayLike<number>): [num
  */
 export function sceneReference(core: Core, motion: ReferenceMotion, character: Character, sim: Sim, scene?: Scene): TrackingReference {
   if (!scene) return makeReference(motion, character, sim);
-  const sdf = sceneSdf(core, scene, footprint(motion, character.restJoints));
+  const sdf = sceneSdf(core, scene, xyExtent(motion.trans, 3, character.restJoints));
   try {
     return makeReference(motion, character, sim, sdf);
   } finally {
