@@ -26,7 +26,7 @@ import { parseShard, type Shard } from '../web/src/batch/manifest';
 import type { RunKey } from '../web/src/batch/sidecar';
 import { runKey } from '../web/src/cli/batch';
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
-import { loadCoreNode, repoRoot, wasmDir } from '../web/src/engine/load-node';
+import { loadCoreNode, repoRoot, wasmPath } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
@@ -335,7 +335,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
   const character = core.buildCharacter();
   const sim = character.simulate();
   const base = cacheBase(core, o, loaded);
-  const sameEngine = sameEngineGuard(resolve(wasmDir(), 'mocon_core.wasm'));
+  const sameEngine = sameEngineGuard(wasmPath());
   const runs: Run[] = [];
   const missing: Missing[] = [];
   let cached = 0;

@@ -10,6 +10,7 @@ import { closeSync, existsSync, fsyncSync, openSync, readdirSync, readFileSync, 
 import { hostname } from 'node:os';
 import { join } from 'node:path';
 
+import { wasmPath } from '../engine/load-node';
 import { sha256Hex } from './manifest';
 
 export const SIDECAR_FORMAT = 'mocon-batch/1';
@@ -23,6 +24,9 @@ export interface RunKey {
   /** core.version(), sha256 of the wasm binary, sha256 of the character's MJCF, the prior (null: none) */
   engine: { version: string; wasmSha256: string; characterSha256: string; prior: string | null };
 }
+
+/** sha256 of the wasm core the Node tools load: the `wasmSha256` of a run key. */
+export const wasmSha256 = (): string => sha256Hex(readFileSync(wasmPath()));
 
 export interface ItemMetrics {
   mpjpeMm: number;

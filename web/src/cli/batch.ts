@@ -13,12 +13,12 @@ import type { Command } from 'commander';
 
 import { inShard, parseShard, readManifest, sha256Hex, outputStem, type ManifestEntry, type Shard } from '../batch/manifest';
 import {
-  completeness, OUTPUT_SUFFIX, removeStaleTemporaries, SIDECAR_FORMAT, SIDECAR_SUFFIX, writeFileAtomic,
+  completeness, OUTPUT_SUFFIX, removeStaleTemporaries, SIDECAR_FORMAT, SIDECAR_SUFFIX, wasmSha256, writeFileAtomic,
   type ItemMetrics, type RunKey, type Sidecar,
 } from '../batch/sidecar';
 import type { Core, CostWeights, Sim } from '../engine/core';
 import type { ModeControl } from '../tracking/modes';
-import { loadCoreNode, wasmDir } from '../engine/load-node';
+import { loadCoreNode, wasmPath } from '../engine/load-node';
 import type { PlausibilityReport } from '../metrics/index';
 import { readMotion } from '../motion/index';
 import { evaluateTracking } from '../tracking/evaluate';
@@ -48,7 +48,6 @@ export interface BatchSummary {
 }
 
 /** What the results depend on besides the input bytes (the sidecar's key). */
-const wasmSha256 = (): string => sha256Hex(readFileSync(resolve(wasmDir(), 'mocon_core.wasm')));
 
 /**
  * The sampler workers load the wasm file when each clip's pool starts: if it
@@ -57,7 +56,7 @@ const wasmSha256 = (): string => sha256Hex(readFileSync(resolve(wasmDir(), 'moco
  */
 function checkEngine(key: RunKey): void {
   if (wasmSha256() !== key.engine.wasmSha256) {
-    throw new Error(`${resolve(wasmDir(), 'mocon_core.wasm')} changed while the batch ran (rebuilt?): stopping; rerun to redo the rest with the new engine`);
+    throw new Error(`${wasmPath()} changed while the batch ran (rebuilt?): stopping; rerun to redo the rest with the new engine`);
   }
 }
 

@@ -2,7 +2,7 @@
 // (seed Sec. 1.3, docs/pseudo-gt.md): CMA-ES on pairs of consecutive frames
 // from noisy start states, on all cores, as `.npz` units of P pairs each,
 // atomic (a rerun skips what is done), split over machines by `--shard i/n`.
-import { mkdirSync, readFileSync } from 'node:fs';
+import { mkdirSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
 import { extname, resolve } from 'node:path';
 
@@ -12,8 +12,8 @@ import type { Command } from 'commander';
 import { withGracefulStop } from './interrupt';
 
 import { parseShard, readManifest, relativeKey, sha256Hex } from '../batch/manifest';
-import { removeStaleTemporaries } from '../batch/sidecar';
-import { loadCoreNode, wasmDir } from '../engine/load-node';
+import { removeStaleTemporaries, wasmSha256 } from '../batch/sidecar';
+import { loadCoreNode } from '../engine/load-node';
 import {
   DEFAULT_PSEUDO_GT, planUnits, runUnits, scanClips, unitsOfShard, type ClipInput, type PseudoGtSettings, type PseudoGtSummary,
 } from '../prior/pseudo-gt';
@@ -110,7 +110,7 @@ export async function runPseudoGt(
   try {
     summary = await withGracefulStop('stopping: finishing the files in progress; a rerun redoes what is missing', log, (signal) => { signal.addEventListener('abort', () => (stopped = true)); return runUnits(units, {
       out: o.out, settings, shard, character, pool, weights: DEFAULT_WEIGHTS, signal,
-      engine: { version: core.version(), wasmSha256: sha256Hex(readFileSync(resolve(wasmDir(), 'mocon_core.wasm'))), characterSha256: sha256Hex(character.mjcf) },
+      engine: { version: core.version(), wasmSha256: wasmSha256(), characterSha256: sha256Hex(character.mjcf) },
       onProgress: (p) => {
         if (!started) bar?.start(p.total, 0, { pps: '0.00', files: 0 });
         started = true;

@@ -14,9 +14,12 @@ export function wasmDir(): string {
   return process.env.MOCON_WASM_DIR ?? resolve(repoRoot, '.cache/build/wasm');
 }
 
+/** The wasm binary of the core in `dir`. */
+export const wasmPath = (dir = wasmDir()): string => resolve(dir, 'mocon_core.wasm');
+
 export async function loadCoreNode(dir = wasmDir()): Promise<Core> {
   const js = resolve(dir, 'mocon_core.js');
-  const wasm = resolve(dir, 'mocon_core.wasm');
+  const wasm = wasmPath(dir);
   if (!existsSync(js) || !existsSync(wasm)) {
     throw new Error(`wasm core not built: ${js} / ${wasm} missing (run: npm run build:wasm)`);
   }
