@@ -47,8 +47,6 @@ export interface BatchSummary {
   stopped: NodeJS.Signals | null;
 }
 
-/** What the results depend on besides the input bytes (the sidecar's key). */
-
 /**
  * The sampler workers load the wasm file when each clip's pool starts: if it
  * was rebuilt since the batch began, the results are not the engine the

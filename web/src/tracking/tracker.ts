@@ -47,10 +47,11 @@ export interface TrackSettings {
    */
   stopAtFall: boolean;
   /**
-   * ρ in [0, 1): how much of the offset that made each start state its next
-   * samples keep (Gaussian sampling only). 0 draws every frame afresh (the
-   * seed's SAMCON); 0.9 makes the output smoother at the price of a few mm
-   * MPJPE (docs/tracking.md, "Offsets that follow their lineage").
+   * ρ in [0, MAX_LINEAGE] (0.99): how much of the offset that made each
+   * start state its next samples keep (Gaussian sampling only). 0 draws
+   * every frame afresh (the seed's SAMCON); 0.9 makes the output smoother
+   * at the price of a few mm MPJPE (docs/tracking.md, "Offsets that
+   * follow their lineage").
    */
   lineage: number;
 }
