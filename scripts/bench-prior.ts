@@ -1,7 +1,7 @@
 // Prior inference for npm run bench: one frame's call of the learned prior
 // for K = 20 start states in onnxruntime-web (wasm backend, one thread) in
 // Node, as the tracker makes it (input built from the states and the
-// reference, then the network). Issue 6 asks for ≤ 2 ms per batch of 20.
+// reference, then the network). The target is ≤ 2 ms per batch of 20.
 import { existsSync, readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 

@@ -1,5 +1,6 @@
 // The SDF section of npm run bench: build time and memory of the scene SDF
-// (seed Sec. 1.6) for a 100k-triangle closed mesh at 256 samples per axis,
+// (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.6) for a
+// 100k-triangle closed mesh at 256 samples per axis,
 // native and wasm in the same run.
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';

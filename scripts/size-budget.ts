@@ -1,4 +1,4 @@
-// The size budget of `npm run build` (issue 7): the app's own JavaScript at
+// The size budget of `npm run build`: the app's own JavaScript at
 // most 300 KB gzipped; the wasm files and onnxruntime's JavaScript are
 // counted apart (they are the engine and the prior's runtime, not the app).
 // A Vite plugin reports the three figures at the end of every build and fails

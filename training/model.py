@@ -1,4 +1,5 @@
-"""The distribution prior of Neural MoCon (seed Sec. 1, 1.3; docs/prior.md).
+"""The distribution prior of Neural MoCon (Huang et al., CVPR 2022, supplementary
+Sec. 1, 1.3; docs/prior.md).
 
 Inputs, per start state (the 114-D layout of web/src/prior/state.ts):
   state          the character's start state at frame t

@@ -1,4 +1,5 @@
-"""Trains the distribution prior on CMA-ES pseudo ground truth (seed Sec. 1.3).
+"""Trains the distribution prior on CMA-ES pseudo ground truth (Neural MoCon,
+Huang et al., CVPR 2022, supplementary Sec. 1.3).
 
   python training/train.py [--config training/config.json]
 

@@ -19,7 +19,7 @@ test('the character stands on the grid, simulated live, and the canvas renders',
   await expect(page.locator('#engine-model')).toHaveText(/SMPL neutral character/);
   await expect(page.locator('#engine-rate')).toHaveText(/^[\d,]+ steps\/s$/, { timeout: 20_000 });
   await expect(page.locator('#first-frame')).toHaveText(/^[\d,]+ ms$/, { timeout: 20_000 });
-  await expect(page.locator('#demo-caption')).toHaveText(/PD gains ×2 for this idle demo; tracking uses the seed's Table 1 gains/);
+  await expect(page.locator('#demo-caption')).toHaveText(/PD gains ×2 for this idle demo; tracking uses the paper's Table 1 gains/);
 
   // Live: the simulated clock advances; standing: after 3 s the pelvis is
   // still at its rest height (0.945 m), not on the floor.

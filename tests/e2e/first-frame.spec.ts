@@ -1,4 +1,4 @@
-// First interactive frame (issue 7: ≤ 3 s in headless Chromium here): from
+// First interactive frame (the target: ≤ 3 s in headless Chromium here): from
 // navigation start to the first render that shows the demo motion with Track
 // available — the app's performance mark "mocon:first-interactive". Three
 // first visits (a fresh browser context each, so nothing is cached) are

@@ -1,5 +1,6 @@
 // "Refine first" in the app: the tracked frames are refined kinematically
-// (seed Sec. 1.5) before tracking, as `mocon track --refine` does, so the
+// (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.5)
+// before tracking, as `mocon track --refine` does, so the
 // result hash is the CLI's; the switch travels in the shared link.
 import { expect, test } from '@playwright/test';
 

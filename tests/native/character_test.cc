@@ -70,7 +70,7 @@ Standing stand(const double* options, double seconds) {
   return r;
 }
 
-TEST(Character, StructureOfTheSeed) {
+TEST(Character, StructureOfThePaper) {
   mc_character* ch = mc_character_build(nullptr, 0, nullptr);
   ASSERT_NE(ch, nullptr) << mc_last_error();
   mc_sim* sim = mc_sim_from_character(ch);

@@ -1,4 +1,4 @@
-// The size budget `npm run build` reports (issue 7): a real build into a
+// The size budget `npm run build` reports (the app's own JavaScript ≤ 300 KB gzipped): a real build into a
 // temporary directory prints one line with the app's own JavaScript, the
 // wasm and onnxruntime gzipped; the figures are those of the files written,
 // and the app's own JavaScript is within 300 KB gzipped.

@@ -14,7 +14,7 @@ beforeAll(async () => {
 const flat = (): number[] => neutral.joints.flat();
 
 describe('character (wasm)', () => {
-  it('has the structure of the seed: 57 DoF, 17 ball joints, 53.5 kg', () => {
+  it('has the structure the paper gives: 57 DoF, 17 ball joints, 53.5 kg', () => {
     const ch = core.buildCharacter();
     const d = ch.description;
     expect(d.nv).toBe(57);

@@ -1,6 +1,6 @@
 // npm run eval's options and tables (scripts/eval.ts, scripts/eval-report.ts):
 // grouping by clip × method × budget, success rates with their intervals,
-// the lift-leg table beside the seed's Table 5, sections of docs/eval.md
+// the lift-leg table beside Table 5 of Neural MoCon (Huang et al., CVPR 2022, supplementary), sections of docs/eval.md
 // replaced without touching the rest, and the option defaults.
 import { appendFileSync, copyFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -91,7 +91,7 @@ describe('eval tables', () => {
 });
 
 describe('eval options', () => {
-  it('the full run is issue 6\'s table: demo and 01_01, gaussian and cmaes at 1000, the prior at 1000, 250, 100, 10 seeds', () => {
+  it('the full run is the method comparison: demo and 01_01, gaussian and cmaes at 1000, the prior at 1000, 250, 100, 10 seeds', () => {
     const o = parseOptions([]);
     expect(o.clips.map((c) => c.name)).toEqual(['demo', '01_01']);
     expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000, 250, 100] }]);

@@ -429,7 +429,7 @@ describe('success', () => {
     expect(wilsonInterval(0, 10).high).toBeCloseTo(0.2775, 4);
     expect(wilsonInterval(10, 10).low).toBeCloseTo(0.7225, 4);
     expect(wilsonInterval(10, 10).high).toBe(1);
-    // 97 of 100 (the seed's Table 5 success rate)
+    // 97 of 100 (Neural MoCon's Table 5 success rate, Huang et al., CVPR 2022, supplementary)
     const t5 = wilsonInterval(97, 100);
     expect(t5.low).toBeCloseTo(0.9155, 4);
     expect(t5.high).toBeCloseTo(0.9897, 4);

@@ -25,7 +25,8 @@ const int kMovableSmpl[kMovableJoints] = {kLeftHip,      kRightHip,      kSpine1
 
 namespace {
 
-// Seed Table 1 (per SMPL joint; the link is the body whose origin is the joint)
+// Table 1 of Neural MoCon (Huang et al., CVPR 2022, supplementary), per SMPL
+// joint (the link is the body whose origin is the joint)
 // and Table 3 (sampling bounds, radians, -x +x -y +y -z +z).
 struct LinkSpec {
   int smpl;

@@ -1,4 +1,5 @@
-// The physical character (seed Sec. 1.1, Tables 1-2): an MJCF body generated
+// The physical character (Neural MoCon, Huang et al., CVPR 2022,
+// supplementary Sec. 1.1, Tables 1-2): an MJCF body generated
 // from an SMPL skeleton, compiled by MuJoCo, plus the PD table the controller
 // needs. Built once per shape; every simulation of that shape copies its model.
 #ifndef MOCON_CHARACTER_H_

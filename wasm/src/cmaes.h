@@ -1,6 +1,7 @@
 // CMA-ES, (mu/mu_w, lambda) with rank-one and rank-mu covariance updates and
 // cumulative step-size adaptation, as in Hansen's tutorial (arXiv 1604.00772,
-// the seed's [3]), with the seed's Sec. 1.2 settings available: dimension 51,
+// reference [3] of Neural MoCon, Huang et al., CVPR 2022, supplementary),
+// with that paper's Sec. 1.2 settings available: dimension 51,
 // population 6, 30 generations, at most 100 resamplings of a sample that falls
 // outside the box bounds (then it is clamped). Axes whose bounds have zero
 // width (Table 3 fixes some, e.g. the knees' z) are not searched: the

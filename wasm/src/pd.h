@@ -1,4 +1,5 @@
-// PD control of the character's ball joints (seed Sec. 1.4): the torque is
+// PD control of the character's ball joints (Neural MoCon, Huang et al., CVPR 2022,
+// supplementary Sec. 1.4): the torque is
 // recomputed from the target orientation and the simulated state at every
 // 1/240 s control step, clamped to the joint's force limit (Table 1) and
 // applied as joint torque. Allocation-free: it runs inside the sampler.

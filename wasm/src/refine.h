@@ -1,5 +1,6 @@
-// Kinematic refinement of a reference motion before tracking (seed Sec. 1.5,
-// Table 4): per-frame character poses (root translation + joint rotations)
+// Kinematic refinement of a reference motion before tracking (Neural MoCon,
+// Huang et al., CVPR 2022, supplementary Sec. 1.5, Table 4): per-frame
+// character poses (root translation + joint rotations)
 // optimised in four stages that differ only in their loss weights, the
 // interaction term (penetration and contact from the scene SDF) in the last
 // stage only. Kinematics and Jacobians are MuJoCo's (mj_kinematics, mj_comPos,
@@ -13,7 +14,7 @@
 // with a backtracking line search on that frame's exact objective. Every
 // accepted step lowers the whole objective, so a stage never gets worse.
 //
-// Terms, each a sum of squared residuals divided by a scale (the seed gives
+// Terms, each a sum of squared residuals divided by a scale (the paper gives
 // the weights but not the units; docs/scenes.md, "Refinement"):
 //   data        positions of the 24 SMPL joints (bodies and toe/hand sites)
 //               against the input's, per kDataScale; and each body's world

@@ -1,4 +1,5 @@
-// Sampling-based motion control, one 30 Hz frame at a time (seed Sec. 1.4):
+// Sampling-based motion control, one 30 Hz frame at a time (Neural MoCon,
+// Huang et al., CVPR 2022, supplementary Sec. 1.4):
 // from K saved start states, draw target-pose offsets around the reference,
 // simulate each for one frame (8 control steps of 1/240 s, PD recomputed at
 // each), score the end state, keep the best. A small class with a fixed cycle
@@ -61,7 +62,7 @@ class Sampler {
   // written to `records` (keep x record_size), best first; returns how many.
   int Run(uint64_t seed, int frame, int first, int count, int keep, double* costs, double* records);
 
-  // CMA-ES on this frame's cost from start state `start` (seed Sec. 1.2): the
+  // CMA-ES on this frame's cost from start state `start` (the paper's Sec. 1.2): the
   // search runs over the 51-D offset inside the Table 3 bounds, from mean 0
   // with step size sigma0. Writes the final mean and per-coordinate standard
   // deviation (51 each) and the best sample as a record; returns the number

@@ -1,4 +1,5 @@
-// Scene signed distance field (seed Sec. 1.6): a uniform grid of cubic
+// Scene signed distance field (Neural MoCon, Huang et al., CVPR 2022,
+// supplementary Sec. 1.6): a uniform grid of cubic
 // voxels over a triangle mesh's bounds plus a margin, negative inside, with
 // trilinear interpolation and its gradient. See docs/scenes.md for the method
 // (exact narrow band, exact Euclidean feature transform, winding-number sign).

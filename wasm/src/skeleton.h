@@ -37,7 +37,8 @@ Skeleton neutral_skeleton();
 // "" if the skeleton is usable, else what is wrong (which joint or bone).
 std::string validate_skeleton(const Skeleton& s);
 
-// Seed Sec. 1.1: bones of symmetric parts differ slightly; average them.
+// Neural MoCon (Huang et al., CVPR 2022), supplementary Sec. 1.1:
+// bones of symmetric parts differ slightly; average them.
 // Every bone (child - parent offset) of a left/right pair becomes the mean of
 // the left bone and the mirrored right bone, so lengths and directions match;
 // bones of the central chain lose their sideways (x) component. Joints are

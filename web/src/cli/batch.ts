@@ -33,7 +33,7 @@ export interface BatchOptions {
   quiet?: boolean; list?: boolean;
   /** --scene: one scene for every input (docs/scenes.md); absent: the flat ground */
   scene?: string;
-  /** --refine: refine each input's tracked frames kinematically first (seed Sec. 1.5), as `mocon track --refine` */
+  /** --refine: refine each input's tracked frames kinematically first (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.5), as `mocon track --refine` */
   refine?: boolean;
 }
 
@@ -281,7 +281,7 @@ export function registerBatch(program: Command): void {
     .option('--frames <A:B>', 'frame range at 30 Hz of every input, inclusive (default: all)')
     .option('--list', 'list the inputs of this shard and whether each is complete; track nothing')
     .option('--quiet', 'no progress bar')
-    .option('--refine', 'refine each input\'s tracked frames kinematically before tracking (seed Sec. 1.5; docs/scenes.md)')
+    .option('--refine', 'refine each input\'s tracked frames kinematically before tracking (paper Sec. 1.5; docs/scenes.md)')
     .option('--scene <scene>', `one scene for every input: ${PRESET_NAMES.join(', ')} or a terrain mesh (.obj, .glb, .gltf); default the flat ground`)
     .action(async (manifest: string, o: BatchOptions) => {
       const s = await runBatch(manifest, o);

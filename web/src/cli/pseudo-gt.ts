@@ -1,5 +1,6 @@
 // `mocon pseudo-gt MOTION... --out DIR`: pseudo ground truth for the prior
-// (seed Sec. 1.3, docs/pseudo-gt.md): CMA-ES on pairs of consecutive frames
+// (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.3; docs/pseudo-gt.md):
+// CMA-ES on pairs of consecutive frames
 // from noisy start states, on all cores, as `.npz` units of P pairs each,
 // atomic (a rerun skips what is done), split over machines by `--shard i/n`.
 import { mkdirSync } from 'node:fs';

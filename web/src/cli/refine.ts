@@ -1,5 +1,6 @@
 // `mocon refine IN --out OUT [--scene S]`: the kinematic refinement of a
-// motion before tracking (seed Sec. 1.5, Table 4; docs/scenes.md), in the
+// motion before tracking (Neural MoCon, Huang et al., CVPR 2022,
+// supplementary Sec. 1.5, Table 4; docs/scenes.md), in the
 // coordinates the file has: the output is the motion to hand to `mocon track`.
 import { readFileSync, writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
@@ -70,7 +71,7 @@ export async function runRefine(input: string, o: RefineCliOptions, log: (s: str
 export function registerRefine(program: Command): void {
   program
     .command('refine')
-    .description('kinematic refinement before tracking (seed Sec. 1.5): 4 stages, interaction with the scene in the last; writes the refined motion')
+    .description('kinematic refinement before tracking (paper Sec. 1.5): 4 stages, interaction with the scene in the last; writes the refined motion')
     .argument('<input>', "motion file (.npz, .json, .bvh), or 'demo' for the app's built-in demo motion")
     .requiredOption('--out <file>', 'output (.npz, .json or .bvh), 30 Hz')
     .option('--scene <scene>', 'stairs, box, slope, or a terrain mesh (.obj, .glb, .gltf); default: the flat ground z = 0')

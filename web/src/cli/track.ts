@@ -37,7 +37,7 @@ export interface TrackOptions {
   prior?: string | false;
   /** --scene stairs|box|slope|FILE.obj|.glb|.gltf; absent: the flat ground */
   scene?: string;
-  /** --refine: refine the tracked frames kinematically first (seed Sec. 1.5) */
+  /** --refine: refine the tracked frames kinematically first (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.5) */
   refine?: boolean;
   /** --lineage RHO: offsets that follow their lineage (Gaussian sampling only); absent: 0 */
   lineage?: string;
@@ -197,7 +197,7 @@ export function registerTrack(program: Command): void {
     .option('--quiet', 'no progress bar')
     .option('--prior <file>', 'learned sampling prior (.onnx, its .json beside it; default: models/prior.onnx when it exists)')
     .option('--no-prior', 'sample a Gaussian around the reference instead of the prior')
-    .option('--refine', 'refine the tracked frames kinematically before tracking (seed Sec. 1.5, Table 4; docs/scenes.md)')
+    .option('--refine', 'refine the tracked frames kinematically before tracking (paper Sec. 1.5, Table 4; docs/scenes.md)')
     .option('--scene <scene>', `scene to track in: ${PRESET_NAMES.join(', ')} (docs/scenes.md) or a terrain mesh (.obj, .glb, .gltf, y-up); default the flat ground`)
     .action(async (input: string, o: TrackOptions) => {
       const { result } = await runTrack(input, o);

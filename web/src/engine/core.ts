@@ -87,7 +87,7 @@ export const TARGET_DOF = 51;
 
 /** Character build options (mocon.h MC_OPT_*); omitted fields keep the defaults. */
 export interface CharacterOptions {
-  /** kg, default 53.5 (seed Table 2) */
+  /** kg, default 53.5 (Neural MoCon, Huang et al., CVPR 2022, supplementary Table 2) */
   totalMass?: number;
   /** sliding friction, default 0.9 (Table 2) */
   friction?: number;
@@ -491,7 +491,7 @@ export class Sampler {
   }
 
   /**
-   * CMA-ES on this frame's cost from start state `start` (seed Sec. 1.2:
+   * CMA-ES on this frame's cost from start state `start` (the paper's Sec. 1.2:
    * population 6, 30 generations by default): the final mean and std of the
    * 51-D offset, the best sample's record, and the rollouts it took.
    */
@@ -543,7 +543,7 @@ export interface SdfInfo {
 
 const SDF_INFO_COUNT = 9; // MC_SDF_INFO_COUNT
 
-/** Builds a scene SDF (seed Sec. 1.6) from a triangle mesh; throws EngineError naming the bad vertex or triangle. */
+/** Builds a scene SDF (the paper's Sec. 1.6) from a triangle mesh; throws EngineError naming the bad vertex or triangle. */
 export function buildSdf(core: Core, vertices: Float64Array, triangles: Int32Array, resolution = 256, margin = 0.1): SceneSdf {
   const m = core.mod;
   const v = m._malloc(8 * Math.max(1, vertices.length));

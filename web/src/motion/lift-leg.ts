@@ -1,4 +1,5 @@
-// The lift-leg reference of the seed's Table 5 (Sec. 2), made by the project:
+// The lift-leg reference of Table 5 (Sec. 2) of Neural MoCon (Huang et al.,
+// CVPR 2022, supplementary), made by the project:
 // one real standing frame of the demo data (both feet on the ground) held
 // still, then keyframes: shift the weight onto one foot, raise the other leg
 // (hip and knee flexion), hold it, lower it, shift back, stand. Between

@@ -1,4 +1,5 @@
-// The learned prior as the tracker's sampling Distribution (seed Sec. 1):
+// The learned prior as the tracker's sampling Distribution (Neural MoCon, Huang et al.,
+// CVPR 2022, supplementary Sec. 1):
 // per start state, mean and std of the 51-D target-pose offset from the
 // network. The network input is built here, once, for both hosts; how the
 // network is run (in-process in Node, the prior worker in the browser) is

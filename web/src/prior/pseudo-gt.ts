@@ -1,4 +1,5 @@
-// Pseudo ground truth for the prior (seed Sec. 1.3, docs/pseudo-gt.md): for
+// Pseudo ground truth for the prior (Neural MoCon, Huang et al., CVPR
+// 2022, supplementary Sec. 1.3; docs/pseudo-gt.md): for
 // consecutive frames (t, t + 1) of training motions (and their mirrors) a
 // noisy start state from the data at t, CMA-ES (Sec. 1.2) on the tracking
 // cost of frame t + 1, and what it found. Pairs of one clip variant are cut

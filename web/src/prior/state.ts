@@ -1,4 +1,4 @@
-// The prior's 114-D character state (seed Sec. 1, Neural MoCon) from the
+// The prior's 114-D character state (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1) from the
 // simulator's qpos/qvel, and the noisy start states of the pseudo ground
 // truth (docs/pseudo-gt.md).
 //
@@ -75,7 +75,7 @@ export function normal(key: readonly number[], dim: number): number {
 
 // --- noisy start states ---------------------------------------------------------------
 
-/** Standard deviations of the start-state noise (seed Sec. 1.3: "random noises in the character state"). */
+/** Standard deviations of the start-state noise (the paper's Sec. 1.3: "random noises in the character state"). */
 export const START_NOISE = {
   /** m, root x and y; the height is left as in the data (no extra sinking into, or floating above, the floor) */
   rootPosition: 0.01,

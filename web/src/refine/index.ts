@@ -1,5 +1,5 @@
-// Kinematic refinement of a reference motion before tracking (seed Sec. 1.5,
-// Table 4; docs/scenes.md, "Refinement"): the motion is posed on the
+// Kinematic refinement of a reference motion before tracking (Neural MoCon,
+// Huang et al., CVPR 2022, supplementary Sec. 1.5, Table 4; docs/scenes.md, "Refinement"): the motion is posed on the
 // character, refined in the C++ core (mc_refine_*) through four stages that
 // differ only in their weights, the interaction term (penetration and
 // contact on the scene SDF) in the last one, and turned back into an SMPL
@@ -17,7 +17,7 @@ import { parsePosePrior, PRIOR_DIM, type PosePrior } from './prior';
 
 export { parsePosePrior, PosePriorError, POSE_PRIOR_FORMAT, PRIOR_JOINTS, type PosePrior } from './prior';
 
-/** One stage's loss weights (seed Table 4) and its sweep limit. */
+/** One stage's loss weights (the paper's Table 4) and its sweep limit. */
 export interface RefineStage {
   data: number;
   prior: number;
@@ -28,7 +28,7 @@ export interface RefineStage {
   sweeps: number;
 }
 
-/** Seed Table 4: the loss weights of the four stages; the interaction term only in stage 4. */
+/** The paper's Table 4: the loss weights of the four stages; the interaction term only in stage 4. */
 export const TABLE4_STAGES: readonly RefineStage[] = [
   { data: 1.0, prior: 4040.0, shape: 100.0, kinetic: 1000.0, interaction: 0.0, sweeps: 10 },
   { data: 1.0, prior: 404.0, shape: 50.0, kinetic: 500.0, interaction: 0.0, sweeps: 10 },

@@ -73,7 +73,7 @@ export function sceneSummary(scene: SceneInput | null): string {
   return `${scene.name} as a ${nrow} × ${ncol} height field, ${((2 * hx) / (ncol - 1) * 100).toFixed(1)} cm apart`;
 }
 
-/** SDF resolution and margin for tracking (seed Sec. 1.6: 256 samples along the longest axis). */
+/** SDF resolution and margin for tracking (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.6: 256 samples along the longest axis). */
 export const SCENE_SDF_RESOLUTION = 256;
 export const SCENE_SDF_MARGIN = 0.5;
 /** Ground beyond the motion's horizontal extent, on every side, metres. */

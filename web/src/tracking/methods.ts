@@ -1,4 +1,5 @@
-// The tracking methods the evaluation compares (issues 6 and 8), in one place.
+// The tracking methods the evaluation compares (Gaussian sampling, online
+// CMA-ES per frame, the learned prior), in one place.
 // Each is a way of sampling one frame t → t + 1 for the same tracker
 // (tracker.ts: selection of the K best end states, rollback, retries):
 //   gaussian  SAMCON (Liu et al. 2010): N samples around the reference, DEFAULT_STD
@@ -22,7 +23,7 @@ export const METHOD_LABELS: Record<MethodName, string> = {
 export type MethodHooks = Pick<TrackHooks, 'distribution' | 'sampler'>;
 
 /**
- * CMA-ES of one run (seed Sec. 1.2: population 6; the pseudo ground truth's
+ * CMA-ES of one run (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.2: population 6; the pseudo ground truth's
  * initial step 0.1 rad, web/src/prior/pseudo-gt.ts) and the fewest
  * generations a run is given before the number of runs is cut.
  */

@@ -2,15 +2,16 @@
 // and the default number of saved states, chosen together because they were
 // measured together (docs/tracking.md, "Control modes").
 //
-// "paper" is the seed's setting: Table 1's gains and 20 saved states (Sec. 1),
+// "paper" is the setting of Neural MoCon (Huang et al., CVPR 2022,
+// supplementary): Table 1's gains and 20 saved states (Sec. 1),
 // with our default cost. Gaussian sampling fails within the demo's first 3 s
 // in 9 of 10 seeds under it.
 // "robust" is the one setting measured to track the demo's first 10 s in 10
 // of 10 seeds: 400 saved states (lineages that track a little worse now and
 // stay balanced later survive the selection), Table 1's gains × 2 (one-leg
 // stance), and a cost that weighs the centre of mass and balance over the
-// root's orientation. It departs from Table 1 and from the seed's 20 saved
-// states, which the seed allows for (Sec. 2: more samples and saved samples
+// root's orientation. It departs from Table 1 and from the paper's 20 saved
+// states, which the paper allows for (Sec. 2: more samples and saved samples
 // improve the success rate); every run says which mode made it.
 import type { CharacterOptions, CostWeights } from '../engine/core';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, type TrackSettings } from './tracker';

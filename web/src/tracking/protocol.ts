@@ -38,7 +38,7 @@ export interface RunMessage extends FrameRequest {
   keep: number;
 }
 
-/** CMA-ES (seed Sec. 1.2) from one start state on one frame: Sampler.optimize. */
+/** CMA-ES (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.2) from one start state on one frame: Sampler.optimize. */
 export interface OptimizeMessage extends FrameRequest {
   type: 'optimize';
   /** one start state */

@@ -166,7 +166,7 @@ export function controlStepTargets(ref: TrackingReference, t: number, out = new 
   return out;
 }
 
-/** The initial state: reference frame `f` with its velocity (seed Sec. 1.4). */
+/** The initial state: reference frame `f` with its velocity (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.4). */
 export function initialState(ref: TrackingReference, f: number, stateSize: number): Float64Array {
   const s = new Float64Array(stateSize);
   s.set(ref.qpos.subarray(f * ref.nq, (f + 1) * ref.nq), 1);

@@ -21,7 +21,7 @@ export interface SessionHooks extends TrackHooks {
   joints?: readonly number[] | null;
   /** the scene to track in (docs/scenes.md); default the flat ground at z = 0 */
   scene?: SceneInput | null;
-  /** refine the tracked frames kinematically first (seed Sec. 1.5, web/src/refine): the reference is then the refined motion */
+  /** refine the tracked frames kinematically first (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.5; web/src/refine): the reference is then the refined motion */
   refine?: boolean;
   /** options of the tracking character (docs/character.md); default Table 1 and 2 */
   options?: CharacterOptions;

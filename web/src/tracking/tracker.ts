@@ -1,5 +1,5 @@
-// The tracker: sampling-based motion control over a whole clip (seed Sec. 1.4
-// and Sec. 2, SAMCON-style). Per 30 Hz frame: N samples split over the K
+// The tracker: sampling-based motion control over a whole clip (Neural MoCon,
+// Huang et al., CVPR 2022, supplementary Sec. 1.4 and Sec. 2; SAMCON-style). Per 30 Hz frame: N samples split over the K
 // saved start states, evaluated by the sampler workers, the K best end states
 // kept; a failed frame rolls back a few frames and retries with more samples,
 // a bounded number of times. Host-neutral: the caller brings the core (for
@@ -49,7 +49,7 @@ export interface TrackSettings {
   /**
    * ρ in [0, MAX_LINEAGE] (0.99): how much of the offset that made each
    * start state its next samples keep (Gaussian sampling only). 0 draws
-   * every frame afresh (the seed's SAMCON); 0.9 makes the output smoother
+   * every frame afresh (the paper's SAMCON); 0.9 makes the output smoother
    * at the price of a few mm MPJPE (docs/tracking.md, "Offsets that
    * follow their lineage").
    */

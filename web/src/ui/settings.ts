@@ -17,7 +17,7 @@ export interface Settings {
   last: number;
   /** sample around the learned prior (true) or a Gaussian around the reference (false) */
   prior: boolean;
-  /** refine the tracked frames kinematically before tracking (seed Sec. 1.5; `mocon track --refine`) */
+  /** refine the tracked frames kinematically before tracking (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.5; `mocon track --refine`) */
   refine: boolean;
   /** control mode (web/src/tracking/modes.ts; `mocon track --mode`) */
   mode: ModeName;

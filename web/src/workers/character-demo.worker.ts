@@ -2,7 +2,8 @@
 // its PD targets at the rest pose and simulates it in real time, posting the
 // body poses about 60 times a second and the step rate twice a second.
 //
-// The seed's Table 1 gains cannot hold a static pose without feedback (the
+// The Table 1 gains of Neural MoCon (Huang et al., CVPR 2022, supplementary)
+// cannot hold a static pose without feedback (the
 // character topples after ~1.7 s; balance is the sampler's job), so this demo
 // doubles them (gainScale 2: stands, ~3 mm drift) and restarts every 10 s of
 // simulated time. The page says so.
