@@ -7,11 +7,12 @@
 // first, so a BVH at its rest pose gives the SMPL pose with the same bone
 // directions (a BVH T-pose gives the SMPL T-pose). Root translation follows
 // the BVH pelvis target, scaled to SMPL size.
+import { AXIS_VECTORS, snapAxis, upFromMotion, upFromRest, type UpRule } from './bvh-axes';
 import { bvhWorld, parseBvh, type BvhFile } from './bvh';
 import { BVH_PRESETS, HEURISTIC_KEYWORDS, normalizeJointName, type TargetSpec } from './bvh-presets';
 import { MotionFormatError } from './errors';
 import {
-  fitRotation, norm, quatBetween, quatConj, quatFromMat3, quatMul, quatNormalize, quatRotate, sub,
+  dot, fitRotation, norm, quatBetween, quatConj, quatFromMat3, quatMul, quatNormalize, quatRotate, sub,
   writeAxisAngleAt, type Mat3, type Quat, type Vec3,
 } from './rotation';
 import { SMPL_CHILDREN, SMPL_NAMES, SMPL_PARENTS, SMPL_REST } from './skeleton';
@@ -20,6 +21,7 @@ import { UNIT_METRES, type Axis, type LengthUnit, type ReferenceMotion, type Ret
 export interface BvhReadOptions {
   units?: LengthUnit;         // override the detected units
   upAxis?: Axis;              // override the detected up axis of the BVH
+  upRule?: UpRule;            // how to detect it: 'motion' (default) or 'rest' (the rest pose alone, as before)
   scale?: 'smpl' | 'source';  // 'smpl' (default): scale translation to SMPL size; 'source': keep metres
   preset?: string;            // force a preset by name (default: best match)
 }
@@ -37,21 +39,6 @@ export interface RetargetPlan {
   fitChildren: number[][];      // nearest mapped SMPL descendants per joint
   restAlign: Quat[];            // per SMPL joint: rotation taking SMPL rest bones to BVH rest bones
   report: RetargetReport;
-}
-
-const AXES: Record<Axis, Vec3> = {
-  x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1], '-x': [-1, 0, 0], '-y': [0, -1, 0], '-z': [0, 0, -1],
-};
-
-function snapAxis(v: Vec3, exclude?: Axis): Axis {
-  let best: Axis = 'y';
-  let bestDot = -Infinity;
-  for (const [name, a] of Object.entries(AXES) as [Axis, Vec3][]) {
-    if (exclude && name.replace('-', '') === exclude.replace('-', '')) continue;
-    const d = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
-    if (d > bestDot) { bestDot = d; best = name; }
-  }
-  return best;
 }
 
 function resolveName(spec: string | string[], index: Map<string, number>): number {
@@ -164,27 +151,59 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
   heuristicTargets(bvh, targets, used);
   if (bestName !== 'heuristic' && targets.filter(Boolean).length > bestCount) bestName += '+heuristic';
 
-  // 2. Axes from the rest pose: up = pelvis → head, left = right → left hip (or shoulder).
+  // 2. Axes. Up from the motion: the axis the head stands above the feet along
+  // in most frames (bvh-axes.ts). Left from the rest pose's hips (or shoulders),
+  // the frames' when the rest pose has them along the up axis.
   const rest = bvhWorld(bvh, 0, true).positions;
   const restTarget = (name: string): Vec3 | null => {
     const t = targets[SMPL_NAMES.indexOf(name)];
     return t ? targetPoint(t, rest) : null;
   };
+  const firstOf = (names: string[]) => names.map((n) => targets[SMPL_NAMES.indexOf(n)]).find(Boolean) ?? null;
+  const topTarget = firstOf(['head', 'neck', 'spine3', 'spine2']);
+  const feetTargets = [firstOf(['left_ankle', 'left_foot', 'left_knee']), firstOf(['right_ankle', 'right_foot', 'right_knee'])]
+    .filter((t): t is Target => t !== null);
   const pel = restTarget('pelvis')!;
-  const top = restTarget('head') ?? restTarget('neck') ?? restTarget('spine3') ?? restTarget('spine2');
-  const upAxis: Axis = options.upAxis ?? (top && norm(sub(top, pel)) > 0 ? snapAxis(sub(top, pel)) : 'y');
+  const restUp = upFromRest(pel, topTarget ? targetPoint(topTarget, rest) : null);
+  const rule: UpRule = options.upRule ?? 'motion';
+  let detected = restUp;
+  if (!options.upAxis && rule === 'motion' && topTarget && feetTargets.length) {
+    const head: Vec3[] = [], feet: Vec3[] = [];
+    for (let f = 0; f < bvh.frames; f++) {
+      const pos = bvhWorld(bvh, f).positions;
+      head.push(targetPoint(topTarget, pos));
+      const pts = feetTargets.map((t) => targetPoint(t, pos));
+      feet.push([0, 1, 2].map((i) => pts.reduce((s, p) => s + p[i], 0) / pts.length) as Vec3);
+    }
+    detected = upFromMotion(bvh.file, head, feet);
+  } else if (!options.upAxis && rule === 'motion') {
+    detected = { up: restUp.up, reason: `no head and feet mapped to follow over the frames: ${restUp.reason}` };
+  }
+  const upAxis: Axis = options.upAxis ?? detected.up;
+  const upReason = options.upAxis ? 'given' : detected.reason;
   const pairs: [string, string][] = [['left_hip', 'right_hip'], ['left_shoulder', 'right_shoulder'], ['left_knee', 'right_knee']];
+  const up = AXIS_VECTORS[upAxis];
   let leftAxis: Axis | null = null;
   for (const [l, r] of pairs) {
     const a = restTarget(l), b = restTarget(r);
-    if (a && b && norm(sub(a, b)) > 0) { leftAxis = snapAxis(sub(a, b), upAxis); break; }
+    const d = a && b ? sub(a, b) : null;
+    // a rest pose lying along the up axis sideways has no horizontal left: take the frames'
+    if (d && norm(d) > 0 && Math.abs(dot(d, up)) < 0.7 * norm(d)) { leftAxis = snapAxis(d, upAxis); break; }
+  }
+  const lIdx = SMPL_NAMES.indexOf('left_hip'), rIdx = SMPL_NAMES.indexOf('right_hip');
+  if (!leftAxis && targets[lIdx] && targets[rIdx]) {
+    const pos = bvhWorld(bvh, 0).positions;
+    const d = sub(targetPoint(targets[lIdx]!, pos), targetPoint(targets[rIdx]!, pos));
+    if (norm(d) > 0) leftAxis = snapAxis(d, upAxis);
   }
   if (!leftAxis) leftAxis = upAxis.endsWith('x') ? 'y' : 'x';
-  const up = AXES[upAxis], left = AXES[leftAxis];
+  const left = AXIS_VECTORS[leftAxis];
   const fwd: Vec3 = [left[1] * up[2] - left[2] * up[1], left[2] * up[0] - left[0] * up[2], left[0] * up[1] - left[1] * up[0]];
   const axes = quatFromMat3([...left, ...up, ...fwd] as Mat3);
 
-  // 3. Units from the rest height (joints and end sites along the up axis), nearest to a 1.5 m person.
+  // 3. Units from the body's length in the rest pose (joints and end sites along
+  // the rest pose's own pelvis → head axis), nearest to a 1.5 m person.
+  const along = AXIS_VECTORS[restUp.up];
   let lo = Infinity, hi = -Infinity;
   bvh.joints.forEach((j, i) => {
     const pts = [rest[i]];
@@ -192,7 +211,7 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
       pts.push([rest[i][0] + j.endSite[0], rest[i][1] + j.endSite[1], rest[i][2] + j.endSite[2]]);
     }
     for (const p of pts) {
-      const h = p[0] * up[0] + p[1] * up[1] + p[2] * up[2];
+      const h = dot(p, along);
       lo = Math.min(lo, h); hi = Math.max(hi, h);
     }
   });
@@ -206,6 +225,8 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
     }
   }
   const unitMetres = UNIT_METRES[units];
+  const unitsReason = options.units ? 'given'
+    : `the rest pose is ${(height * unitMetres).toFixed(2)} m long in them, the unit nearest to a 1.5 m person`;
 
   // 4. Body scale: SMPL bone lengths over the matching target distances, summed.
   const mappedAncestor = (k: number): number => {
@@ -260,6 +281,8 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
     units,
     unitsDetected: !options.units,
     upAxis,
+    upReason,
+    unitsReason,
   };
   return { targets, axes, unitMetres, bodyScale, fitChildren, restAlign, report };
 }

@@ -28,6 +28,8 @@ export interface RetargetReport {
   units: LengthUnit;                           // units of the source file
   unitsDetected: boolean;                      // false when the caller overrode them
   upAxis: Axis;                                // source up axis (detected or overridden)
+  upReason: string;                            // why that axis ('given' when overridden)
+  unitsReason: string;                         // why those units ('given' when overridden)
 }
 
 export interface MotionMeta {

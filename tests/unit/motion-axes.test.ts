@@ -1,0 +1,76 @@
+// Up axis, units and facing of a BVH from what its animation does: the same
+// real motion played on rigs whose rest pose lies along each of the six axis
+// directions reads the same; the rest-pose rule (links made before) does
+// not; a motion with no clear up says which option to pass.
+import { describe, expect, it } from 'vitest';
+
+import { readBvh } from '../../web/src/motion/bvh-retarget';
+import { demoMotion } from '../../web/src/motion/demo';
+import { MotionFormatError } from '../../web/src/motion/errors';
+import { fkAll } from '../../web/src/motion/fk';
+import { alignGround, normalizeFacing, trim } from '../../web/src/motion/process';
+import { quatBetween, quatFromAxisAngleParts, type Quat, type Vec3 } from '../../web/src/motion/rotation';
+import type { Axis } from '../../web/src/motion/types';
+import { cachedBvh, maxAbsDiff } from './motion-fixtures';
+import { rigBvh } from './motion-rigs';
+
+const motion = trim(demoMotion(cachedBvh('Boxing_Toes.bvh')), 0, 90);
+const REST_ALONG: Record<Axis, Vec3> = {
+  x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1], '-x': [-1, 0, 0], '-y': [0, -1, 0], '-z': [0, 0, -1],
+};
+/** Rest pose upright along +y turned to lie along `a` (−y: upside down, turned about z). */
+const restTo = (a: Axis): Quat => (a === '-y' ? quatFromAxisAngleParts([0, 0, 1], Math.PI) : quatBetween([0, 1, 0], REST_ALONG[a]));
+/** Joint positions on the floor, facing −y, from the first pelvis: what must not depend on the rig's rest or the file's axes. */
+function canonical(m: ReturnType<typeof readBvh>): Float64Array {
+  const p = fkAll(normalizeFacing(alignGround(m)));
+  const [x0, y0] = [p[0], p[1]];
+  for (let i = 0; i < p.length; i += 3) { p[i] -= x0; p[i + 1] -= y0; }
+  return p;
+}
+
+describe('up axis from the motion', () => {
+  const upright = canonical(readBvh(rigBvh(motion, restTo('y')), 'upright.bvh'));
+
+  for (const along of Object.keys(REST_ALONG) as Axis[]) {
+    it(`a y-up file whose rest pose lies along ${along} reads as y-up, in cm, the same joints`, () => {
+      const m = readBvh(rigBvh(motion, restTo(along)), `rest-${along}.bvh`);
+      const r = m.meta.retarget!;
+      expect(r.upAxis).toBe('y');
+      expect(r.upReason).toMatch(/^the head is above the feet in (9\d|100) % of frames$/);
+      expect(r.units).toBe('cm');
+      expect(maxAbsDiff(canonical(m), upright)).toBeLessThan(1e-5);
+      // The rest-pose rule (what links without an up axis were read with) takes the rest's direction.
+      expect(readBvh(rigBvh(motion, restTo(along)), 'r.bvh', { upRule: 'rest' }).meta.retarget!.upAxis).toBe(along);
+    });
+  }
+
+  it('a z-up file (rest along −x) reads as z-up', () => {
+    const zUp = quatFromAxisAngleParts([1, 0, 0], Math.PI / 2);
+    const m = readBvh(rigBvh(motion, restTo('-x'), zUp), 'zup.bvh');
+    expect(m.meta.retarget!.upAxis).toBe('z');
+    expect(maxAbsDiff(canonical(m), upright)).toBeLessThan(1e-5);
+  });
+
+  it('a given up axis is taken as given', () => {
+    const m = readBvh(rigBvh(motion, restTo('x')), 'x.bvh', { upAxis: 'y', units: 'cm' });
+    expect(m.meta.retarget).toMatchObject({ upAxis: 'y', upReason: 'given', units: 'cm', unitsReason: 'given' });
+  });
+
+  it('a body leaning 45° between two axes in every frame cannot be decided: the error names --bvh-up', () => {
+    const tilted = rigBvh(motion, restTo('y'), quatFromAxisAngleParts([0, 0, 1], Math.PI / 4));
+    let err: unknown;
+    try { readBvh(tilted, 'tilted.bvh'); } catch (e) { err = e; }
+    expect(err).toBeInstanceOf(MotionFormatError);
+    expect((err as Error).message).toMatch(/^tilted\.bvh: up axis: expected .*--bvh-up x\|y\|z\|-x\|-y\|-z/);
+    // told the axis, it reads
+    expect(readBvh(tilted, 'tilted.bvh', { upAxis: 'y' }).frames).toBe(motion.frames);
+  });
+
+  it('the three real rigs keep their up axis and units', () => {
+    for (const [f, units] of [['01_01.bvh', 'cmu'], ['01_03.bvh', 'cmu'], ['Boxing_Toes.bvh', 'cm']] as const) {
+      const r = readBvh(cachedBvh(f), f).meta.retarget!;
+      console.log(`${f}: up ${r.upAxis}: ${r.upReason}; units ${r.units}: ${r.unitsReason}`);
+      expect(r).toMatchObject({ upAxis: 'y', units });
+    }
+  });
+});
