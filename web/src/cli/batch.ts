@@ -20,15 +20,15 @@ import type { Core, CostWeights, Sim } from '../engine/core';
 import type { ModeControl } from '../tracking/modes';
 import { loadCoreNode, wasmPath } from '../engine/load-node';
 import type { PlausibilityReport } from '../metrics/index';
-import { readMotion } from '../motion/index';
 import { evaluateTracking } from '../tracking/evaluate';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
 import { encodeResult } from '../tracking/export';
 import { TABLE4_STAGES } from '../refine/index';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import { trackerOptions, trackSettings, trackWithProgress } from './track';
+import { readInput, readKey, readOptions, readReport, type MotionCliOptions } from './motion-options';
 
-export interface BatchOptions {
+export interface BatchOptions extends MotionCliOptions {
   out: string; shard?: string; samples: string; saved?: string; seed: string; workers?: string; frames?: string; mode?: string;
   quiet?: boolean; list?: boolean;
   /** --scene: one scene for every input (docs/scenes.md); absent: the flat ground */
@@ -97,6 +97,7 @@ const message = (e: unknown): string => (e instanceof Error ? e.message : String
 export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<BatchSummary> {
   const shard = parseShard(o.shard);
   const { settings, mode, control, workers } = trackSettings(o, 1);
+  readOptions(o); // a bad --bvh-up or --units stops the batch before anything is written
   const manifest = readManifest(manifestArg);
   const mine = inShard(manifest.entries, shard);
   const shardName = `${shard.index}/${shard.count}`;
@@ -110,6 +111,9 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
   const character = core.buildCharacter(undefined, control.options);
   const sim = character.simulate();
   const key = await runKey(core, settings, character.mjcf, scene, o.refine === true, control.weights);
+  // how the inputs are read; the defaults: no key (earlier sidecars stay complete)
+  const read = readKey(o);
+  if (read) key.settings.read = read;
   const summary: BatchSummary = { shard, items: mine.length, tracked: 0, skipped: 0, failed: 0, stopped: null };
 
   const removed = removeStaleTemporaries(dir);
@@ -136,7 +140,7 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
         log(`${tag}: ${state}`);
         continue;
       }
-      const r = await runItem(e, dir, key, { core, sim, settings, control, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene, refine: o.refine === true });
+      const r = await runItem(e, dir, key, { core, sim, settings, control, workers, shard: shardName, quiet: o.quiet, signal: abort.signal, label: `${k + 1}/${mine.length}`, scene, refine: o.refine === true, read: o });
       if (r.kind === 'skipped') summary.skipped++;
       else if (r.kind === 'tracked') summary.tracked++;
       else if (r.kind === 'failed') summary.failed++;
@@ -167,7 +171,7 @@ function itemState(e: ManifestEntry, dir: string, key: RunKey): string {
 
 interface ItemContext {
   core: Core; sim: Sim; settings: Partial<TrackSettings>; control: ModeControl; workers: number; shard: string;
-  quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null; refine: boolean;
+  quiet?: boolean; signal: AbortSignal; label: string; scene: SceneInput | null; refine: boolean; read: MotionCliOptions;
 }
 
 type ItemResult = { kind: 'skipped' | 'tracked' | 'failed'; line: string } | { kind: 'stopped' };
@@ -213,7 +217,9 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
 
   let session;
   try {
-    const motion = readMotion(bytes, basename(e.abs));
+    const motion = readInput(bytes, basename(e.abs), c.read);
+    const readLines = readReport(motion);
+    if (readLines && !c.quiet) process.stderr.write(`${basename(e.abs)}: ${readLines.replace(/\n/g, `\n${basename(e.abs)}: `)}\n`);
     session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene, refine: c.refine, control: c.control });
   } catch (err) {
     if (c.signal.aborted) return { kind: 'stopped' };

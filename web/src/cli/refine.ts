@@ -9,14 +9,15 @@ import type { Command } from 'commander';
 
 import { loadCoreNode } from '../engine/load-node';
 import { demoMotion } from '../motion/demo';
-import { formatOf, readMotion, writeMotion } from '../motion/index';
+import { formatOf, writeMotion } from '../motion/index';
+import { motionOptions, readInput, readReport, type MotionCliOptions } from './motion-options';
 import { resample, trim } from '../motion/process';
 import type { ReferenceMotion } from '../motion/types';
 import { groundOnScene, refineMotion, TABLE4_STAGES, type RefineResult } from '../refine/index';
 import { sceneFromArg, type SceneInput } from '../scene/index';
 import { DEMO, demoBvhPath, parseFrames } from './track';
 
-export interface RefineCliOptions {
+export interface RefineCliOptions extends MotionCliOptions {
   out: string;
   scene?: string;
   frames?: string;
@@ -55,7 +56,9 @@ export async function runRefine(input: string, o: RefineCliOptions, log: (s: str
   } catch (e) {
     throw new Error(`cannot read ${input}: ${(e as Error).message}`);
   }
-  let motion: ReferenceMotion = input === DEMO ? demoMotion(new TextDecoder().decode(bytes)) : readMotion(bytes, basename(input));
+  let motion: ReferenceMotion = readInput(bytes, basename(input), o, input === DEMO ? () => demoMotion(new TextDecoder().decode(bytes)) : null);
+  const readLines = readReport(motion);
+  if (readLines) log(readLines);
   motion = resample(motion, 30);
   if (first >= motion.frames) throw new Error(`--frames: the motion has ${motion.frames} frames at 30 Hz, cannot start at ${first}`);
   if (first > 0 || last < motion.frames - 1) motion = trim(motion, first, Math.min(last + 1, motion.frames));
@@ -69,14 +72,14 @@ export async function runRefine(input: string, o: RefineCliOptions, log: (s: str
 }
 
 export function registerRefine(program: Command): void {
-  program
+  motionOptions(program
     .command('refine')
     .description('kinematic refinement before tracking (paper Sec. 1.5): 4 stages, interaction with the scene in the last; writes the refined motion')
     .argument('<input>', "motion file (.npz, .json, .bvh), or 'demo' for the app's built-in demo motion")
     .requiredOption('--out <file>', 'output (.npz, .json or .bvh), 30 Hz')
     .option('--scene <scene>', 'stairs, box, slope, or a terrain mesh (.obj, .glb, .gltf); default: the flat ground z = 0')
     .option('--frames <A:B>', 'frame range at 30 Hz, inclusive (default: all)')
-    .option('--ground', 'first move the whole clip up or down so that its lowest point over the clip touches the scene (as track does)')
+    .option('--ground', 'first move the whole clip up or down so that its lowest point over the clip touches the scene (as track does)'))
     .action(async (input: string, o: RefineCliOptions) => {
       await runRefine(input, o);
     });

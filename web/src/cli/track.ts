@@ -10,7 +10,8 @@ import type { Command } from 'commander';
 import { withGracefulStop } from './interrupt';
 import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
-import { formatOf, readMotion } from '../motion/index';
+import { formatOf } from '../motion/index';
+import { motionOptions, readInput, readReport, type MotionCliOptions } from './motion-options';
 import { encodeResult } from '../tracking/export';
 import { fallNote, firstFall, inputBalance, inputBalanceNote } from '../tracking/evaluate';
 import { spawnNodeWorker } from '../tracking/pool-node';
@@ -27,7 +28,7 @@ import type { ReferenceMotion } from '../motion/types';
 export const DEMO = 'demo';
 export const demoBvhPath = (): string => resolve(repoRoot, '.cache/motion', DEMO_FILE);
 
-export interface TrackOptions {
+export interface TrackOptions extends MotionCliOptions {
   out: string; samples: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
   /** --saved; absent: the mode's (paper 20, robust 400) */
   saved?: string;
@@ -131,7 +132,9 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   } catch (e) {
     throw new Error(`cannot read ${input}: ${(e as Error).message}`);
   }
-  const motion = input === DEMO ? demoMotion(readFileSync(demoBvhPath(), 'utf8')) : readMotion(bytes, basename(input));
+  const motion = readInput(bytes, basename(input), o, input === DEMO ? () => demoMotion(readFileSync(demoBvhPath(), 'utf8')) : null);
+  const readLines = readReport(motion);
+  if (readLines) log(readLines);
 
   const core = await loadCoreNode();
   // Before the prior and the pool start: a bad scene stops the run at once, nothing written.
@@ -178,7 +181,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
 
 /** The tracker options `track` and `batch` share (checked by trackSettings). */
 export function trackerOptions(cmd: Command): Command {
-  return cmd
+  return motionOptions(cmd)
     .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
     .option('--saved <k>', `saved start states per frame (default: ${MODE_NAMES.map((m) => `${MODES[m].saved} in ${m} mode`).join(', ')})`)
     .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))

@@ -1,6 +1,7 @@
 // Motion IO entry points for the browser and the Node CLI: bytes + file name
 // in, ReferenceMotion out (format from the extension), and back.
 import { readBvh, type BvhReadOptions } from './bvh-retarget';
+import { handleCalibration } from './calibration';
 import { writeBvh } from './bvh-write';
 import { MotionFormatError } from './errors';
 import { readMotionJson, writeMotionJson } from './json';
@@ -20,14 +21,18 @@ export function formatOf(file: string): MotionFormat {
   throw new MotionFormatError(file, '(file name)', 'an extension .npz, .json or .bvh', ext ? `got .${ext}` : 'no extension');
 }
 
-export interface ReadOptions { bvh?: BvhReadOptions }
+export interface ReadOptions {
+  bvh?: BvhReadOptions;
+  /** BVH: keep the T-pose frames a take starts with (default: trimmed, calibration.ts) */
+  keepCalibration?: boolean;
+}
 
 export function readMotion(bytes: Uint8Array, file: string, options: ReadOptions = {}): ReferenceMotion {
   const format = formatOf(file);
   if (bytes.length > MAX_MOTION_FILE_BYTES) throw new MotionFormatError(file, '(file size)', `at most ${MAX_MOTION_FILE_BYTES} bytes`, `got ${bytes.length}`);
   if (format === 'npz') return readNpz(bytes, file);
   const text = new TextDecoder('utf-8').decode(bytes);
-  return format === 'json' ? readMotionJson(text, file) : readBvh(text, file, options.bvh);
+  return format === 'json' ? readMotionJson(text, file) : handleCalibration(readBvh(text, file, options.bvh), options.keepCalibration);
 }
 
 export function writeMotion(motion: ReferenceMotion, format: MotionFormat, options: { npz?: NpzWriteOptions } = {}): Uint8Array {

@@ -43,6 +43,8 @@ export interface MotionMeta {
   steps: ProcessingStep[];       // every processing step since reading, in order
   retarget?: RetargetReport;     // BVH only
   warnings?: string[];           // irregularities the reader tolerated
+  /** leading frames holding a T-pose (calibration.ts), and whether they were kept */
+  calibration?: { frames: number; kept: boolean };
 }
 
 export interface ReferenceMotion {

@@ -1,0 +1,60 @@
+// How a motion file is read, the options every command that reads one shares
+// (convert, track, batch, refine): registered and checked here once.
+import type { Command } from 'commander';
+
+import { AXIS_NAMES } from '../motion/bvh-axes';
+import { readMotion, type ReadOptions } from '../motion/index';
+import { motionNotes, plausibilityWarnings } from '../motion/plausibility';
+import { UNIT_METRES, type Axis, type LengthUnit, type ReferenceMotion } from '../motion/types';
+
+export interface MotionCliOptions {
+  /** --bvh-up AXIS: the BVH's up axis; absent: detected from the motion */
+  bvhUp?: string;
+  /** --units UNIT: the BVH's length unit; absent: detected from the rest pose */
+  units?: string;
+  /** --keep-calibration: keep the T-pose frames a BVH take starts with */
+  keepCalibration?: boolean;
+}
+
+/** Adds --bvh-up, --units and --keep-calibration to a command. */
+export function motionOptions(cmd: Command): Command {
+  return cmd
+    .option('--bvh-up <axis>', `BVH up axis: ${AXIS_NAMES.join(', ')} (default: detected from the motion, docs/motion.md)`)
+    .option('--units <unit>', `BVH length unit: ${Object.keys(UNIT_METRES).join(', ')} (default: detected from the rest pose)`)
+    .option('--keep-calibration', 'BVH: keep the T-pose frames a take starts with (default: trimmed, with a note)');
+}
+
+/** The read options of the CLI options, checked. */
+export function readOptions(o: MotionCliOptions): ReadOptions {
+  if (o.units !== undefined && !(o.units in UNIT_METRES)) throw new Error(`--units must be one of ${Object.keys(UNIT_METRES).join(', ')}, got '${o.units}'`);
+  if (o.bvhUp !== undefined && !AXIS_NAMES.includes(o.bvhUp as Axis)) throw new Error(`--bvh-up must be one of ${AXIS_NAMES.join(', ')}, got '${o.bvhUp}'`);
+  return {
+    bvh: {
+      ...(o.units ? { units: o.units as LengthUnit } : {}),
+      ...(o.bvhUp ? { upAxis: o.bvhUp as Axis } : {}),
+    },
+    ...(o.keepCalibration ? { keepCalibration: true } : {}),
+  };
+}
+
+/** The read options a result depends on, for run keys; undefined when all are the defaults. */
+export function readKey(o: MotionCliOptions): Record<string, unknown> | undefined {
+  const r = { bvhUp: o.bvhUp, units: o.units, keepCalibration: o.keepCalibration || undefined };
+  return Object.values(r).some((v) => v !== undefined) ? r : undefined;
+}
+
+/** What the CLI says about a motion it read: how (notes) and what looks wrong (warnings). */
+export function readReport(m: ReferenceMotion): string {
+  return [...motionNotes(m).map((n) => `read: ${n}`), ...plausibilityWarnings(m).map((w) => `WARNING: ${w}`)].join('\n');
+}
+
+/**
+ * Reads a motion file with the CLI's read options, or the built-in demo
+ * (`demo`: the documented frames of its source, so these options do not apply).
+ */
+export function readInput(bytes: Uint8Array, name: string, o: MotionCliOptions, demo: (() => ReferenceMotion) | null = null): ReferenceMotion {
+  const read = readOptions(o);
+  if (!demo) return readMotion(bytes, name, read);
+  if (readKey(o)) throw new Error('--bvh-up, --units and --keep-calibration apply to motion files; the demo is read as docs/motion.md describes');
+  return demo();
+}

@@ -1,0 +1,92 @@
+// What a user is told about a motion once it is read: how it was read (up
+// axis, units, calibration frames, tolerated irregularities) as notes, and a
+// plausibility check whose failures are warnings with the likely fix. A
+// reference read with the wrong up axis or units stands on its head, floats
+// metres above the floor or spans a stadium; the user must hear about it,
+// not find the ghost off-screen.
+import { calibrationNote } from './calibration';
+import { fkAll } from './fk';
+import { smplIndex } from './skeleton';
+import type { ReferenceMotion } from './types';
+
+/** Limits of the check (a person, read right, stays well inside them). */
+export const PLAUSIBLE = {
+  /** pelvis height range over the clip, m */
+  rootRange: 2,
+  /** share of frames with the head below the pelvis */
+  headDown: 0.5,
+  /** share of frames with the pelvis → head line within `levelDeg` of level */
+  lying: 0.5,
+  levelDeg: 30,
+  /** a foot this far (m) above the clip's floor … */
+  footAbove: 0.5,
+  /** … in this share of frames */
+  footShare: 0.5,
+  /** BVH body scale (SMPL size / source size) outside [1/x, x] */
+  bodyScale: 2,
+} as const;
+
+/** The options that fix a misread file, CLI and app. */
+export const FIX = {
+  up: '--bvh-up x|y|z|-x|-y|-z (the app: Up axis)',
+  units: '--units m|cm|mm|inch|cmu (the app: Units)',
+  world: 'a file that is not z-up: mocon convert IN OUT --up y',
+} as const;
+
+const pct = (share: number): string => `${Math.round(share * 100)} %`;
+
+/** How the motion was read, one line each (the CLI prints them, the app shows them under a details line). */
+export function motionNotes(m: ReferenceMotion): string[] {
+  const r = m.meta.retarget;
+  const notes: string[] = [];
+  if (r) {
+    notes.push(`up ${r.upAxis}: ${r.upReason}`);
+    notes.push(`units ${r.units}: ${r.unitsReason}`);
+  }
+  const cal = calibrationNote(m);
+  if (cal) notes.push(cal);
+  for (const w of m.meta.warnings ?? []) notes.push(w);
+  return notes;
+}
+
+/** The checks a misread motion fails, each with its likely fix; empty when it looks like a person. */
+export function plausibilityWarnings(m: ReferenceMotion): string[] {
+  const bvh = m.meta.format === 'bvh';
+  const axisFix = bvh ? FIX.up : FIX.world;
+  const out: string[] = [];
+  const pos = fkAll(m);
+  const pelvis = smplIndex('pelvis'), head = smplIndex('head');
+  const feet = ['left_ankle', 'right_ankle', 'left_foot', 'right_foot'].map(smplIndex);
+  const level = Math.sin((PLAUSIBLE.levelDeg * Math.PI) / 180);
+  let lo = Infinity, hi = -Infinity, floor = Infinity, headDown = 0, lying = 0;
+  const lowest = new Float64Array(m.frames);
+  for (let f = 0; f < m.frames; f++) {
+    const z = (j: number) => pos[72 * f + 3 * j + 2];
+    lo = Math.min(lo, z(pelvis)); hi = Math.max(hi, z(pelvis));
+    if (z(head) < z(pelvis)) headDown++;
+    const d = [0, 1, 2].map((i) => pos[72 * f + 3 * head + i] - pos[72 * f + 3 * pelvis + i]);
+    if (Math.abs(d[2]) < level * Math.hypot(d[0], d[1], d[2])) lying++;
+    lowest[f] = Math.min(...feet.map(z));
+    floor = Math.min(floor, lowest[f]);
+  }
+  let footUp = 0;
+  for (let f = 0; f < m.frames; f++) if (lowest[f] - floor > PLAUSIBLE.footAbove) footUp++;
+  const n = Math.max(m.frames, 1);
+  if (hi - lo > PLAUSIBLE.rootRange) {
+    out.push(`the pelvis height spans ${(hi - lo).toFixed(1)} m (a person's stays within ${PLAUSIBLE.rootRange} m): the up axis or the units are likely wrong; pass ${axisFix}${bvh ? ` or ${FIX.units}` : ''}`);
+  }
+  if (headDown / n > PLAUSIBLE.headDown) {
+    out.push(`the head is below the pelvis in ${pct(headDown / n)} of frames: the up axis is likely wrong; pass ${axisFix}`);
+  }
+  if (lying / n > PLAUSIBLE.lying && headDown / n <= PLAUSIBLE.headDown) {
+    out.push(`the body lies within ${PLAUSIBLE.levelDeg}° of level in ${pct(lying / n)} of frames: the up axis is likely wrong; pass ${axisFix}`);
+  }
+  if (footUp / n > PLAUSIBLE.footShare) {
+    out.push(`the feet are more than ${PLAUSIBLE.footAbove} m above the floor in ${pct(footUp / n)} of frames: the up axis is likely wrong; pass ${axisFix}`);
+  }
+  const s = m.meta.retarget?.bodyScale;
+  if (s !== undefined && (s > PLAUSIBLE.bodyScale || s < 1 / PLAUSIBLE.bodyScale)) {
+    out.push(`the body is ${(1 / s).toPrecision(2)} times the size of a person in the file's units (${m.meta.retarget!.units}): the units are likely wrong; pass ${FIX.units}`);
+  }
+  return out;
+}
