@@ -78,7 +78,8 @@ int mc_sim_ncon(const mc_sim* sim);
 // Name of body i ("" if unnamed or out of range); valid until mc_sim_free.
 const char* mc_sim_body_name(const mc_sim* sim, int i);
 
-// ---- physical character (seed Sec. 1.1, Tables 1-3) ----------------------------
+// ---- physical character (Neural MoCon, Huang et al., CVPR 2022, supplementary
+// ---- Sec. 1.1, Tables 1-3) ------------------------------------------------------
 
 typedef struct mc_character mc_character;
 
@@ -192,7 +193,7 @@ int mc_sampler_set_starts(mc_sampler* s, int k, const double* states, const doub
 int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int keep, double* costs,
                    double* records);
 
-// CMA-ES (seed Sec. 1.2) on this frame's tracking cost from start state
+// CMA-ES (the paper's Sec. 1.2) on this frame's tracking cost from start state
 // `start` of the last mc_sampler_set_starts: offset mean 0, step size sigma0,
 // Table 3 bounds (out-of-bounds samples are redrawn up to 100 times, then
 // clamped), `generations` x `population` rollouts. Writes the final mean and
@@ -201,7 +202,7 @@ int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int
 int mc_sampler_optimize(mc_sampler* s, int start, int seed, int frame, int generations, int population, double sigma0,
                         double* mean, double* std, double* record);
 
-// ---- scene signed distance field (seed Sec. 1.6) -------------------------------
+// ---- scene signed distance field (the paper's Sec. 1.6) ------------------------
 
 typedef struct mc_sdf mc_sdf;
 
@@ -283,7 +284,7 @@ mc_character* mc_character_build_in_scene(const double* joints, int n_values, co
 // depth of the deepest penetration).
 double mc_sim_scene_clearance(mc_sim* sim, const mc_sdf* sdf);
 
-// ---- kinematic refinement (seed Sec. 1.5, Table 4; docs/scenes.md) --------------
+// ---- kinematic refinement (the paper's Sec. 1.5, Table 4; docs/scenes.md) -------
 
 typedef struct mc_refine mc_refine;
 
