@@ -3,10 +3,15 @@
 # changed):  scripts/build-core.sh [wasm] [native]   (default: both)
 #   wasm   -> .cache/build/wasm/mocon_core.{js,wasm}   (emscripten)
 #   native -> .cache/build/native/{mocon_native,mocon_native_tests}   (g++)
+# and web/src/engine/contract.ts from the C header (scripts/gen-contract.mjs).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(wasm native)
+
+# The TypeScript side of the C ABI, from wasm/include/mocon.h (rewritten only
+# when the header changed it; committed, so tsc and vite work before a build).
+node "$root/scripts/gen-contract.mjs" ts
 
 for t in "${targets[@]}"; do
   out="$root/.cache/build/$t"

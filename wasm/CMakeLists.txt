@@ -105,7 +105,26 @@ file(WRITE "${CCD_GEN}/smpl_neutral.inc.tmp"
   "#define MOCON_SMPL_JOINTS ${SMPL_JOINTS}\n")
 configure_file("${CCD_GEN}/smpl_neutral.inc.tmp" "${CCD_GEN}/smpl_neutral.inc" COPYONLY)
 
+# The C ABI is written once, in include/mocon.h; scripts/gen-contract.mjs
+# reads it for the export list and for mc_contract() (the header's constants
+# as this compiler evaluates them). Run at configure time: an edit to the
+# header or the reader re-runs CMake, and the outputs change only with them.
+set(MOCON_HEADER "${CMAKE_CURRENT_SOURCE_DIR}/include/mocon.h")
+set(MOCON_GEN_CONTRACT "${MOCON_ROOT}/scripts/gen-contract.mjs")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MOCON_HEADER}" "${MOCON_GEN_CONTRACT}")
+find_program(MOCON_NODE node REQUIRED)
+function(mocon_gen_contract)
+  execute_process(COMMAND "${MOCON_NODE}" "${MOCON_GEN_CONTRACT}" ${ARGN} --header "${MOCON_HEADER}"
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "scripts/gen-contract.mjs ${ARGN}: ${err}")
+  endif()
+  set(MOCON_GEN_OUT "${out}" PARENT_SCOPE)
+endfunction()
+mocon_gen_contract(c "${CCD_GEN}/contract_api.cc")
+
 file(GLOB MOCON_SRCS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc")
+list(APPEND MOCON_SRCS "${CCD_GEN}/contract_api.cc")
 set(MOCON_CXX_FLAGS ${MOCON_FP_FLAGS} -fexceptions -Wall -Wextra)
 
 if(EMSCRIPTEN)
@@ -116,11 +135,9 @@ if(EMSCRIPTEN)
   target_include_directories(mocon_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include" "${CCD_GEN}")
   target_link_libraries(mocon_core PRIVATE mujoco_static)
   target_compile_options(mocon_core PRIVATE ${MOCON_CXX_FLAGS})
-  set(MOCON_EXPORTS "${CMAKE_CURRENT_SOURCE_DIR}/exports.txt")
-  # the list is read here, at configure time: a new export must re-run CMake
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${MOCON_EXPORTS}")
-  file(STRINGS "${MOCON_EXPORTS}" MOCON_EXPORT_LIST REGEX "^_")
-  string(REPLACE ";" "," MOCON_EXPORT_CSV "${MOCON_EXPORT_LIST}")
+  # every function of mocon.h, and the allocator TypeScript's buffers use
+  mocon_gen_contract(exports)
+  set(MOCON_EXPORT_CSV "_malloc,_free,${MOCON_GEN_OUT}")
   target_link_options(mocon_core PRIVATE
     -O3 -msimd128 -fexceptions
     -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createMoconCore
@@ -133,8 +150,7 @@ if(EMSCRIPTEN)
     "-sEXPORTED_FUNCTIONS=${MOCON_EXPORT_CSV}"
     "-sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8"
   )
-  set_target_properties(mocon_core PROPERTIES SUFFIX ".js"
-    LINK_DEPENDS "${MOCON_EXPORTS}")
+  set_target_properties(mocon_core PROPERTIES SUFFIX ".js")
 else()
   # ---- native: tool for benchmarks/cross-checks, and GoogleTest ------------
   add_library(mocon STATIC ${MOCON_SRCS})

@@ -1,8 +1,18 @@
 // mocon.h: the one C ABI between the C++ core and TypeScript.
 //
-// Every function here is exported from the wasm module (see wasm/exports.txt,
-// which lists them with a leading underscore) and linked directly by the
-// native tests and tools. Rules that hold for every function:
+// This header is the only place the contract is written down. Every function
+// declared here is exported from the wasm module and linked directly by the
+// native tests and tools; every size, index and layout TypeScript needs is an
+// enum constant here, never a bare number on either side.
+// scripts/gen-contract.mjs reads this file: wasm/CMakeLists.txt takes the
+// export list and mc_contract() from it, scripts/build-core.sh writes
+// web/src/engine/contract.ts (MC.*, the exports' types) from it. So keep to
+// what that reader knows: enum constants named MC_* whose values are integer
+// expressions of earlier ones, typedef'd structs, and function declarations
+// whose types are int / double / char / void, mc_ structs, or pointers.
+// tests/unit/contract.test.ts fails when the two sides disagree.
+//
+// Rules that hold for every function:
 //   - Nothing aborts the module. A call that fails returns NULL or a negative
 //     int and leaves a message for mc_last_error(); the module stays usable.
 //   - Arrays are flat, caller-allocated double buffers; sizes come from
@@ -26,6 +36,11 @@ const char* mc_mujoco_version(void);
 // Message of the most recent failed call (or warning) in this module
 // instance; "" when the last call succeeded.
 const char* mc_last_error(void);
+
+// Every enum constant of this header as the compiler evaluated it, a JSON
+// object {"MC_NAME": value, ...} (generated from this file at build time):
+// what the TypeScript side checks its own copy against at load.
+const char* mc_contract(void);
 
 // ---- simulation: one mjModel + one mjData -------------------------------------
 
@@ -55,10 +70,14 @@ void mc_sim_dims(const mc_sim* sim, int* out);
 // warning and at what time).
 int mc_sim_step(mc_sim* sim, int n);
 
-// Full physics state as one flat array of MC_DIM_STATE doubles:
-//   [time, qpos (nq), qvel (nv), act (na), qacc_warmstart (nv)]
+// Full physics state as one flat array of MC_DIM_STATE = 1 + nq + 2 nv + na
+// doubles: [time, qpos (nq), qvel (nv), act (na), qacc_warmstart (nv)].
 // The solver's warm start is part of it so that continuing from a restored
 // state gives the same bits as never having stopped.
+enum {
+  MC_STATE_TIME = 0,  // simulated time, seconds
+  MC_STATE_QPOS,      // qpos starts here; qvel at MC_STATE_QPOS + nq
+};
 void mc_sim_get_state(const mc_sim* sim, double* out);
 
 // Restores a state from mc_sim_get_state. Returns -1, changing nothing, if
@@ -68,8 +87,9 @@ int mc_sim_set_state(mc_sim* sim, const double* state);
 // Resets to the model's reference configuration (qpos0, zero velocity).
 void mc_sim_reset(mc_sim* sim);
 
-// World pose of every body for the current qpos: nbody x 7 doubles,
-// (x, y, z, qw, qx, qy, qz). Body 0 is the world.
+// World pose of every body for the current qpos: nbody x MC_BODY_POSE
+// doubles, (x, y, z, qw, qx, qy, qz). Body 0 is the world.
+enum { MC_BODY_POSE = 7 };
 void mc_sim_body_poses(mc_sim* sim, double* out);
 
 // Number of active contacts after the last step.
@@ -97,10 +117,13 @@ enum {
 void mc_character_default_options(double* out);
 
 // Number of movable (ball) joints and of target-pose values (3 per joint).
-enum { MC_MOVABLE_JOINTS = 17, MC_TARGET_DOF = 51 };
+enum { MC_MOVABLE_JOINTS = 17, MC_TARGET_DOF = 3 * MC_MOVABLE_JOINTS };
 
-// Builds a character from 24 SMPL joint locations (n_values must be 72: x y z
-// per joint, SMPL order, SMPL T-pose frame, +y up, metres), or from the
+// SMPL joints a skeleton gives, and its values (x y z each).
+enum { MC_SMPL_JOINTS = 24, MC_SMPL_VALUES = 3 * MC_SMPL_JOINTS };
+
+// Builds a character from 24 SMPL joint locations (n_values must be
+// MC_SMPL_VALUES: x y z per joint, SMPL order, SMPL T-pose frame, +y up, metres), or from the
 // built-in neutral skeleton when joints is NULL. options may be NULL
 // (defaults). Returns NULL, creating nothing, on a bad skeleton (non-finite,
 // zero-length bone, wrong count) or bad options; mc_last_error() says which.
@@ -114,7 +137,7 @@ void mc_character_free(mc_character* ch);
 const char* mc_character_mjcf(const mc_character* ch);
 const char* mc_character_json(const mc_character* ch);
 
-// The symmetrised rest joints the body was built on: 72 doubles, SMPL frame.
+// The symmetrised rest joints the body was built on: MC_SMPL_VALUES doubles, SMPL frame.
 void mc_character_rest_joints(const mc_character* ch, double* out);
 
 // A simulation of the character with its PD controller, standing in the
@@ -170,20 +193,53 @@ typedef struct mc_sampler mc_sampler;
 mc_sampler* mc_sampler_create(const mc_character* ch, int max_starts, int max_keep);
 void mc_sampler_free(mc_sampler* s);
 
-// Length of one kept-sample record (see wasm/src/sampler.h for its layout).
+// Control steps of 1/240 s per 30 Hz frame, and the PD reference of one
+// frame: a quaternion (w x y z) per movable joint per control step.
+enum {
+  MC_CONTROL_STEPS = 8,
+  MC_STEP_QUATS = MC_CONTROL_STEPS * MC_MOVABLE_JOINTS * 4,
+};
+
+// Terms of the tracking cost: the weights (mc_sampler_set_weights) and the
+// unweighted terms of a record, in this order.
+enum {
+  MC_COST_POSE = 0,
+  MC_COST_ROOT,
+  MC_COST_EFFECTOR,
+  MC_COST_BALANCE,
+  MC_COST_COM,
+  MC_COST_COUNT
+};
+
+// One kept sample: MC_RECORD_STATE header doubles, then the end state
+// (MC_DIM_STATE doubles, mc_sim_get_state's layout).
+enum {
+  MC_RECORD_SAMPLE = 0,     // sample id (-1: the best of mc_sampler_optimize)
+  MC_RECORD_START,          // index of its start state
+  MC_RECORD_COST,           // weighted cost
+  MC_RECORD_LEFT_FOOT,      // contacts of the left foot with the floor
+  MC_RECORD_RIGHT_FOOT,     // of the right foot
+  MC_RECORD_OTHER_CONTACTS, // of other bodies with the floor
+  MC_RECORD_OFFSET,         // MC_TARGET_DOF: the offset, after clamping to Table 3
+  MC_RECORD_TORQUES = MC_RECORD_OFFSET + MC_TARGET_DOF,  // MC_TARGET_DOF: PD torques of the last control step
+  MC_RECORD_TERMS = MC_RECORD_TORQUES + MC_TARGET_DOF,   // MC_COST_COUNT: unweighted cost terms
+  MC_RECORD_STATE = MC_RECORD_TERMS + MC_COST_COUNT      // the end state
+};
+
+// Length of one kept-sample record: MC_RECORD_STATE + MC_DIM_STATE.
 int mc_sampler_record_size(const mc_sampler* s);
 
-// Cost weights: 5 doubles (pose, root, effector, balance, com).
+// Cost weights: MC_COST_COUNT doubles.
 void mc_sampler_set_weights(mc_sampler* s, const double* weights);
 
 // The frame to reach: reference qpos (nq) at the previous and the target
-// frame, reference qvel (nv) at the target, and the PD reference of each of
-// the 8 control steps, 8 x 17 quaternions (w x y z). -1 if not finite.
+// frame, reference qvel (nv) at the target, and the PD reference of each
+// control step, MC_STEP_QUATS doubles. -1 if not finite.
 int mc_sampler_set_reference(mc_sampler* s, const double* qpos_prev, const double* qpos, const double* qvel,
                              const double* step_quats);
 
 // k start states (k x MC_DIM_STATE) and per start state the mean and
-// standard deviation of the 51-D offset (k x 51 each). -1 on NaN, k out of
+// standard deviation of the offset (k x MC_TARGET_DOF each). -1 on NaN, k out of
 // range or a negative deviation, changing nothing.
 int mc_sampler_set_starts(mc_sampler* s, int k, const double* states, const double* mean, const double* std);
 
@@ -197,7 +253,7 @@ int mc_sampler_run(mc_sampler* s, int seed, int frame, int first, int count, int
 // `start` of the last mc_sampler_set_starts: offset mean 0, step size sigma0,
 // Table 3 bounds (out-of-bounds samples are redrawn up to 100 times, then
 // clamped), `generations` x `population` rollouts. Writes the final mean and
-// per-coordinate standard deviation (51 each) and the best sample as one
+// per-coordinate standard deviation (MC_TARGET_DOF each) and the best sample as one
 // record (its sample id is -1). Returns the number of rollouts, or -1.
 int mc_sampler_optimize(mc_sampler* s, int start, int seed, int frame, int generations, int population, double sigma0,
                         double* mean, double* std, double* record);

@@ -2,8 +2,17 @@
 // Host-neutral: the browser Worker and Node both hand in the factory and the
 // wasm bytes (see load-node.ts and the worker), everything else is shared.
 
-/** The raw exports of mocon_core.wasm that this wrapper uses. */
-export interface CoreModule {
+// The contract's constants and function types are generated from mocon.h
+// (contract.ts) rather than read from the core at load: TypeScript needs
+// them where no core is loaded (the prior's spec, the viewer, layouts at
+// module level) and as literal types. The core still reports its own values
+// (mc_contract), and createCore refuses a module that disagrees.
+import { MC, type CoreExports } from './contract';
+
+export { MC };
+
+/** The wasm module: mocon.h's functions, the allocator and the heap views. */
+export interface CoreModule extends CoreExports {
   HEAPU8: Uint8Array;
   HEAP32: Int32Array;
   HEAPF64: Float64Array;
@@ -12,53 +21,6 @@ export interface CoreModule {
   lengthBytesUTF8(s: string): number;
   _malloc(n: number): number;
   _free(ptr: number): void;
-  _mc_version(): number;
-  _mc_mujoco_version(): number;
-  _mc_last_error(): number;
-  _mc_sim_from_xml(xml: number): number;
-  _mc_sim_free(sim: number): void;
-  _mc_sim_dims(sim: number, out: number): void;
-  _mc_sim_step(sim: number, n: number): number;
-  _mc_sim_get_state(sim: number, out: number): void;
-  _mc_sim_set_state(sim: number, state: number): number;
-  _mc_sim_reset(sim: number): void;
-  _mc_sim_body_poses(sim: number, out: number): void;
-  _mc_sim_ncon(sim: number): number;
-  _mc_sim_body_name(sim: number, i: number): number;
-  _mc_character_default_options(out: number): void;
-  _mc_character_build(joints: number, nValues: number, options: number): number;
-  _mc_character_free(ch: number): void;
-  _mc_character_mjcf(ch: number): number;
-  _mc_character_json(ch: number): number;
-  _mc_character_rest_joints(ch: number, out: number): void;
-  _mc_sim_from_character(ch: number): number;
-  _mc_sim_set_pd_targets(sim: number, axisAngle: number): number;
-  _mc_sim_control_step(sim: number, n: number): number;
-  _mc_sim_pd_torques(sim: number, out: number): void;
-  _mc_sim_lowest_point(sim: number): number;
-  _mc_sim_com(sim: number, out: number): void;
-  _mc_sim_balance(sim: number, qacc: number, window: number, nWindow: number, height: number, out: number): number;
-  _mc_sampler_create(ch: number, maxStarts: number, maxKeep: number): number;
-  _mc_sampler_free(s: number): void;
-  _mc_sampler_record_size(s: number): number;
-  _mc_sampler_set_weights(s: number, w: number): void;
-  _mc_sampler_set_reference(s: number, qposPrev: number, qpos: number, qvel: number, stepQuats: number): number;
-  _mc_sampler_set_starts(s: number, k: number, states: number, mean: number, std: number): number;
-  _mc_sampler_run(s: number, seed: number, frame: number, first: number, count: number, keep: number, costs: number, records: number): number;
-  _mc_sampler_optimize(s: number, start: number, seed: number, frame: number, generations: number, population: number, sigma0: number, mean: number, std: number, record: number): number;
-  _mc_sdf_build(vertices: number, nVertices: number, triangles: number, nTriangles: number, resolution: number, margin: number): number;
-  _mc_sdf_free(sdf: number): void;
-  _mc_sdf_info(sdf: number, out: number): void;
-  _mc_sdf_query(sdf: number, points: number, n: number, distances: number, gradients: number): number;
-  _mc_scene_create(desc: number, n: number): number;
-  _mc_scene_from_terrain(vertices: number, nVertices: number, triangles: number, nTriangles: number, spacing: number): number;
-  _mc_scene_free(scene: number): void;
-  _mc_scene_description_size(scene: number): number;
-  _mc_scene_description(scene: number, out: number): void;
-  _mc_scene_mesh_size(scene: number, floorCenter: number, floorHalf: number, out: number): void;
-  _mc_scene_mesh(scene: number, floorCenter: number, floorHalf: number, vertices: number, triangles: number): void;
-  _mc_character_build_in_scene(joints: number, nValues: number, options: number, scene: number): number;
-  _mc_sim_scene_clearance(sim: number, sdf: number): number;
 }
 
 export type CoreFactory = (opts: { wasmBinary: ArrayBuffer | Uint8Array }) => Promise<CoreModule>;
@@ -81,9 +43,8 @@ export interface SimDims {
   state: number;
 }
 
-const DIMS_COUNT = 6; // MC_DIMS_COUNT
-/** Number of target-pose values: 17 ball joints × axis-angle (MC_TARGET_DOF). */
-export const TARGET_DOF = 51;
+/** Number of target-pose values: 17 ball joints × axis-angle. */
+export const TARGET_DOF = MC.TARGET_DOF;
 
 /** Character build options (mocon.h MC_OPT_*); omitted fields keep the defaults. */
 export interface CharacterOptions {
@@ -102,7 +63,26 @@ export interface CharacterOptions {
   /** when tracking, Kd damps the joint velocity error against the reference's (default true) instead of the velocity */
   targetVelocity?: boolean;
 }
-const OPTION_ORDER: (keyof CharacterOptions)[] = ['totalMass', 'friction', 'rollingFriction', 'substeps', 'implicitDamping', 'gainScale', 'targetVelocity'];
+const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
+  totalMass: MC.OPT_TOTAL_MASS,
+  friction: MC.OPT_FRICTION,
+  rollingFriction: MC.OPT_ROLLING_FRICTION,
+  substeps: MC.OPT_SUBSTEPS,
+  implicitDamping: MC.OPT_IMPLICIT_DAMPING,
+  gainScale: MC.OPT_GAIN_SCALE,
+  targetVelocity: MC.OPT_TARGET_VELOCITY,
+};
+
+/**
+ * Writes the fields of `values` that are set into heap[base + index[field]]
+ * (booleans as 0 / 1): a named struct into one of mocon.h's indexed arrays.
+ */
+function putIndexed<K extends string>(heap: Float64Array, base: number, index: Record<K, number>, values: Partial<Record<K, number | boolean>>): void {
+  for (const [key, i] of Object.entries(index) as [K, number][]) {
+    const v = values[key];
+    if (v !== undefined) heap[base + i] = typeof v === 'boolean' ? Number(v) : v;
+  }
+}
 
 /** The viewer's description of a character (mc_character_json). */
 export interface CharacterDescription {
@@ -149,14 +129,11 @@ export class Core {
    */
   buildCharacter(joints?: ArrayLike<number>, options: CharacterOptions = {}, scene?: Scene): Character {
     const m = this.mod;
-    const opts = m._malloc(8 * OPTION_ORDER.length);
+    const opts = m._malloc(8 * MC.OPT_COUNT);
     const pts = joints ? m._malloc(8 * Math.max(1, joints.length)) : 0;
     try {
       m._mc_character_default_options(opts);
-      OPTION_ORDER.forEach((key, i) => {
-        const v = options[key];
-        if (v !== undefined) m.HEAPF64[(opts >> 3) + i] = typeof v === 'boolean' ? Number(v) : v;
-      });
+      putIndexed(m.HEAPF64, opts >> 3, OPTION_INDEX, options);
       if (joints) m.HEAPF64.set(joints, pts >> 3);
       const ptr = scene
         ? m._mc_character_build_in_scene(pts, joints ? joints.length : 0, opts, scene.handle)
@@ -198,9 +175,9 @@ export class Character {
     const m = core.mod;
     this.mjcf = m.UTF8ToString(m._mc_character_mjcf(ptr));
     this.description = JSON.parse(m.UTF8ToString(m._mc_character_json(ptr))) as CharacterDescription;
-    const buf = m._malloc(8 * 72);
+    const buf = m._malloc(8 * MC.SMPL_VALUES);
     m._mc_character_rest_joints(ptr, buf);
-    this.restJoints = m.HEAPF64.slice(buf >> 3, (buf >> 3) + 72);
+    this.restJoints = m.HEAPF64.slice(buf >> 3, (buf >> 3) + MC.SMPL_VALUES);
     m._free(buf);
   }
 
@@ -246,13 +223,13 @@ export class Sim {
   ) {
     this.ptr = ptr;
     const m = core.mod;
-    const d = m._malloc(4 * DIMS_COUNT);
+    const d = m._malloc(4 * MC.DIMS_COUNT);
     m._mc_sim_dims(ptr, d);
-    const [nq, nv, na, nu, nbody, state] = Array.from(m.HEAP32.subarray(d >> 2, (d >> 2) + DIMS_COUNT));
+    const dim = m.HEAP32.slice(d >> 2, (d >> 2) + MC.DIMS_COUNT);
     m._free(d);
-    this.dims = { nq, nv, na, nu, nbody, state };
-    this.stateBuf = m._malloc(8 * state);
-    this.posesBuf = m._malloc(8 * 7 * nbody);
+    this.dims = { nq: dim[MC.DIM_NQ], nv: dim[MC.DIM_NV], na: dim[MC.DIM_NA], nu: dim[MC.DIM_NU], nbody: dim[MC.DIM_NBODY], state: dim[MC.DIM_STATE] };
+    this.stateBuf = m._malloc(8 * this.dims.state);
+    this.posesBuf = m._malloc(8 * MC.BODY_POSE * this.dims.nbody);
     this.targetBuf = m._malloc(8 * TARGET_DOF);
   }
 
@@ -288,7 +265,7 @@ export class Sim {
   /** nbody × (x, y, z, qw, qx, qy, qz) for the current qpos. */
   bodyPoses(): Float64Array {
     this.core.mod._mc_sim_body_poses(this.live, this.posesBuf);
-    return this.heapCopy(this.posesBuf, 7 * this.dims.nbody);
+    return this.heapCopy(this.posesBuf, MC.BODY_POSE * this.dims.nbody);
   }
 
   /** PD targets of a character sim: 51 axis-angle values, joint order of the description. */
@@ -337,15 +314,15 @@ export class Sim {
     if (qacc.length !== nv) throw new EngineError(`balance: expected ${nv} accelerations, got ${qacc.length}`);
     if (window.length % nq !== 0) throw new EngineError(`balance: the window has ${window.length} values, not a multiple of nq = ${nq}`);
     const m = this.core.mod;
-    // one buffer: qacc, the window, the 4 results
-    const buf = m._malloc(8 * (nv + window.length + 4));
+    // one buffer: qacc, the window, the results
+    const buf = m._malloc(8 * (nv + window.length + MC.BALANCE_COUNT));
     try {
       m.HEAPF64.set(qacc, buf >> 3);
       m.HEAPF64.set(window, (buf >> 3) + nv);
       const out = buf + 8 * (nv + window.length);
       if (m._mc_sim_balance(this.live, buf, buf + 8 * nv, window.length / nq, height, out) !== 0) throw new EngineError(this.core.lastError());
-      const b = this.heapCopy(out, 4);
-      return { weightShare: b[0], cop: [b[1], b[2]], outside: b[3] };
+      const b = this.heapCopy(out, MC.BALANCE_COUNT);
+      return { weightShare: b[MC.BALANCE_WEIGHT_SHARE], cop: [b[MC.BALANCE_COP_X], b[MC.BALANCE_COP_Y]], outside: b[MC.BALANCE_OUTSIDE] };
     } finally {
       m._free(buf);
     }
@@ -380,9 +357,29 @@ export class Sim {
   }
 }
 
-/** Instantiates the module from its factory and bytes. */
+/**
+ * The constants on which the module and contract.ts disagree, as
+ * "MC_NAME: core 6, contract.ts 7"; a name only one side has counts too.
+ */
+export function contractMismatches(mod: CoreModule): string[] {
+  const core = JSON.parse(mod.UTF8ToString(mod._mc_contract())) as Record<string, number>;
+  const ours: Record<string, number> = Object.fromEntries(Object.entries(MC).map(([k, v]) => [`MC_${k}`, v]));
+  const names = new Set([...Object.keys(core), ...Object.keys(ours)]);
+  return [...names].filter((n) => core[n] !== ours[n]).map((n) => `${n}: core ${core[n] ?? 'none'}, contract.ts ${ours[n] ?? 'none'}`);
+}
+
+/**
+ * Instantiates the module from its factory and bytes. Throws EngineError if
+ * it was built from another mocon.h than web/src/engine/contract.ts (a stale
+ * build or a stale generated file): every buffer size would be wrong.
+ */
 export async function createCore(factory: CoreFactory, wasmBinary: ArrayBuffer | Uint8Array): Promise<Core> {
-  return new Core(await factory({ wasmBinary }));
+  const mod = await factory({ wasmBinary });
+  const bad = contractMismatches(mod);
+  if (bad.length > 0) {
+    throw new EngineError(`the wasm core and web/src/engine/contract.ts come from different wasm/include/mocon.h (${bad.slice(0, 3).join('; ')}${bad.length > 3 ? `; ${bad.length - 3} more` : ''}): rebuild with scripts/build-core.sh`);
+  }
+  return new Core(mod);
 }
 
 /** Cost weights of the sampler (wasm/src/cost.h). */
@@ -394,8 +391,27 @@ export interface CostWeights {
   com: number;
 }
 
-/** Layout of one kept-sample record (wasm/src/sampler.h). */
-export const RECORD = { sample: 0, start: 1, cost: 2, leftFoot: 3, rightFoot: 4, otherContacts: 5, offset: 6, torques: 57, terms: 108, state: 113 } as const;
+const COST_INDEX: Record<keyof CostWeights, number> = {
+  pose: MC.COST_POSE,
+  root: MC.COST_ROOT,
+  effector: MC.COST_EFFECTOR,
+  balance: MC.COST_BALANCE,
+  com: MC.COST_COM,
+};
+
+/** Layout of one kept-sample record (mocon.h MC_RECORD_*). */
+export const RECORD = {
+  sample: MC.RECORD_SAMPLE,
+  start: MC.RECORD_START,
+  cost: MC.RECORD_COST,
+  leftFoot: MC.RECORD_LEFT_FOOT,
+  rightFoot: MC.RECORD_RIGHT_FOOT,
+  otherContacts: MC.RECORD_OTHER_CONTACTS,
+  offset: MC.RECORD_OFFSET,
+  torques: MC.RECORD_TORQUES,
+  terms: MC.RECORD_TERMS,
+  state: MC.RECORD_STATE,
+} as const;
 
 /**
  * One frame of sampling-based control in the core (mc_sampler_*). Buffers on
@@ -423,17 +439,18 @@ export class Sampler {
     this.ptr = ptr;
     this.nq = desc.nq;
     this.nv = desc.nv;
-    this.stateSize = 1 + desc.nq + 2 * desc.nv;
     this.recordSize = m._mc_sampler_record_size(ptr);
+    // a record is its header and one state (MC_DIM_STATE of the character's sim)
+    this.stateSize = this.recordSize - RECORD.state;
     this.buf = {
       qprev: m._malloc(8 * this.nq),
       q: m._malloc(8 * this.nq),
       qvel: m._malloc(8 * this.nv),
-      steps: m._malloc(8 * 8 * 17 * 4),
+      steps: m._malloc(8 * MC.STEP_QUATS),
       states: m._malloc(8 * maxStarts * this.stateSize),
       mean: m._malloc(8 * maxStarts * TARGET_DOF),
       std: m._malloc(8 * maxStarts * TARGET_DOF),
-      weights: m._malloc(8 * 5),
+      weights: m._malloc(8 * MC.COST_COUNT),
     };
     this.recordsBuf = m._malloc(8 * Math.max(1, maxKeep) * this.recordSize);
   }
@@ -449,7 +466,10 @@ export class Sampler {
   }
 
   setWeights(w: CostWeights): void {
-    this.put(this.buf.weights, [w.pose, w.root, w.effector, w.balance, w.com], 5, 'weights');
+    for (const k of Object.keys(COST_INDEX) as (keyof CostWeights)[]) {
+      if (typeof w[k] !== 'number') throw new EngineError(`weights: expected a number for ${k}, got ${String(w[k])}`);
+    }
+    putIndexed(this.core.mod.HEAPF64, this.buf.weights >> 3, COST_INDEX, w);
     this.core.mod._mc_sampler_set_weights(this.live, this.buf.weights);
   }
 
@@ -457,7 +477,7 @@ export class Sampler {
     this.put(this.buf.qprev, qposPrev, this.nq, 'reference qpos_prev');
     this.put(this.buf.q, qpos, this.nq, 'reference qpos');
     this.put(this.buf.qvel, qvel, this.nv, 'reference qvel');
-    this.put(this.buf.steps, stepQuats, 8 * 17 * 4, 'reference step quaternions');
+    this.put(this.buf.steps, stepQuats, MC.STEP_QUATS, 'reference step quaternions');
     if (this.core.mod._mc_sampler_set_reference(this.live, this.buf.qprev, this.buf.q, this.buf.qvel, this.buf.steps) !== 0) {
       throw new EngineError(this.core.lastError());
     }
@@ -541,8 +561,6 @@ export interface SdfInfo {
   seeds: number;
 }
 
-const SDF_INFO_COUNT = 9; // MC_SDF_INFO_COUNT
-
 /** Builds a scene SDF (the paper's Sec. 1.6) from a triangle mesh; throws EngineError naming the bad vertex or triangle. */
 export function buildSdf(core: Core, vertices: Float64Array, triangles: Int32Array, resolution = 256, margin = 0.1): SceneSdf {
   const m = core.mod;
@@ -571,11 +589,17 @@ export class SceneSdf {
   ) {
     this.ptr = ptr;
     const m = core.mod;
-    const out = m._malloc(8 * SDF_INFO_COUNT);
+    const out = m._malloc(8 * MC.SDF_INFO_COUNT);
     m._mc_sdf_info(ptr, out);
-    const i = Array.from(m.HEAPF64.subarray(out >> 3, (out >> 3) + SDF_INFO_COUNT));
+    const i = m.HEAPF64.slice(out >> 3, (out >> 3) + MC.SDF_INFO_COUNT);
     m._free(out);
-    this.info = { size: [i[0], i[1], i[2]], origin: [i[3], i[4], i[5]], spacing: i[6], peakBytes: i[7], seeds: i[8] };
+    this.info = {
+      size: [i[MC.SDF_NX], i[MC.SDF_NY], i[MC.SDF_NZ]],
+      origin: [i[MC.SDF_ORIGIN_X], i[MC.SDF_ORIGIN_Y], i[MC.SDF_ORIGIN_Z]],
+      spacing: i[MC.SDF_SPACING],
+      peakBytes: i[MC.SDF_PEAK_BYTES],
+      seeds: i[MC.SDF_SEEDS],
+    };
   }
 
   /** Signed distances at points (3n, world frame), and their gradients (3n) when asked. */
