@@ -15,6 +15,7 @@ import { SamplerPool } from '../../web/src/tracking/pool';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
 import {
+  DEFAULT_LINEAGE,
   DEFAULT_STD, DEFAULT_WEIGHTS, distributionSampler, gaussianAroundReference, resultHash, track,
   type FrameSampler, type PhysicalMotion, type TrackSettings,
 } from '../../web/src/tracking/tracker';
@@ -137,11 +138,13 @@ describe('lineage: mocon track --lineage', () => {
   const cli = resolve(repoRoot, 'bin/mocon.js');
   const dir = mkdtempSync(join(tmpdir(), 'mocon-lineage-'));
 
-  it('parses ρ in [0, 0.99]; absent is 0', () => {
+  it('parses ρ in [0, 0.99]; absent is DEFAULT_LINEAGE (0.9) with Gaussian sampling, 0 beside a prior', () => {
     expect(parseLineage(undefined)).toBe(0);
+    expect(DEFAULT_LINEAGE).toBe(0.9);
     expect(parseLineage('0.9')).toBe(0.9);
     expect(trackSettings({ samples: '100', seed: '1', lineage: '0.5' }, 1).settings.lineage).toBe(0.5);
-    expect(trackSettings({ samples: '100', seed: '1' }, 1).settings.lineage).toBe(0);
+    expect(trackSettings({ samples: '100', seed: '1' }, 1).settings.lineage).toBe(DEFAULT_LINEAGE);
+    expect(trackSettings({ samples: '100', seed: '1' }, 1, false).settings.lineage).toBe(0);
     for (const bad of ['1', '-0.2', 'x', '', ' ']) expect(() => parseLineage(bad)).toThrow(`--lineage must be a number in [0, 0.99] (e.g. 0.9), got '${bad}'`);
   });
 

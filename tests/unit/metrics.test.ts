@@ -15,6 +15,7 @@ import {
   footSkating,
   globalMpjpe,
   jitter,
+  jointAngleError,
   lowestPointHeights,
   MetricsError,
   mpjpe,
@@ -399,22 +400,71 @@ describe('success', () => {
 
   it('a run that tracks every frame succeeds', () => {
     const near = motion(30, (t, p) => translate(p, t / FPS, 0.1, 0));
-    expect(runOutcome(near, ref)).toEqual({ success: true, failedAt: null, reason: null });
+    expect(runOutcome(near, ref)).toMatchObject({ success: true, failedAt: null, reason: null });
+    expect(runOutcome(near, ref).worstWindowMm).toBeCloseTo(0, 9);
   });
 
-  it('a run that drifts beyond 0.5 m has fallen at the first such frame', () => {
+  it('a run that drifts beyond 0.5 m fails at the first such frame', () => {
     // drifts 0.05 m per frame sideways: 0.55 m at frame 11
     const drift = motion(30, (t, p) => translate(p, t / FPS, 0.05 * t, 0));
-    expect(runOutcome(drift, ref)).toEqual({ success: false, failedAt: 11, reason: 'fall' });
-    expect(runOutcome(drift, ref, { fallDistance: 1 })).toEqual({ success: false, failedAt: 21, reason: 'fall' });
+    expect(runOutcome(drift, ref)).toMatchObject({ success: false, failedAt: 11, reason: 'distance' });
+    expect(runOutcome(drift, ref, { fallDistance: 1 })).toMatchObject({ success: false, failedAt: 21, reason: 'distance' });
+  });
+
+  it('a pelvis more than the fall drop below the reference is a fall, though the joints stay within 0.5 m', () => {
+    const sunk = motion(30, (t, p) => translate(p, t / FPS, 0, t >= 10 ? -0.4 : 0));
+    expect(runOutcome(sunk, ref)).toMatchObject({ success: false, failedAt: 10, reason: 'fall' });
+    expect(runOutcome(sunk, ref, { fallDrop: 0.45 })).toMatchObject({ success: true });
+  });
+
+  describe('off track: upright, in another pose', () => {
+    // collars, shoulders, elbows, wrists and hands 0.5 m up: 8 of the 22 body joints, 182 mm root-relative
+    const ARMS = [13, 14, 16, 17, 18, 19, 20, 21, 22, 23];
+    const long = motion(90, (t, p) => translate(p, t / FPS, 0, 0));
+    const armsUpFrom = (from: number, to = Infinity) =>
+      motion(90, (t, p) => {
+        translate(p, t / FPS, 0, 0);
+        if (t >= from && t < to) translate(p, 0, 0, 0.5, ARMS);
+      });
+
+    it('fails at the first 30-frame window averaging over 150 mm, where neither the pelvis nor the 0.5 m test sees it', () => {
+      const r = runOutcome(armsUpFrom(40), long);
+      // 25 frames of 8/22 × 0.5 m in a window of 30: 151.5 mm; the window of frames 35–64
+      expect(r).toMatchObject({ success: false, failedAt: 35, reason: 'off-track' });
+      expect(r.worstWindowMm).toBeCloseTo((1000 * 8 * 0.5) / 22, 6);
+    });
+
+    it('a short excursion in another pose averages out', () => {
+      const r = runOutcome(armsUpFrom(40, 50), long);
+      expect(r).toMatchObject({ success: true, reason: null });
+      expect(r.worstWindowMm).toBeCloseTo((10 * (1000 * 8 * 0.5) / 22) / 30, 6);
+    });
+
+    it('a clip shorter than the window is one window', () => {
+      const short = motion(10, () => {});
+      expect(runOutcome(motion(10, (_, p) => translate(p, 0, 0, 0.5, ARMS)), short)).toMatchObject({ success: false, failedAt: 0, reason: 'off-track' });
+    });
+  });
+
+  it('joint-angle error: one body joint turned 90° of the 17 the character moves is 90/17°; feet and hands do not count', () => {
+    const frames = 4;
+    const rest = new Float64Array(frames * 72);
+    const bent = rest.slice();
+    for (let t = 0; t < frames; t++) {
+      bent[72 * t + 3 * 18] = Math.PI / 2; // left elbow about x
+      bent[72 * t + 3 * 10 + 2] = 1; // left foot: not moved by the character
+    }
+    expect(jointAngleError(bent, rest, frames)).toBeCloseTo(90 / 17, 9);
+    expect(jointAngleError(rest, rest, frames)).toBe(0);
+    expect(() => jointAngleError(bent.subarray(0, 72), rest, frames)).toThrow(/output.poses/);
   });
 
   it('an output that stopped early or was flagged by the tracker fails', () => {
     const short = motion(20, (t, p) => translate(p, t / FPS, 0, 0));
-    expect(runOutcome(short, ref)).toEqual({ success: false, failedAt: 20, reason: 'incomplete' });
+    expect(runOutcome(short, ref)).toMatchObject({ success: false, failedAt: 20, reason: 'incomplete' });
     const flags = new Uint8Array(30);
     flags[7] = 1;
-    expect(runOutcome(ref, ref, { failed: flags })).toEqual({ success: false, failedAt: 7, reason: 'tracker' });
+    expect(runOutcome(ref, ref, { failed: flags })).toMatchObject({ success: false, failedAt: 7, reason: 'tracker' });
   });
 
   it('success rate with Wilson 95 % intervals of known values', () => {
@@ -469,7 +519,7 @@ describe('reports', () => {
     // a shorter output is compared on the reference's first frames and fails
     const short = trackingReport(motion(5), ref);
     expect(short.framesCompared).toBe(5);
-    expect(short.run).toEqual({ success: false, failedAt: 5, reason: 'incomplete' });
+    expect(short.run).toMatchObject({ success: false, failedAt: 5, reason: 'incomplete' });
   });
 });
 
@@ -511,6 +561,7 @@ describe('bad input', () => {
     expectMetricsError(() => floorPenetration([]), 'heights');
     expectMetricsError(() => runOutcome(good, good, { failed: [0] }), 'options.failed');
     expectMetricsError(() => runOutcome(good, good, { fallDistance: NaN }), 'options.fallDistance');
+    expectMetricsError(() => runOutcome(good, good, { fallDrop: -1 }), 'options.fallDrop');
     expectMetricsError(() => trackingReport(good, good, { outputLowest: [0] }), 'options.outputLowest');
   });
 

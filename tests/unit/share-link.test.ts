@@ -1,79 +1,94 @@
 // The shareable link's fragment: settings, seed, prior on/off and the source
-// survive a round trip; a link asking for what this build cannot do (the
+// survive a round trip; a new link writes every setting that has a default;
+// a version-1 link (written before the defaults changed) keeps the meaning
+// its absent fields had; a link asking for what this build cannot do (the
 // learned prior without models/prior.onnx) or with a malformed field is an
 // error naming the field.
 import { describe, expect, it } from 'vitest';
 
 import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/share-link';
-import { defaultSettings } from '../../web/src/ui/settings';
-import type { ModeName } from '../../web/src/tracking/modes';
+import { defaultSettings, type Settings } from '../../web/src/ui/settings';
 
-const state = (prior: boolean, refine = false, mode: ModeName = 'paper', lineage = 0): ShareState => ({
+const state = (over: Partial<Settings> = {}): ShareState => ({
   source: { kind: 'demo' },
-  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior, refine, mode, lineage },
+  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior: false, refine: false, mode: 'paper', lineage: 0, floor: 'lowest', ...over },
   run: true,
 });
+
+const V1 = '#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29';
+const V2 = '#v=2&src=demo&samples=48&saved=6&seed=7&frames=0:29';
 
 describe('share link', () => {
   it('round-trips settings, seed and the prior switch', () => {
     for (const prior of [false, true]) {
-      const text = encodeShare(state(prior));
+      const text = encodeShare(state({ prior }));
       expect(text).toContain(`prior=${prior ? 1 : 0}`);
-      expect(decodeShare(`#${text}`, true)).toEqual(state(prior));
+      expect(decodeShare(`#${text}`, true)).toEqual(state({ prior }));
     }
-    const clip: ShareState = { ...state(false), source: { kind: 'clip', name: 'walk.bvh', bytes: new TextEncoder().encode('HIERARCHY…') } };
+    const clip: ShareState = { ...state(), source: { kind: 'clip', name: 'walk.bvh', bytes: new TextEncoder().encode('HIERARCHY…') } };
     expect(decodeShare(encodeShare(clip), false)).toEqual(clip);
   });
 
-  it('without a prior field the link takes this build\'s default', () => {
-    const text = '#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29';
-    expect(decodeShare(text, false)!.settings.prior).toBe(false);
-    expect(decodeShare(text, true)!.settings.prior).toBe(true);
-    expect(defaultSettings(true).prior).toBe(true);
-    expect(defaultSettings(false).prior).toBe(false);
+  it('a new link writes every setting that has a default, so it means the same whatever the defaults become', () => {
+    const text = encodeShare(state({ mode: 'robust', lineage: 0.9, floor: 'contact' }));
+    for (const field of ['v=2', 'prior=0', 'refine=0', 'mode=robust', 'lineage=0.9', 'floor=contact']) expect(text).toContain(field);
+    expect(encodeShare(state())).toContain('mode=paper');
+    expect(encodeShare(state())).toContain('lineage=0');
+    expect(encodeShare(state())).toContain('floor=lowest');
+  });
+
+  it('the defaults: robust mode, prior off, lineage 0.9, floor where the feet rest; a version-2 link without a field takes them', () => {
+    expect(defaultSettings()).toMatchObject({ mode: 'robust', saved: 400, prior: false, refine: false, lineage: 0.9, floor: 'contact' });
+    expect(decodeShare(V2, true)!.settings).toMatchObject({ mode: 'robust', prior: false, refine: false, lineage: 0.9, floor: 'contact' });
+    // beside the prior ρ is 0: it applies to Gaussian sampling only
+    expect(decodeShare(`${V2}&prior=1`, true)!.settings.lineage).toBe(0);
+  });
+
+  it('a version-1 link keeps what its absent fields meant then: paper mode, prior as the build had it, offsets afresh, the lowest point', () => {
+    expect(decodeShare(V1, false)!.settings).toMatchObject({ mode: 'paper', prior: false, refine: false, lineage: 0, floor: 'lowest' });
+    expect(decodeShare(V1, true)!.settings.prior).toBe(true);
+    expect(decodeShare(`${V1}&prior=0&mode=robust&lineage=0.9`, true)!.settings).toMatchObject({ mode: 'robust', prior: false, lineage: 0.9, floor: 'lowest' });
   });
 
   it('asking for a prior this build lacks, or a malformed switch, is an error naming the field', () => {
-    expect(() => decodeShare(encodeShare(state(true)), false)).toThrow(/^shared link: prior: the learned prior is asked for, but this build has none/);
-    expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&prior=yes', true))
-      .toThrow("shared link: prior: 0 or 1 expected, got 'yes'");
-    expect(decodeShare(encodeShare(state(false)), false)!.settings.prior).toBe(false);
+    expect(() => decodeShare(encodeShare(state({ prior: true })), false)).toThrow(/^shared link: prior: the learned prior is asked for, but this build has none/);
+    expect(() => decodeShare(`${V1}&prior=yes`, true)).toThrow("shared link: prior: 0 or 1 expected, got 'yes'");
+    expect(decodeShare(encodeShare(state()), false)!.settings.prior).toBe(false);
   });
 
-  it('carries the refine switch; links without it do not refine; a malformed one names the field', () => {
-    const text = encodeShare(state(false, true));
+  it('carries the refine switch; a malformed one names the field', () => {
+    const text = encodeShare(state({ refine: true }));
     expect(text).toContain('refine=1');
-    expect(decodeShare(text, false)).toEqual(state(false, true));
-    expect(encodeShare(state(false))).not.toContain('refine');
-    expect(decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29', false)!.settings.refine).toBe(false);
-    expect(defaultSettings(true).refine).toBe(false);
-    expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&refine=2', false))
-      .toThrow("shared link: refine: 0 or 1 expected, got '2'");
+    expect(decodeShare(text, false)).toEqual(state({ refine: true }));
+    expect(decodeShare(V1, false)!.settings.refine).toBe(false);
+    expect(() => decodeShare(`${V1}&refine=2`, false)).toThrow("shared link: refine: 0 or 1 expected, got '2'");
   });
 
-  it('carries the control mode; links without it are in paper mode; an unknown one names the field', () => {
-    const text = encodeShare(state(false, false, 'robust'));
+  it('carries the control mode; an unknown one names the field', () => {
+    const text = encodeShare(state({ mode: 'robust' }));
     expect(text).toContain('mode=robust');
-    expect(decodeShare(text, false)).toEqual(state(false, false, 'robust'));
-    expect(encodeShare(state(false))).not.toContain('mode');
-    expect(decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29', false)!.settings.mode).toBe('paper');
-    expect(defaultSettings(true)).toMatchObject({ mode: 'paper', saved: 20 });
-    expect(() => decodeShare('#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&mode=fast', false))
-      .toThrow("shared link: mode: one of paper, robust expected, got 'fast'");
+    expect(decodeShare(text, false)).toEqual(state({ mode: 'robust' }));
+    expect(() => decodeShare(`${V2}&mode=fast`, false)).toThrow("shared link: mode: one of paper, robust expected, got 'fast'");
   });
 
-  it('carries the lineage ρ; links without it draw offsets afresh; a bad one, or one beside the prior, names the field', () => {
-    const text = encodeShare(state(false, false, 'robust', 0.9));
+  it('carries the floor rule; an unknown one names the field', () => {
+    for (const floor of ['contact', 'lowest'] as const) expect(decodeShare(encodeShare(state({ floor })), false)).toEqual(state({ floor }));
+    expect(() => decodeShare(`${V2}&floor=median`, false)).toThrow("shared link: floor: one of contact, lowest expected, got 'median'");
+  });
+
+  it('carries the lineage ρ; a bad one, or one beside the prior, names the field', () => {
+    const text = encodeShare(state({ mode: 'robust', lineage: 0.9 }));
     expect(text).toContain('lineage=0.9');
-    expect(decodeShare(text, true)).toEqual(state(false, false, 'robust', 0.9));
-    expect(encodeShare(state(false))).not.toContain('lineage');
-    const plain = '#v=1&src=demo&samples=48&saved=6&seed=7&frames=0:29&prior=0';
-    expect(decodeShare(plain, false)!.settings.lineage).toBe(0);
-    expect(defaultSettings(true).lineage).toBe(0);
+    expect(decodeShare(text, true)).toEqual(state({ mode: 'robust', lineage: 0.9 }));
+    const plain = `${V1}&prior=0`;
     for (const bad of ['1', '-0.1', 'x', '', 'NaN', 'Infinity']) {
       expect(() => decodeShare(`${plain}&lineage=${bad}`, false)).toThrow(`shared link: lineage: must be a number in [0, 0.99], got '${bad}'`);
     }
     expect(() => decodeShare(`${plain.replace('prior=0', 'prior=1')}&lineage=0.9`, true))
       .toThrow(/^shared link: lineage: applies to Gaussian sampling: switch the prior off/);
+  });
+
+  it('an unknown version names the field', () => {
+    expect(() => decodeShare(V1.replace('v=1', 'v=3'), false)).toThrow("shared link: v: version 1 or 2 expected, got '3'");
   });
 });

@@ -29,7 +29,8 @@ beforeAll(async () => {
   core = await loadCoreNode();
   ch = core.buildCharacter();
   const sim = ch.simulate();
-  ref = makeReference(demoMotion(readFileSync(boxing, 'utf8')), ch, sim);
+  // on its lowest point, the floor the scenarios below (rollbacks, falls) were set up on
+  ref = makeReference(demoMotion(readFileSync(boxing, 'utf8')), ch, sim, null, 'lowest');
   sim.free();
 });
 afterAll(() => ch.free());
@@ -232,10 +233,10 @@ describe('mocon track (CLI)', () => {
   it('says where a failed run fell, and in how many frames its input is unbalanced', async () => {
     // 20 samples from 2 saved states cannot hold the demo for 2 s
     // (a failed run exits with code 3)
-    const failed = await run('node', [cli, 'track', boxing, '--out', join(dir, 'fell.npz'), '--samples', '20', '--saved', '2', '--frames', '0:60', '--workers', '2', '--quiet', '--no-prior'])
+    const failed = await run('node', [cli, 'track', boxing, '--out', join(dir, 'fell.npz'), '--samples', '20', '--saved', '2', '--frames', '0:60', '--workers', '2', '--quiet', '--no-prior', '--mode', 'paper', '--floor', 'lowest'])
       .then(() => null, (e: { code: number; stderr: string }) => e);
     expect(failed?.code).toBe(3);
-    expect(failed?.stderr).toMatch(/^FAILED: 61 frames, failed at [\d, …]+ \(fell at \d+\) \|/m);
+    expect(failed?.stderr).toMatch(/^failed at frame \d+: the pelvis fell over 0.35 m below the input's: 61 frames \| frames given up: [\d, …]+ \(fell at \d+\) \|/m);
     // a paper-mode run that fell is pointed to the robust mode
     expect(failed?.stderr).toMatch(/^hint: the robust mode \(400 saved states, .*without a fall in 10 of 10 seeds: --mode robust$/m);
     // the raw file is grounded by its last frames, where the boxer lies on
@@ -256,13 +257,14 @@ describe('mocon track (CLI)', () => {
     await expect(run('node', [cli, 'track', join(dir, 'missing.bvh'), '--out', join(dir, 'x.npz')])).rejects.toMatchObject({ stderr: expect.stringMatching(/cannot read .*missing\.bvh/) });
   });
 
-  it('--mode robust: 400 saved states unless --saved is given, only falls fail a frame, Table 1 gains × 2 and weights B', () => {
+  it('--mode robust, the default: 400 saved states unless --saved is given, only falls fail a frame, Table 1 gains × 2 and weights B', () => {
     const robust = trackSettings({ samples: '1000', seed: '1', mode: 'robust' }, 1);
     expect(robust.mode).toBe('robust');
     expect(robust.settings).toMatchObject({ samples: 1000, saved: 400, costBound: Infinity });
     expect(robust.control).toEqual({ options: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 } });
     expect(trackSettings({ samples: '1000', seed: '1', saved: '50', mode: 'robust' }, 1).settings.saved).toBe(50);
-    const paper = trackSettings({ samples: '1000', seed: '1' }, 1);
+    expect(trackSettings({ samples: '1000', seed: '1' }, 1).mode).toBe('robust');
+    const paper = trackSettings({ samples: '1000', seed: '1', mode: 'paper' }, 1);
     expect(paper.mode).toBe('paper');
     expect(paper.settings).toMatchObject({ saved: 20, costBound: 25 });
     expect(paper.control).toEqual({ options: {}, weights: DEFAULT_WEIGHTS });

@@ -12,10 +12,10 @@ import { $, button, errorText, fmt, input, MessageList } from './ui/dom';
 import { CostLegend } from './ui/cost-legend';
 import { ExportPanel } from './ui/export-panel';
 import { renderMetrics } from './ui/metrics-summary';
-import { installMotionInput, type DroppedFile } from './ui/motion-input';
+import { installMotionInput, linkReadOptions, ReadPanel, type DroppedFile } from './ui/motion-input';
 import { Plots } from './ui/plots';
 import { SettingsForm, trackSettings } from './ui/settings';
-import { decodeShare, encodeShare, type ShareState } from './ui/share-link';
+import { decodeShare, encodeShare, type ShareRead, type ShareState } from './ui/share-link';
 import { ScenePanel } from './ui/scene-panel';
 import { Timeline } from './ui/timeline';
 import { SCENE_MESH_EXTENSIONS } from './scene/mesh-file';
@@ -23,6 +23,7 @@ import { ViewClient } from './view/client';
 import { MAX_CANDIDATES, MAX_SAVED_DRAWN, type ViewCommand } from './view/commands';
 import { DEFAULT_SETTINGS } from './tracking/tracker';
 import { fallNote } from './tracking/evaluate';
+import { verdictText } from './tracking/summary';
 import { DEFAULT_MODE, fallHint, type ModeName } from './tracking/modes';
 import type { CharacterDescription } from './engine/core';
 import type { DemoMessage } from './workers/character-demo.worker';
@@ -175,8 +176,10 @@ interface CurrentMotion {
   source: MotionSource;
   name: string;
   frames: number;
+  /** how a BVH clip was read, what its link carries (null: the demo, other formats) */
+  read: ShareRead | null;
 }
-let current: CurrentMotion = { source: { kind: 'demo' }, name: 'demo', frames: 0 };
+let current: CurrentMotion = { source: { kind: 'demo' }, name: 'demo', frames: 0, read: null };
 /** the character the current reference is drawn with (the tracker worker's last load) */
 let description: CharacterDescription | null = null;
 let loadId = 0;
@@ -232,8 +235,8 @@ function loadMotion(source: MotionSource, then: (() => void) | null = null): voi
   afterLoad = then;
   $('motion-status').textContent = `reading ${source.kind === 'file' ? source.name : 'the demo motion'}…`;
   // The worker gets a copy: `current` keeps the bytes for tracking and links.
-  const copy: MotionSource = source.kind === 'file' ? { kind: 'file', name: source.name, bytes: source.bytes.slice() } : source;
-  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null, scene: scenePanel.scene },
+  const copy: MotionSource = source.kind === 'file' ? { ...source, bytes: source.bytes.slice() } : source;
+  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null, scene: scenePanel.scene, floor: settingsForm.floor() },
     copy.kind === 'file' ? [copy.bytes.buffer] : []);
   pendingSource = source;
 }
@@ -295,13 +298,14 @@ function onTrackerMessage(m: TrackerMessage): void {
   switch (m.type) {
     case 'loaded': {
       if (m.id !== loadId || pendingSource === null) return; // superseded by a later drop
-      current = { source: pendingSource, name: m.name, frames: m.frames };
+      current = { source: pendingSource, name: m.name, frames: m.frames, read: m.read };
       pendingSource = null;
       $('motion-name').textContent = m.name;
       $('motion-frames').textContent = String(m.frames);
       $('motion-source-frames').textContent = String(m.sourceFrames);
       $('motion-source-fps').textContent = fmt(m.sourceFps, m.sourceFps % 1 ? 2 : 0);
-      $('motion-status').textContent = m.warnings.length ? `warnings: ${m.warnings.join('; ')}` : '';
+      $('motion-status').textContent = '';
+      readPanel.show(m.notes, m.warnings);
       $('reference-hash').textContent = m.referenceHash;
       clearResult();
       description = m.description;
@@ -340,8 +344,9 @@ function onTrackerMessage(m: TrackerMessage): void {
       // first: with a result shown, ending the run must not start the idle demo's worker
       hasResult = true;
       const hint = m.success || m.cancelled ? '' : fallHint(runMode, m.fellAt);
+      const givenUp = m.failedFrames.length ? ` (frames given up: ${m.failedFrames.join(', ')}${fallNote(m.fellAt)})` : '';
       endTracking(
-        `${m.cancelled ? 'cancelled' : m.success ? 'success' : `failed at frames ${m.failedFrames.join(', ')}${fallNote(m.fellAt)}`}: ` +
+        `${verdictText(m)}${givenUp}: ` +
           `${m.frames} frames in ${fmt(m.seconds, 1)} s, ${fmt(m.samplesPerSecond)} samples/s` + (hint ? `. Mode: ${hint}` : ''),
       );
       $('track-hash').textContent = m.hash;
@@ -414,6 +419,7 @@ function endTracking(status: string): void {
   tracking = false;
   pendingCandidates = null;
   body.setEnabled(true);
+  readPanel.setEnabled(true);
   scenePanel.setEnabled(true);
   updateIdleVisible();
   show({ type: 'clear-candidates' });
@@ -444,6 +450,7 @@ function startTracking(): void {
   tracking = true;
   runMode = settings.mode;
   body.setEnabled(false);
+  readPanel.setEnabled(false);
   scenePanel.setEnabled(false);
   updateIdleVisible();
   button('track-start').disabled = true;
@@ -452,7 +459,7 @@ function startTracking(): void {
   $('track-status').textContent = 'starting…';
   ($('track-progress') as HTMLProgressElement).value = 0;
   const source = current.source.kind === 'file'
-    ? { kind: 'file' as const, name: current.source.name, bytes: current.source.bytes.slice() }
+    ? { ...current.source, bytes: current.source.bytes.slice() }
     : current.source;
   const request = {
     type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, refine: settings.refine, mode: settings.mode, candidates: MAX_SAVED_DRAWN,
@@ -503,8 +510,12 @@ const isSceneMesh = (name: string): boolean => SCENE_MESH_EXTENSIONS.some((e) =>
 installMotionInput(document.body, input('file-picker'), (f) => {
   if (isSceneMesh(f.name)) loadSceneFile(f);
   else if (/\.npz$/i.test(f.name) && isSmplModelFile(f.bytes)) loadBodyModel(f.name, f.bytes);
-  else loadMotion({ kind: 'file', name: f.name, bytes: f.bytes });
+  else loadMotion({ kind: 'file', name: f.name, bytes: f.bytes, read: readPanel.options() });
 }, (msg) => messages.show(msg));
+// A changed reading reads the current file again (the demo is read as documented).
+const readPanel = new ReadPanel(() => {
+  if (current.source.kind === 'file') loadMotion({ ...current.source, read: readPanel.options() });
+});
 installMotionInput(null, body.picker, (f) => loadBodyModel(f.name, f.bytes), (msg) => messages.show(msg), ['.npz']);
 installMotionInput(null, scenePanel.picker, loadSceneFile, (msg) => messages.show(msg), SCENE_MESH_EXTENSIONS);
 button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' }));
@@ -514,7 +525,10 @@ button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' })
 function shareState(run: boolean): ShareState {
   const settings = settingsForm.read();
   const s = current.source;
-  return { source: s.kind === 'demo' ? s : { kind: 'clip', name: s.name, bytes: s.bytes }, settings, scene: scenePanel.preset, run };
+  return {
+    source: s.kind === 'demo' ? s : { kind: 'clip', name: s.name, bytes: s.bytes }, settings, scene: scenePanel.preset,
+    ...(current.read ? { read: current.read } : {}), run,
+  };
 }
 
 function updateShareLink(): void {
@@ -543,7 +557,7 @@ button('share-copy').addEventListener('click', async () => {
     $('share-status').textContent = 'select and copy the link above';
   }
 });
-for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine', 'track-mode']) $(id).addEventListener('change', updateShareLink);
+for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine', 'track-mode', 'track-lineage', 'track-floor']) $(id).addEventListener('change', updateShareLink);
 
 function openFromLink(): void {
   let state: ShareState | null = null;
@@ -557,7 +571,8 @@ function openFromLink(): void {
     return;
   }
   settingsForm.set(state.settings);
-  const source: MotionSource = state.source.kind === 'demo' ? state.source : { kind: 'file', name: state.source.name, bytes: state.source.bytes };
+  if (state.source.kind === 'clip') readPanel.set(state.read);
+  const source: MotionSource = state.source.kind === 'demo' ? state.source : { kind: 'file', name: state.source.name, bytes: state.source.bytes, read: linkReadOptions(state.read) };
   const after = state.run ? startTracking : null;
   if (state.scene) loadScene({ kind: 'preset', name: state.scene }, () => loadMotion(source, after));
   else loadMotion(source, after);

@@ -22,9 +22,8 @@ export interface BatchReport {
   /** tracked / items */
   completion: SuccessRate | null;
   /** tracker success (no failed frame) among the tracked */
-  trackerSuccess: SuccessRate | null;
+  success: SuccessRate | null;
   /** the shared metrics' run outcome (PHC fall criterion) among the tracked with metrics */
-  runSuccess: SuccessRate | null;
   frames: number;
   /** seconds of motion at 30 Hz */
   motionSeconds: number;
@@ -106,8 +105,7 @@ export function batchReport(dir: string, manifest: Manifest | null = null): Batc
     tracked: tracked.length,
     errors: items.length - tracked.length,
     completion: rate(items.map((s) => s.status === 'tracked')),
-    trackerSuccess: rate(tracked.map((s) => s.success)),
-    runSuccess: rate(withMetrics.map((s) => s.metrics!.runSuccess)),
+    success: rate(tracked.map((s) => s.success)),
     frames,
     motionSeconds: frames / 30,
     trackerSeconds,
@@ -141,8 +139,7 @@ export function formatReport(r: BatchReport): string {
   const L: string[] = [];
   L.push(`# Batch report: ${r.dir}`, '');
   L.push(`- items: ${r.items.length} — tracked ${pct(r.completion)}, errors ${r.errors}`);
-  L.push(`- tracker success (no failed frame): ${pct(r.trackerSuccess)}`);
-  L.push(`- run success (shared metrics, fall = mean joint distance > 0.5 m): ${pct(r.runSuccess)}`);
+  L.push(`- success (the one rule: no fall, joints within 0.5 m, never 30 frames off track; docs/metrics.md): ${pct(r.success)}`);
   L.push(`- motion: ${r.frames} frames = ${(r.motionSeconds / 60).toFixed(1)} min at 30 Hz`);
   L.push(`- throughput per process: ${f1(r.framesPerSecond, 2)} frames/s, ${f1(r.samplesPerSecond, 0)} samples/s (tracker time ${r.trackerSeconds.toFixed(1)} s; per item incl. reading, start-up, metrics and writing ${r.itemSeconds.toFixed(1)} s)`);
   L.push(`- per core: ${f1(r.framesPerCpuSecond, 2)} frames per CPU-second (${r.cpuSeconds.toFixed(1)} CPU-s, all threads of the processes, over the tracked items)`);

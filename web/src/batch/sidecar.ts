@@ -1,8 +1,9 @@
 // The record a batch keeps next to each output (`NAME.meta.json`), atomic
 // writes, and the rule that decides whether an item is complete:
 //   output and sidecar both present, the sidecar says 'tracked', its input
-//   sha256 and its key (tracker settings + engine) equal this run's, and the
-//   output's sha256 equals the one the sidecar recorded.
+//   sha256 and its key (tracker settings + engine, compared as ./job-key.ts
+//   says) equal this run's, and the output's sha256 equals the one the
+//   sidecar recorded.
 // Everything a batch writes goes to `NAME.tmp-HOST-PID` first and is renamed
 // when complete (atomic on one file system), so a killed process never
 // leaves a partial file under a final name.
@@ -10,44 +11,40 @@ import { closeSync, existsSync, fsyncSync, openSync, readdirSync, readFileSync, 
 import { hostname } from 'node:os';
 import { join } from 'node:path';
 
-import { wasmPath } from '../engine/load-node';
+import { canonicalJson, keyDifferences, wasmSha256, type EngineKey } from './job-key';
 import { sha256Hex } from './manifest';
+import type { MotionFigures } from '../tracking/summary';
 
 export const SIDECAR_FORMAT = 'mocon-batch/1';
 export const OUTPUT_SUFFIX = '.npz';
 export const SIDECAR_SUFFIX = '.meta.json';
 
+// the batch's importers (cli/, report) take the key rules through this module
+export { canonicalJson, wasmSha256 };
+
 /** What the result depends on besides the input bytes. */
 export interface RunKey {
   /** the tracker's settings, the cost weights and the sampling distribution */
   settings: Record<string, unknown>;
-  /** core.version(), sha256 of the wasm binary, sha256 of the character's MJCF, the prior (null: none) */
-  engine: { version: string; wasmSha256: string; characterSha256: string; prior: string | null };
+  /** the engine (job-key.ts) and the prior (null: none) */
+  engine: EngineKey & { prior: string | null };
 }
-
-/** sha256 of the wasm core the Node tools load: the `wasmSha256` of a run key. */
-export const wasmSha256 = (): string => sha256Hex(readFileSync(wasmPath()));
 
 export interface ItemMetrics {
   mpjpeMm: number;
   paMpjpeMm: number;
   globalMpjpeMm: number;
   accelErrorMmPerFrame2: number | null;
-  /** PHC-style outcome of the shared metrics (fall = mean joint distance > 0.5 m) */
+  /** mean joint-angle error of the body joints (degrees) */
+  jointAngleDeg: number | null;
+  /** the one success rule (web/src/metrics/success.ts), as the sidecar's `success` */
   runSuccess: boolean;
   output: MotionMetrics;
   input: MotionMetrics;
 }
 
-export interface MotionMetrics {
-  penetrationMeanMm: number;
-  penetrationMaxMm: number;
-  floatingMeanMm: number | null;
-  skatingRatio: number | null;
-  jitterMmPerFrame2: number | null;
-  /** share of the frames needing support whose centre of pressure is off it (metrics balance); the input's only, null for the simulated output */
-  unbalancedRatio: number | null;
-}
+/** one motion's plausibility figures, as `mocon track` prints them */
+export type MotionMetrics = MotionFigures;
 
 export interface Sidecar extends RunKey {
   format: typeof SIDECAR_FORMAT;
@@ -81,16 +78,6 @@ export interface Sidecar extends RunKey {
   pid: number;
   startedAt: string;
   finishedAt: string;
-}
-
-/** JSON with object keys sorted at every level: equal values, equal strings. */
-export function canonicalJson(v: unknown): string {
-  if (Array.isArray(v)) return `[${v.map(canonicalJson).join(',')}]`;
-  if (v !== null && typeof v === 'object') {
-    const o = v as Record<string, unknown>;
-    return `{${Object.keys(o).sort().filter((k) => o[k] !== undefined).map((k) => `${JSON.stringify(k)}:${canonicalJson(o[k])}`).join(',')}}`;
-  }
-  return JSON.stringify(v) ?? 'null';
 }
 
 // --- atomic files ------------------------------------------------------------------
@@ -196,8 +183,8 @@ export function completeness(dir: string, stem: string, inputSha256: string, key
   if (sc === null) return { complete: false, reason: existsSync(join(dir, stem + OUTPUT_SUFFIX)) ? 'sidecar missing' : 'new' };
   if (sc.status !== 'tracked') return { complete: false, reason: 'failed before' };
   if (sc.inputSha256 !== inputSha256) return { complete: false, reason: 'input changed' };
-  if (canonicalJson(sc.settings) !== canonicalJson(key.settings)) return { complete: false, reason: 'settings changed' };
-  if (canonicalJson(sc.engine) !== canonicalJson(key.engine)) return { complete: false, reason: 'engine changed' };
+  const differ = keyDifferences({ settings: sc.settings, engine: sc.engine }, key);
+  if (differ.length > 0) return { complete: false, reason: `${differ[0]} changed` };
   let out: Buffer;
   try {
     out = readFileSync(join(dir, stem + OUTPUT_SUFFIX));

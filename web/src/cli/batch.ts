@@ -19,8 +19,8 @@ import {
 import type { Core, CostWeights, Sim } from '../engine/core';
 import type { ModeControl } from '../tracking/modes';
 import { loadCoreNode, wasmPath } from '../engine/load-node';
-import type { PlausibilityReport } from '../metrics/index';
 import { evaluateTracking } from '../tracking/evaluate';
+import { motionFigures, verdictText } from '../tracking/summary';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
 import { encodeResult } from '../tracking/export';
 import { TABLE4_STAGES } from '../refine/index';
@@ -85,12 +85,6 @@ export async function runKey(
   };
 }
 
-function plausibility(p: PlausibilityReport): ItemMetrics['output'] {
-  return {
-    penetrationMeanMm: p.penetration.meanMm, penetrationMaxMm: p.penetration.maxMm, floatingMeanMm: p.floating.meanMm,
-    skatingRatio: p.footSkating?.ratio ?? null, jitterMmPerFrame2: p.jitterMmPerFrame2, unbalancedRatio: p.balance?.ratio ?? null,
-  };
-}
 
 const message = (e: unknown): string => (e instanceof Error ? e.message : String(e));
 
@@ -239,8 +233,8 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
     const r = evaluateTracking(result, reference, c.sim);
     metrics = {
       mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
-      accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, runSuccess: r.run.success,
-      output: plausibility(r.output), input: plausibility(r.reference),
+      accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, jointAngleDeg: r.accuracy.jointAngleDeg, runSuccess: r.run.success,
+      output: motionFigures(r.output), input: motionFigures(r.reference),
     };
   } catch (err) {
     metricsError = message(err);
@@ -257,7 +251,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
   const why = state.reason === 'new' ? '' : ` (redone: ${state.reason})`;
   return {
     kind: 'tracked',
-    line: `${result.success ? 'success' : `tracked, ${result.failedFrames.length} failed frames`}: ${result.frames} frames, ` +
+    line: `${verdictText(result)}: ${result.frames} frames, ` +
       `${s.seconds.toFixed(1)} s, ${(result.frames / s.seconds).toFixed(2)} frames/s` +
       (metrics ? `, MPJPE ${metrics.mpjpeMm.toFixed(1)} mm` : '') + ` | result hash ${sc.resultHash}${why}`,
   };

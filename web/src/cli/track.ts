@@ -13,12 +13,20 @@ import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf } from '../motion/index';
 import { motionOptions, readInput, readReport, type MotionCliOptions } from './motion-options';
 import { encodeResult } from '../tracking/export';
-import { fallNote, firstFall, inputBalance, inputBalanceNote } from '../tracking/evaluate';
+import { evaluateTracking, fallNote, firstFall, inputBalance, inputBalanceNote, lowestPoints } from '../tracking/evaluate';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { trackMotion, type SessionResult } from '../tracking/session';
 import { nodePrior } from '../prior/load-node';
 import { DEFAULT_MODE, fallHint, MODE_NAMES, MODES, modeNamed, modeSummary, underMode, type ModeControl, type ModeName } from '../tracking/modes';
-import { DEFAULT_SETTINGS, MAX_LINEAGE, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { DEFAULT_LINEAGE, DEFAULT_SETTINGS, MAX_LINEAGE, floatsHash, resultHash, type Distribution, type PhysicalMotion, type TrackSettings } from '../tracking/tracker';
+import { DEFAULT_FLOOR, FLOOR_RULES, floorRuleNamed, type FloorRule } from '../tracking/reference';
+import { runSummary, summaryTable, verdictText } from '../tracking/summary';
+import type { TrackingReport } from '../metrics/index';
+
+const FLOOR_TEXT: Record<FloorRule, string> = {
+  contact: 'where its feet rest: the median lowest point over its contact frames',
+  lowest: 'at its single lowest point over the clip',
+};
 import { refineChange } from './refine';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import type { Core } from '../engine/core';
@@ -32,15 +40,19 @@ export interface TrackOptions extends MotionCliOptions {
   out: string; samples: string; seed: string; workers?: string; frames?: string; quiet?: boolean;
   /** --saved; absent: the mode's (paper 20, robust 400) */
   saved?: string;
-  /** --mode paper|robust (docs/tracking.md, "Control modes"); absent: paper */
+  /** --mode paper|robust (docs/tracking.md, "Control modes"); absent: the default, robust */
   mode?: string;
-  /** --prior FILE, --no-prior (false), or neither (models/prior.onnx when it exists) */
-  prior?: string | false;
+  /** --prior [FILE] (true: models/prior.onnx), --no-prior (false), or neither (Gaussian sampling, the default) */
+  prior?: string | boolean;
+  /** --floor contact|lowest: where the reference stands (reference.ts); absent: contact */
+  floor?: string;
+  /** --json: the summary as one JSON object on stdout */
+  json?: boolean;
   /** --scene stairs|box|slope|FILE.obj|.glb|.gltf; absent: the flat ground */
   scene?: string;
   /** --refine: refine the tracked frames kinematically first (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.5) */
   refine?: boolean;
-  /** --lineage RHO: offsets that follow their lineage (Gaussian sampling only); absent: 0 */
+  /** --lineage RHO: offsets that follow their lineage (Gaussian sampling only); absent: DEFAULT_LINEAGE with Gaussian sampling, else 0 */
   lineage?: string;
 }
 
@@ -50,9 +62,9 @@ function int(name: string, v: string, min: number, max: number): number {
   return n;
 }
 
-/** --lineage: ρ in [0, MAX_LINEAGE]. */
-export function parseLineage(v: string | undefined): number {
-  if (v === undefined) return 0;
+/** --lineage: ρ in [0, MAX_LINEAGE]; absent: `absent`. */
+export function parseLineage(v: string | undefined, absent = 0): number {
+  if (v === undefined) return absent;
   const n = Number(v);
   if (v.trim() === '' || !(n >= 0 && n <= MAX_LINEAGE)) throw new Error(`--lineage must be a number in [0, ${MAX_LINEAGE}] (e.g. 0.9), got '${v}'`);
   return n;
@@ -74,8 +86,10 @@ export function parseFrames(v: string | undefined): [number, number] {
  * checked (shared with `mocon batch`); `settings` is under the mode already.
  */
 export function trackSettings(
-  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode' | 'lineage'>, defaultWorkers = availableParallelism(),
-): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last'>; mode: ModeName; control: ModeControl; workers: number } {
+  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode' | 'lineage' | 'floor'>, defaultWorkers = availableParallelism(),
+  /** the run samples the tracker's Gaussian (its lineage then defaults to DEFAULT_LINEAGE), not a prior */
+  gaussian = true,
+): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last' | 'floor'>; mode: ModeName; control: ModeControl; workers: number } {
   const mode = modeNamed(o.mode ?? DEFAULT_MODE, '--mode');
   const samples = int('samples', o.samples, 1, 1_000_000);
   const saved = int('saved', o.saved ?? String(MODES[mode].saved), 1, 4096);
@@ -83,9 +97,10 @@ export function trackSettings(
   const seed = int('seed', o.seed, 0, 2 ** 31 - 1);
   const workers = int('workers', o.workers ?? String(defaultWorkers), 1, 64);
   const [first, last] = parseFrames(o.frames);
-  const lineage = parseLineage(o.lineage);
-  const run = underMode(mode, { samples, saved, seed, first, last, lineage });
-  return { settings: { ...run.settings, samples, saved, seed, first, last, lineage }, mode, control: { options: run.options, weights: run.weights }, workers };
+  const lineage = parseLineage(o.lineage, gaussian ? DEFAULT_LINEAGE : 0);
+  const floor = floorRuleNamed(o.floor ?? DEFAULT_FLOOR, '--floor');
+  const run = underMode(mode, { samples, saved, seed, first, last, lineage, floor });
+  return { settings: { ...run.settings, samples, saved, seed, first, last, lineage, floor }, mode, control: { options: run.options, weights: run.weights }, workers };
 }
 
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
@@ -125,7 +140,7 @@ export async function trackWithProgress(
 
 export async function runTrack(input: string, o: TrackOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<{ result: PhysicalMotion; hash: string }> {
   const outFormat = formatOf(o.out);
-  const { settings, mode, control, workers } = trackSettings(o);
+  const { settings, mode, control, workers } = trackSettings(o, availableParallelism(), !o.prior);
   let bytes = new Uint8Array();
   try {
     if (input !== DEMO) bytes = readFileSync(input);
@@ -151,31 +166,42 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   writeFileSync(o.out, encodeResult(session.result, session.reference, outFormat, scene));
   const hash = await resultHash(result);
   const referenceHash = await floatsHash(ref.qpos);
-  const s = result.stats;
   const fellAt = firstFall(result, ref);
   const hint = result.success || result.cancelled ? '' : fallHint(mode, fellAt);
-  // the balance test measures against the flat floor z = 0
+  // the same character and report as the app's metrics table
+  const character = core.buildCharacter(undefined, control.options);
+  const sim = character.simulate();
+  let report: TrackingReport | null = null;
   let balanceLine = '';
-  if (!scene) {
-    const character = core.buildCharacter(undefined, control.options);
-    const sim = character.simulate();
-    try {
-      balanceLine = `\ninput balance: ${inputBalanceNote(inputBalance(result, ref, sim))}`;
-    } finally {
-      sim.free();
-      character.free();
-    }
+  try {
+    const lowest = lowestPoints(result, ref, sim);
+    const balance = inputBalance(result, ref, sim);
+    if (result.frames >= 3) report = evaluateTracking(result, ref, sim, lowest, balance);
+    // the balance test measures against the flat floor z = 0
+    if (!scene) balanceLine = `\ninput balance: ${inputBalanceNote(balance)}`;
+  } finally {
+    sim.free();
+    character.free();
   }
+  const summary = runSummary(result, report);
+  const sampling = `${prior.label}${settings.lineage ? `, offsets following their lineage (ρ ${settings.lineage})` : ''}`;
   log(
-    `${result.cancelled ? 'cancelled' : result.success ? 'success' : 'FAILED'}: ${result.frames} frames` +
-      (result.failedFrames.length ? `, failed at ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(fellAt)}` : '') +
-      ` | ${s.seconds.toFixed(1)} s | ${(s.samplesEvaluated / s.seconds).toFixed(0)} samples/s on ${s.workers} workers | ${s.retries} retries` +
-      ` | ${o.out}\nmode: ${modeSummary(mode, settings.saved)}` +
+    `${verdictText(result)}: ${result.frames} frames` +
+      (result.failedFrames.length ? ` | frames given up: ${result.failedFrames.slice(0, 10).join(', ')}${result.failedFrames.length > 10 ? ', …' : ''}${fallNote(fellAt)}` : '') +
+      ` | ${summary.seconds.toFixed(1)} s | ${summary.samplesPerSecond.toFixed(0)} samples/s on ${summary.workers} workers | ${summary.retries} retries` +
+      ` | ${o.out}\n${summaryTable(summary).join('\n')}\nmode: ${modeSummary(mode, settings.saved)}` +
       (hint ? `\nhint: ${hint}: --mode robust` : '') +
-      `\nsampling: ${prior.label}${settings.lineage ? `, offsets following their lineage (ρ ${settings.lineage})` : ''}\nscene: ${sceneSummary(scene)}${balanceLine}` +
+      `\nsampling: ${sampling}\nfloor: ${settings.floor} (${FLOOR_TEXT[settings.floor]})\nscene: ${sceneSummary(scene)}${balanceLine}` +
       (session.refinement ? `\nrefined first (${session.refinement.seconds.toFixed(1)} s): ${refineChange(session.refinement)}` : '') +
       `\nresult hash ${hash}\nreference hash ${referenceHash}`,
   );
+  if (o.json) {
+    process.stdout.write(JSON.stringify({
+      ...summary, fellAt, mode, sampling,
+      settings: { ...settings, last: Number.isFinite(settings.last) ? settings.last : null, costBound: Number.isFinite(settings.costBound ?? 0) ? settings.costBound : null },
+      scene: scene?.name ?? null, out: o.out, resultHash: hash, referenceHash,
+    }) + '\n');
+  }
   return { result, hash };
 }
 
@@ -186,7 +212,8 @@ export function trackerOptions(cmd: Command): Command {
     .option('--saved <k>', `saved start states per frame (default: ${MODE_NAMES.map((m) => `${MODES[m].saved} in ${m} mode`).join(', ')})`)
     .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))
     .option('--mode <mode>', `control mode: ${MODE_NAMES.join(' or ')} (docs/tracking.md, "Control modes")`, DEFAULT_MODE)
-    .option('--lineage <rho>', 'Gaussian sampling: keep this share of the offset that made each start state (0 to 0.99; 0.9: smoother output, a few mm more MPJPE; docs/tracking.md)');
+    .option('--lineage <rho>', `Gaussian sampling: keep this share of the offset that made each start state (0 to ${MAX_LINEAGE}; 0: drawn afresh, the paper's SAMCON; default ${DEFAULT_LINEAGE}, 0 with the prior; docs/tracking.md)`)
+    .option('--floor <rule>', `where the reference stands: ${FLOOR_RULES.map((r) => `${r} (${FLOOR_TEXT[r]})`).join(' or ')}`, DEFAULT_FLOOR);
 }
 
 export function registerTrack(program: Command): void {
@@ -198,8 +225,9 @@ export function registerTrack(program: Command): void {
     .option('--workers <n>', 'worker threads (default: one per core)')
     .option('--frames <A:B>', 'frame range at 30 Hz, inclusive (default: all)')
     .option('--quiet', 'no progress bar')
-    .option('--prior <file>', 'learned sampling prior (.onnx, its .json beside it; default: models/prior.onnx when it exists)')
-    .option('--no-prior', 'sample a Gaussian around the reference instead of the prior')
+    .option('--prior [file]', 'sample around the learned prior (.onnx, its .json beside it; no file: models/prior.onnx); default: off, a Gaussian around the reference (docs/prior.md)')
+    .option('--no-prior', 'a Gaussian around the reference (the default)')
+    .option('--json', 'also print the summary as one JSON object on stdout')
     .option('--refine', 'refine the tracked frames kinematically before tracking (paper Sec. 1.5, Table 4; docs/scenes.md)')
     .option('--scene <scene>', `scene to track in: ${PRESET_NAMES.join(', ')} (docs/scenes.md) or a terrain mesh (.obj, .glb, .gltf, y-up); default the flat ground`)
     .action(async (input: string, o: TrackOptions) => {

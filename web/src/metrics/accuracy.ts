@@ -1,6 +1,7 @@
 // Accuracy of an output motion against its reference (definitions and
 // sources in docs/metrics.md). Distances in mm, accelerations in mm/frame².
-import { checkJointIndices, checkPair, dist3, frameMeanDistance, mean, requireFrames, SMPL_PELVIS, type MetricMotion } from './motion';
+import { quatAngle, quatFromAxisAngleAt } from '../motion/rotation';
+import { checkJointIndices, checkPair, dist3, frameMeanDistance, mean, MetricsError, requireFrames, rootRelativeDistance, SMPL_PELVIS, type MetricMotion } from './motion';
 import { applySimilarity, similarityAlign } from './procrustes';
 
 const MM = 1000;
@@ -23,21 +24,8 @@ export function mpjpePerFrame(output: MetricMotion, reference: MetricMotion, opt
   const J = checkPair(output, reference);
   const root = opts.rootJoint ?? SMPL_PELVIS;
   checkJointIndices([root], J, 'options.rootJoint');
-  const o = output.joints;
-  const r = reference.joints;
   const e = new Float64Array(output.frames);
-  for (let t = 0; t < output.frames; t++) {
-    const ro = 3 * (t * J + root);
-    let s = 0;
-    for (let j = 0; j < J; j++) {
-      const i = 3 * (t * J + j);
-      const dx = o[i] - o[ro] - (r[i] - r[ro]);
-      const dy = o[i + 1] - o[ro + 1] - (r[i + 1] - r[ro + 1]);
-      const dz = o[i + 2] - o[ro + 2] - (r[i + 2] - r[ro + 2]);
-      s += Math.sqrt(dx * dx + dy * dy + dz * dz);
-    }
-    e[t] = (MM * s) / J;
-  }
+  for (let t = 0; t < output.frames; t++) e[t] = MM * rootRelativeDistance(output.joints, reference.joints, J, t, root);
   return e;
 }
 
@@ -100,4 +88,28 @@ export function paMpjpe(output: MetricMotion, reference: MetricMotion): number {
 /** Mean acceleration error (mm/frame²). */
 export function accelError(output: MetricMotion, reference: MetricMotion): number {
   return mean(accelErrorPerFrame(output, reference));
+}
+
+/**
+ * SMPL joints the physical character moves (the paper's Table 1: hips, knees,
+ * ankles, the three spine joints, neck, head, collars, shoulders, elbows);
+ * feet, wrists and hands are fixed, so their angles are no tracking error.
+ */
+export const SMPL_BODY_JOINTS: readonly number[] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 13, 14, 15, 16, 17, 18, 19];
+
+/**
+ * Mean joint-angle error (degrees) of the body joints: per frame and joint
+ * the angle of the rotation between the output's and the reference's local
+ * rotation, averaged. Poses are SMPL axis-angle, frames × 72.
+ */
+export function jointAngleError(output: Float64Array, reference: Float64Array, frames: number, joints = SMPL_BODY_JOINTS): number {
+  if (!(Number.isInteger(frames) && frames >= 1)) throw new MetricsError('frames', `expected an integer >= 1, got ${String(frames)}`);
+  for (const [p, name] of [[output, 'output.poses'], [reference, 'reference.poses']] as const) {
+    if (!(p instanceof Float64Array) || p.length < frames * 72) throw new MetricsError(name, `expected a Float64Array of at least ${frames} × 72 axis-angle values`);
+  }
+  let s = 0;
+  for (let t = 0; t < frames; t++) {
+    for (const j of joints) s += quatAngle(quatFromAxisAngleAt(output, 72 * t + 3 * j), quatFromAxisAngleAt(reference, 72 * t + 3 * j));
+  }
+  return (s / (frames * joints.length)) * (180 / Math.PI);
 }

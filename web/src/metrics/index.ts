@@ -1,7 +1,7 @@
 // Metrics reports, shared by the CLI and the app. Units: distances in mm,
 // accelerations in mm/frame² (at the motion's fps, given in the report),
 // ratios in [0, 1]. Definitions and sources: docs/metrics.md.
-import { accelError, globalMpjpe, mpjpe, paMpjpe } from './accuracy';
+import { accelError, globalMpjpe, jointAngleError, mpjpe, paMpjpe } from './accuracy';
 import { checkMotion, checkPerFrame, firstFrames, MetricsError, type MetricMotion } from './motion';
 import {
   balance,
@@ -95,8 +95,12 @@ export interface TrackingReportOptions {
   referenceLowest?: ArrayLike<number>;
   /** fallback surface offset below the lowest joint (m), for whichever motion has no `*Lowest` */
   soleOffset?: number;
-  /** fall criterion (m); default FALL_DISTANCE */
+  /** PHC's distance criterion (m); default FALL_DISTANCE */
   fallDistance?: number;
+  /** pelvis drop that counts as a fall (m); default FALL_DROP */
+  fallDrop?: number;
+  /** SMPL axis-angle poses (frames × 72) of the output and of the reference from its first frame, for the joint-angle error */
+  poses?: { output: Float64Array; reference: Float64Array };
   /**
    * per reference frame (from its first): distance of the needed centre of
    * pressure from the support (m), from the engine; only the reference's,
@@ -116,6 +120,8 @@ export interface TrackingReport {
     globalMpjpeMm: number;
     /** null with fewer than 3 compared frames */
     accelErrorMmPerFrame2: number | null;
+    /** mean joint-angle error of the body joints (degrees); null without poses */
+    jointAngleDeg: number | null;
   };
   run: RunOutcome;
   /** plausibility of the output; floating uses the reference's contacts (where a foot should be down) */
@@ -130,7 +136,7 @@ export function trackingReport(
   reference: MetricMotion,
   opts: TrackingReportOptions = {},
 ): TrackingReport {
-  const run = runOutcome(output, reference, { fallDistance: opts.fallDistance, failed: opts.failed });
+  const run = runOutcome(output, reference, { fallDistance: opts.fallDistance, fallDrop: opts.fallDrop, failed: opts.failed });
   if (opts.outputLowest !== undefined) checkPerFrame(opts.outputLowest, output.frames, 'options.outputLowest');
   if (output.fps !== reference.fps) {
     throw new MetricsError('output.fps', `is ${output.fps}, reference has ${reference.fps}`);
@@ -145,6 +151,7 @@ export function trackingReport(
       paMpjpeMm: paMpjpe(output, ref),
       globalMpjpeMm: globalMpjpe(output, ref),
       accelErrorMmPerFrame2: ref.frames >= 3 ? accelError(output, ref) : null,
+      jointAngleDeg: opts.poses ? jointAngleError(opts.poses.output, opts.poses.reference, ref.frames) : null,
     },
     run,
     output: plausibilityReport(output, { ...common, lowest: opts.outputLowest, contact: refContact }),

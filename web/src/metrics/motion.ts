@@ -149,6 +149,20 @@ export function frameMeanDistance(a: Float64Array, b: Float64Array, J: number, t
   return s / J;
 }
 
+/** Mean distance (m) of frame t's first `n` joints after moving both poses' joint `root` to the origin. */
+export function rootRelativeDistance(a: ArrayLike<number>, b: ArrayLike<number>, J: number, t: number, root = 0, n = J): number {
+  const r = 3 * (t * J + root);
+  let s = 0;
+  for (let j = 0; j < n; j++) {
+    const i = 3 * (t * J + j);
+    const dx = a[i] - a[r] - (b[i] - b[r]);
+    const dy = a[i + 1] - a[r + 1] - (b[i + 1] - b[r + 1]);
+    const dz = a[i + 2] - a[r + 2] - (b[i + 2] - b[r + 2]);
+    s += Math.sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  return s / n;
+}
+
 /** The first `frames` frames of a motion (a view, no copy). */
 export function firstFrames(m: MetricMotion, frames: number): MetricMotion {
   const perFrame = m.joints.length / m.frames;

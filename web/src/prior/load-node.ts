@@ -41,14 +41,16 @@ export interface NodePrior {
 }
 
 /**
- * The sampling distribution of `--prior FILE` / `--no-prior` (false) / neither
- * (undefined: models/prior.onnx when it exists, else the Gaussian). A file
- * that was asked for and is missing or broken is an error, never a silent fallback.
+ * The sampling distribution of `--prior FILE` / `--prior` (true:
+ * models/prior.onnx) / `--no-prior` or neither (false, undefined: the
+ * Gaussian around the reference; the prior is off by default until it
+ * passes its gate, docs/prior.md). A file that was asked for and is missing
+ * or broken is an error, never a silent fallback.
  */
-export async function nodePrior(option: string | false | undefined): Promise<NodePrior> {
+export async function nodePrior(option: string | boolean | undefined): Promise<NodePrior> {
   const none: NodePrior = { label: 'Gaussian around the reference', release: async () => {} };
-  if (option === false || (option === undefined && !existsSync(DEFAULT_PRIOR))) return none;
-  const path = resolve(option ?? DEFAULT_PRIOR);
+  if (option === false || option === undefined) return none;
+  const path = resolve(option === true ? DEFAULT_PRIOR : option);
   const { model } = await loadPriorNode(path);
   return { distribution: priorDistribution((x) => model.run(x)), label: `prior ${path}`, release: () => model.release() };
 }

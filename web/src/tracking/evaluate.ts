@@ -3,7 +3,7 @@
 // both on the same floor, with the lowest point of the character's geometry
 // from the engine for each (posed kinematically for the reference).
 import type { CharacterDescription, Sim } from '../engine/core';
-import { balance, BALANCE_TOLERANCE, isUnbalanced, SUPPORT_HEIGHT, trackingReport, type TrackingReport } from '../metrics/index';
+import { balance, BALANCE_TOLERANCE, isUnbalanced, runOutcome, SUPPORT_HEIGHT, trackingReport, type MetricMotion, type RunOutcome, type TrackingReport } from '../metrics/index';
 import { fkAll } from '../motion/fk';
 import type { ReferenceMotion } from '../motion/types';
 import { physicalToReference } from './export';
@@ -97,25 +97,48 @@ export function inputBalance(result: PhysicalMotion, ref: TrackingReference, sim
   return balanceOutside(sim, ref.qpos.subarray(result.first * ref.nq, (result.first + result.frames) * ref.nq), ref.description);
 }
 
+/**
+ * What the success rule and the metrics compare: the output and the input
+ * as SMPL joints on the simulator's floor, and their poses. The input spans
+ * every frame the run was to track (from its first), so an output that
+ * stopped early is seen as incomplete.
+ */
+export function runMotions(result: PhysicalMotion, ref: TrackingReference): {
+  output: MetricMotion; input: MetricMotion; poses: { output: Float64Array; reference: Float64Array }; failed: Uint8Array;
+} {
+  const out = physicalToReference(result, ref);
+  const last = Math.min(ref.frames - 1, result.settings.last);
+  const input = referenceOnFloor(ref, result.first, Math.max(result.frames, last - result.first + 1));
+  const failed = new Uint8Array(result.frames);
+  for (const f of result.failedFrames) failed[f] = 1;
+  return {
+    output: { fps: out.fps, frames: out.frames, joints: fkAll(out) },
+    input: { fps: input.fps, frames: input.frames, joints: fkAll(input) },
+    poses: { output: out.poses, reference: input.poses },
+    failed,
+  };
+}
+
+/** The one success rule (runOutcome) applied to a tracking result: what result.outcome holds. */
+export function judgeRun(result: PhysicalMotion, ref: TrackingReference): RunOutcome {
+  const { output, input, failed } = runMotions(result, ref);
+  return runOutcome(output, input, { fallDrop: result.settings.fallDrop, failed });
+}
+
 /** `lowest`, `balance`: lowestPoints(…), inputBalance(…) when the caller has them already. */
 export function evaluateTracking(
   result: PhysicalMotion, ref: TrackingReference, sim: Sim,
   lowest = lowestPoints(result, ref, sim), balance = inputBalance(result, ref, sim),
 ): TrackingReport {
-  const out = physicalToReference(result, ref);
-  const input = referenceOnFloor(ref, result.first, result.frames);
-  const failed = new Uint8Array(result.frames);
-  for (const f of result.failedFrames) failed[f] = 1;
-  return trackingReport(
-    { fps: out.fps, frames: out.frames, joints: fkAll(out) },
-    { fps: input.fps, frames: input.frames, joints: fkAll(input) },
-    {
-      outputLowest: lowest.output,
-      referenceLowest: lowest.reference,
-      referenceBalance: balance,
-      failed,
-    },
-  );
+  const { output, input, poses, failed } = runMotions(result, ref);
+  return trackingReport(output, input, {
+    outputLowest: lowest.output,
+    referenceLowest: lowest.reference,
+    referenceBalance: balance,
+    fallDrop: result.settings.fallDrop,
+    poses,
+    failed,
+  });
 }
 
 /**

@@ -18,7 +18,7 @@ import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, type TrackSettings } from './tracker
 
 export const MODE_NAMES = ['paper', 'robust'] as const;
 export type ModeName = (typeof MODE_NAMES)[number];
-export const DEFAULT_MODE: ModeName = 'paper';
+export const DEFAULT_MODE: ModeName = 'robust';
 
 export interface ControlMode {
   /** saved states K when the run does not set its own */

@@ -11,7 +11,9 @@ import { resample } from '../motion/process';
 import {
   quatConj, quatFromAxisAngleAt, quatMul, quatSlerp, axisAngleFromQuat, type Quat,
 } from '../motion/rotation';
-import type { CentreOfMass, ReferenceMotion } from '../motion/types';
+import { SMPL_JOINTS, type CentreOfMass, type ReferenceMotion } from '../motion/types';
+import { fkQpos } from '../motion/fk';
+import { footContacts } from '../metrics/plausibility';
 
 export const FRAME_RATE = 30;
 
@@ -29,8 +31,10 @@ export interface TrackingReference {
   qpos: Float64Array;
   /** frames × nv, central differences */
   qvel: Float64Array;
-  /** metres added to z so that the body's lowest point over the clip touches z = 0 */
+  /** metres added to z to put the clip on its floor (z = 0 or the scene) by its floor rule */
   groundShift: number;
+  /** the rule that placed it */
+  floor: FloorRule;
   /** pelvis rest joint of the character (SMPL frame) */
   pelvisRest: [number, number, number];
   /** the 30 Hz motion the reference was made from */
@@ -132,11 +136,58 @@ export function velocitiesOf(qpos: Float64Array, frames: number, desc: Character
 }
 
 /**
- * Builds the reference. `sim` (a simulation of the same character) is used
- * to lift the clip so the body's lowest point over it touches z = 0, or with
- * `sdf` (docs/scenes.md) the scene.
+ * Where the reference stands: 'contact' puts the floor where its feet rest,
+ * the median of the body's lowest point over the frames in which a foot is
+ * slow (a contact); 'lowest' puts it at the clip's single lowest point, so
+ * every other frame floats by as much as that one is lower (the rule before
+ * 'contact'; a jittery clip is lifted by its deepest outlier).
  */
-export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim, sdf?: SceneSdf | null): TrackingReference {
+export const FLOOR_RULES = ['contact', 'lowest'] as const;
+export type FloorRule = (typeof FLOOR_RULES)[number];
+export const DEFAULT_FLOOR: FloorRule = 'contact';
+
+export const isFloorRule = (v: string): v is FloorRule => (FLOOR_RULES as readonly string[]).includes(v);
+
+/** The floor rule named `v`; an error naming `field` and the rules otherwise. */
+export function floorRuleNamed(v: string, field = 'floor'): FloorRule {
+  if (!isFloorRule(v)) throw new Error(`${field}: one of ${FLOOR_RULES.join(', ')} expected, got '${v}'`);
+  return v;
+}
+
+/** Median of the values at the flagged frames; null when none is flagged. */
+function medianWhere(values: Float64Array, flags: Uint8Array): number | null {
+  const picked = values.filter((_, f) => flags[f] === 1).sort();
+  if (picked.length === 0) return null;
+  const h = picked.length >> 1;
+  return picked.length % 2 ? picked[h] : (picked[h - 1] + picked[h]) / 2;
+}
+
+/**
+ * Lowers `qpos` (already on its lowest point) in place so that the median
+ * clearance over its contact frames is 0; returns the height added (≤ 0).
+ * No contact frame (every foot always moving): nothing changes.
+ */
+function restOnContacts(sim: Sim, qpos: Float64Array, desc: CharacterDescription, sdf?: SceneSdf | null): number {
+  const { nq } = desc;
+  const frames = qpos.length / nq;
+  if (frames < 2) return 0;
+  const qposadr = new Array<number>(SMPL_JOINTS).fill(-1);
+  for (const j of desc.joints) qposadr[j.smpl] = j.qposadr;
+  const joints = new Float64Array(frames * SMPL_JOINTS * 3);
+  for (let f = 0; f < frames; f++) fkQpos(qpos, f * nq, qposadr, joints.subarray(f * SMPL_JOINTS * 3, (f + 1) * SMPL_JOINTS * 3));
+  const contact = footContacts({ fps: FRAME_RATE, frames, joints });
+  const median = medianWhere(clearances(sim, qpos, nq, sdf), contact);
+  if (median === null) return 0;
+  for (let o = 2; o < qpos.length; o += nq) qpos[o] -= median;
+  return -median;
+}
+
+/**
+ * Builds the reference. `sim` (a simulation of the same character) is used
+ * to put the clip on z = 0, or with `sdf` (docs/scenes.md) on the scene, by
+ * the floor rule (FloorRule).
+ */
+export function makeReference(motion: ReferenceMotion, character: Character, sim: Sim, sdf?: SceneSdf | null, floor: FloorRule = DEFAULT_FLOOR): TrackingReference {
   const m30 = at30Hz(motion);
   const desc = character.description;
   const { nq, nv } = desc;
@@ -145,11 +196,12 @@ export function makeReference(motion: ReferenceMotion, character: Character, sim
   const qpos = new Float64Array(frames * nq);
   for (let f = 0; f < frames; f++) poseToQpos(desc, pelvisRest, m30.poses, 72 * f, m30.trans, 3 * f, 0, qpos, f * nq);
 
-  // Ground: the lowest point of the body's geometry over the whole clip.
-  const groundShift = liftOntoGround(sim, qpos, nq, sdf);
+  // Ground: the lowest point of the body's geometry over the whole clip, then where the feet rest
+  let groundShift = liftOntoGround(sim, qpos, nq, sdf);
+  if (floor === 'contact') groundShift += restOnContacts(sim, qpos, desc, sdf);
 
   const qvel = velocitiesOf(qpos, frames, desc);
-  return { frames, nq, nv, qpos, qvel, groundShift, pelvisRest, motion: m30, description: desc };
+  return { frames, nq, nv, qpos, qvel, groundShift, floor, pelvisRest, motion: m30, description: desc };
 }
 
 /** PD reference of the 8 control steps from frame t to t+1: 8 × 17 quaternions, slerped. */

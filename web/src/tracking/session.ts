@@ -6,7 +6,7 @@ import { sceneSdf, xyExtent, type SceneInput } from '../scene/index';
 import type { ReferenceMotion } from '../motion/types';
 import { refineRange, type RefineResult } from '../refine/index';
 import { SamplerPool, type Spawn } from './pool';
-import { makeReference, type TrackingReference } from './reference';
+import { DEFAULT_FLOOR, makeReference, type FloorRule, type TrackingReference } from './reference';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, track, type PhysicalMotion, type TrackHooks, type TrackSettings } from './tracker';
 
 export interface SessionResult {
@@ -32,11 +32,11 @@ export interface SessionHooks extends TrackHooks {
  * onto `scene` (SDF clearance). What trackMotion tracks and the app's ghost
  * shows, so both stand on the same ground.
  */
-export function sceneReference(core: Core, motion: ReferenceMotion, character: Character, sim: Sim, scene?: Scene): TrackingReference {
-  if (!scene) return makeReference(motion, character, sim);
+export function sceneReference(core: Core, motion: ReferenceMotion, character: Character, sim: Sim, scene?: Scene, floor: FloorRule = DEFAULT_FLOOR): TrackingReference {
+  if (!scene) return makeReference(motion, character, sim, null, floor);
   const sdf = sceneSdf(core, scene, xyExtent(motion.trans, 3, character.restJoints));
   try {
-    return makeReference(motion, character, sim, sdf);
+    return makeReference(motion, character, sim, sdf, floor);
   } finally {
     sdf.free();
   }
@@ -53,7 +53,7 @@ export async function trackMotion(
   try {
     const refined = hooks.refine ? refineRange(core, motion, s.first, s.last, { scene: hooks.scene, joints }) : null;
     const sim = character.simulate();
-    const reference = sceneReference(core, refined ? refined.motion : motion, character, sim, scene);
+    const reference = sceneReference(core, refined ? refined.motion : motion, character, sim, scene, s.floor);
     sim.free();
     if (s.first >= reference.frames - 1) {
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);

@@ -6,9 +6,13 @@
 // the reference) and a worker pool.
 import type { CostWeights } from '../engine/core';
 import { RECORD, TARGET_DOF } from '../engine/core';
+import { FALL_DROP, OFF_TRACK_JOINTS, OFF_TRACK_MPJPE, OFF_TRACK_WINDOW, rootRelativeDistance, type RunOutcome } from '../metrics/index';
+import { fkQpos } from '../motion/fk';
+import { SMPL_JOINTS } from '../motion/types';
+import { judgeRun } from './evaluate';
 import type { SamplerPool } from './pool';
 import type { RunMessage } from './protocol';
-import { controlStepTargets, initialState, type TrackingReference } from './reference';
+import { CONTROL_STEPS, controlStepTargets, DEFAULT_FLOOR, initialState, type FloorRule, type TrackingReference } from './reference';
 
 /** Default sampling spread per joint (radians, std of the axis-angle offset, axes x y z); see docs/tracking.md. */
 export const DEFAULT_STD: Record<string, [number, number, number]> = {
@@ -54,12 +58,22 @@ export interface TrackSettings {
    * follow their lineage").
    */
   lineage: number;
+  /** where the reference stands (reference.ts, FloorRule): where its feet rest, or its lowest point */
+  floor: FloorRule;
 }
 
 export const DEFAULT_SETTINGS: TrackSettings = {
   samples: 1000, saved: 20, seed: 1, first: 0, last: Infinity,
-  costBound: 25, fallDrop: 0.35, rollback: 5, retries: 2, stopAtFall: false, lineage: 0,
+  costBound: 25, fallDrop: FALL_DROP, rollback: 5, retries: 2, stopAtFall: false, lineage: 0, floor: DEFAULT_FLOOR,
 };
+
+/**
+ * ρ where a run with Gaussian sampling starts (the CLI, batch, the app):
+ * smoother output and fewer small steps than offsets drawn afresh
+ * (docs/tracking.md). The engine's own default stays 0, the paper's SAMCON,
+ * which the evaluation's baseline names.
+ */
+export const DEFAULT_LINEAGE = 0.9;
 
 /**
  * Sampling distribution per start state: mean and std of the 51-D offset
@@ -126,6 +140,9 @@ export interface PhysicalMotion {
   torques: Float64Array;
   /** frames (index into this motion) where tracking failed even after retries */
   failedFrames: number[];
+  /** the one success rule (web/src/metrics/success.ts) applied to the output against its reference; null only while it is being made */
+  outcome: RunOutcome | null;
+  /** outcome.success, and not cancelled */
   success: boolean;
   cancelled: boolean;
   stats: { seconds: number; samplesEvaluated: number; retries: number; workers: number; workerRestarts: number };
@@ -142,6 +159,10 @@ interface Elite {
   cost: number;
   parent: Elite | null;
   record: Float64Array | null;
+  /** reference frame of the state */
+  frame: number;
+  /** root-relative distance (m) of its body joints from the reference's, computed when first asked (offTrack) */
+  distance?: number;
 }
 
 /** One frame t → t + 1 to sample: what the tracker hands to a FrameSampler. */
@@ -181,13 +202,14 @@ export interface TrackHooks {
 export function distributionSampler(distribution: Distribution): FrameSampler {
   return async ({ ref, pool, base, samples, lineage }) => {
     const { mean, std } = await distribution(ref, base.frame - 1, base.states, base.starts, lineage);
-    // several batches per worker so uneven rollouts (contacts cost more) even out
+    // several batches per worker so uneven rollouts (contacts cost more) even
+    // out; the start states go to each worker once (runFrame)
     const chunks = Math.min(samples, pool.size * 8);
     const ranges = Array.from({ length: chunks }, (_, c) => {
       const a = Math.floor((c * samples) / chunks);
       return [a, Math.floor(((c + 1) * samples) / chunks) - a] as const;
     });
-    const results = await Promise.all(ranges.map(([first, count]) => pool.run({ ...base, mean, std, first, count })));
+    const results = await pool.runFrame({ ...base, mean, std }, ranges);
     const rs = pool.recordSize;
     const costs = new Float64Array(samples);
     const records: Float64Array[] = [];
@@ -199,7 +221,56 @@ export function distributionSampler(distribution: Distribution): FrameSampler {
   };
 }
 
-export async function track(ref: TrackingReference, pool: SamplerPool, settingsIn: Partial<TrackSettings>, hooks: TrackHooks = {}): Promise<PhysicalMotion> {
+/**
+ * How a failed frame is retried: `rollback` frames back with twice the
+ * samples, `retries` times per failing stretch; after giving up, no retries
+ * for QUIET_FRAMES frames. Each attempt draws fresh numbers: its seed is the
+ * run's plus attempt × ATTEMPT_SEED_STRIDE (a prime, so attempts of one run
+ * do not land on the seeds of neighbouring runs' first attempts).
+ */
+export const QUIET_FRAMES = 15;
+export const ATTEMPT_SEED_STRIDE = 7919;
+
+/** state[0] is the time, then qpos: its third value is the root's (pelvis') height */
+const PELVIS_Z = 1 + 2;
+
+type Verdict = 'ok' | 'fall' | 'cost' | 'off-track';
+
+/** What the retry policy remembers between frames. */
+interface RetryState {
+  /** retries made in the whole run */
+  total: number;
+  /** attempts made (every retry is one), mixed into the seed */
+  attempt: number;
+  /** the frame whose failure is being retried, -1 when none */
+  failureFrame: number;
+  /** retries spent on that failure */
+  windowRetries: number;
+  /** after giving up, no more retries until this frame */
+  quietUntil: number;
+}
+
+/** One tracking run in progress: the reference, the saved states per frame, the retry state. */
+interface Run {
+  ref: TrackingReference;
+  pool: SamplerPool;
+  settings: TrackSettings;
+  first: number;
+  last: number;
+  /** history[f - first]: the saved states at frame f (emptied once out of rollback reach) */
+  history: Elite[][];
+  /** frames (from first) given up */
+  failed: Set<number>;
+  retry: RetryState;
+  evaluated: number;
+  /** reference body joints per frame, for the off-track test (frames × 24 × 3) */
+  refJoints: Float64Array;
+  /** SMPL joint → qpos address of its quaternion (-1: not moved) */
+  qposadr: number[];
+  stepQuats: Float64Array<ArrayBuffer>;
+}
+
+function checkedSettings(ref: TrackingReference, settingsIn: Partial<TrackSettings>, hooks: TrackHooks): TrackSettings {
   const settings: TrackSettings = { ...DEFAULT_SETTINGS, ...settingsIn };
   const first = Math.max(0, Math.floor(settings.first));
   const last = Math.min(ref.frames - 1, settings.last);
@@ -210,122 +281,166 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
   if (settings.lineage !== 0 && (hooks.sampler || hooks.distribution)) {
     throw new Error(`lineage ${settings.lineage}: applies to the tracker's own Gaussian sampling, not to a prior or another method (docs/tracking.md)`);
   }
-  const frameSampler = hooks.sampler ?? distributionSampler(hooks.distribution ?? gaussianAroundReference(DEFAULT_STD, settings.lineage));
-  const S = pool.stateSize;
-  const t0 = performance.now();
+  return settings;
+}
 
-  const history: Elite[][] = [[{ state: initialState(ref, first, S), cost: 0, parent: null, record: null }]];
+function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSettings): Run {
+  const first = Math.max(0, Math.floor(settings.first));
+  const last = Math.min(ref.frames - 1, settings.last);
+  const qposadr = new Array<number>(SMPL_JOINTS).fill(-1);
+  for (const j of ref.description.joints) qposadr[j.smpl] = j.qposadr;
+  const refJoints = new Float64Array(ref.frames * SMPL_JOINTS * 3);
+  for (let f = 0; f < ref.frames; f++) fkQpos(ref.qpos, f * ref.nq, qposadr, refJoints.subarray(f * SMPL_JOINTS * 3, (f + 1) * SMPL_JOINTS * 3));
+  return {
+    ref, pool, settings, first, last, qposadr, refJoints,
+    history: [[{ state: initialState(ref, first, pool.stateSize), cost: 0, parent: null, record: null, frame: first }]],
+    failed: new Set(),
+    retry: { total: 0, attempt: 0, failureFrame: -1, windowRetries: 0, quietUntil: -1 },
+    evaluated: 0,
+    stepQuats: new Float64Array(CONTROL_STEPS * 17 * 4),
+  };
+}
+
+/** Phase 1, sample: N rollouts from the saved states of frame t towards t + 1. */
+async function sampleFrame(run: Run, t: number, frameSampler: FrameSampler): Promise<{ elites: Elite[]; rollouts: FrameRollouts }> {
+  const { ref, settings, retry } = run;
+  const elites = run.history[t - run.first];
+  const k = elites.length;
+  const S = run.pool.stateSize;
+  const samples = settings.samples * 2 ** (retry.failureFrame >= 0 ? retry.windowRetries : 0);
+  const states = new Float64Array(k * S);
+  elites.forEach((e, i) => states.set(e.state, i * S));
+  controlStepTargets(ref, t, run.stepQuats);
+  const base = {
+    seed: (settings.seed + retry.attempt * ATTEMPT_SEED_STRIDE) >>> 0, frame: t + 1,
+    qposPrev: ref.qpos.subarray(t * ref.nq, (t + 1) * ref.nq).slice(),
+    qpos: ref.qpos.subarray((t + 1) * ref.nq, (t + 2) * ref.nq).slice(),
+    qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
+    stepQuats: run.stepQuats, starts: k, states, keep: settings.saved,
+  };
+  const lineage = new Float64Array(k * TARGET_DOF);
+  elites.forEach((e, i) => {
+    if (e.record) lineage.set(e.record.subarray(RECORD.offset, RECORD.offset + TARGET_DOF), i * TARGET_DOF);
+  });
+  const rollouts = await frameSampler({ ref, pool: run.pool, base, samples, lineage });
+  run.evaluated += rollouts.evaluated;
+  return { elites, rollouts };
+}
+
+/**
+ * Phase 2, select: the K best end states over all batches; equal costs
+ * ordered by sample id, so the split over workers cannot change the result.
+ */
+function selectElites(run: Run, t: number, elites: Elite[], pooled: Float64Array[]): Elite[] {
+  const S = run.pool.stateSize;
+  pooled.sort((a, b) => a[RECORD.cost] - b[RECORD.cost] || a[RECORD.sample] - b[RECORD.sample]);
+  return pooled.slice(0, run.settings.saved).map((r) => {
+    const record = r.slice();
+    return { state: record.subarray(RECORD.state, RECORD.state + S), cost: r[RECORD.cost], parent: elites[r[RECORD.start]], record, frame: t + 1 };
+  });
+}
+
+/** Root-relative distance (m) of an elite's body joints from its reference frame's, cached on it. */
+function eliteDistance(run: Run, e: Elite, scratch: Float64Array): number {
+  if (e.distance === undefined) {
+    const J = SMPL_JOINTS;
+    fkQpos(e.state, 1, run.qposadr, scratch.subarray(0, 3 * J));
+    scratch.set(run.refJoints.subarray(e.frame * 3 * J, (e.frame + 1) * 3 * J), 3 * J);
+    e.distance = rootRelativeDistance(scratch.subarray(0, 3 * J), scratch.subarray(3 * J), J, 0, 0, OFF_TRACK_JOINTS);
+  }
+  return e.distance;
+}
+
+/**
+ * The success rule's off-track window applied to the chain that ends in
+ * `best`: its last OFF_TRACK_WINDOW frames average over OFF_TRACK_MPJPE.
+ * Shorter chains wait (the run's own judgement covers short clips).
+ */
+function offTrack(run: Run, best: Elite): boolean {
+  const scratch = new Float64Array(6 * SMPL_JOINTS);
+  let sum = 0;
+  let n = 0;
+  for (let e: Elite | null = best; e && n < OFF_TRACK_WINDOW; e = e.parent, n++) sum += eliteDistance(run, e, scratch);
+  return n === OFF_TRACK_WINDOW && sum / n > OFF_TRACK_MPJPE;
+}
+
+/** Phase 3, judge: does frame t + 1 hold (no fall, cost within the bound, on track)? */
+function judgeFrame(run: Run, t: number, best: Elite | undefined): Verdict {
+  const refPelvisZ = run.ref.qpos[(t + 1) * run.ref.nq + 2];
+  if (!best || best.state[PELVIS_Z] < refPelvisZ - run.settings.fallDrop) return 'fall';
+  if (best.cost > run.settings.costBound) return 'cost';
+  return offTrack(run, best) ? 'off-track' : 'ok';
+}
+
+/**
+ * Phase 4a, roll back: SAMCON-style, back `rollback` frames to retry with
+ * more samples, while this failure has retries left and the run is not in
+ * its quiet stretch after giving up. Returns the frame to go on from, or
+ * null when the failure is to be accepted.
+ */
+function rollBack(run: Run, t: number): number | null {
+  const { retry, settings } = run;
+  if (t + 1 <= retry.quietUntil || (retry.failureFrame >= 0 && retry.windowRetries >= settings.retries)) return null;
+  if (retry.failureFrame < 0) retry.windowRetries = 0;
+  retry.failureFrame = Math.max(retry.failureFrame, t + 1);
+  retry.windowRetries++;
+  retry.total++;
+  retry.attempt++;
+  const back = Math.max(run.first, t + 1 - settings.rollback);
+  if (run.history[back - run.first].length === 0) throw new Error(`tracker: rollback to frame ${back}, whose saved states were already freed`);
+  run.history.length = back - run.first + 1;
+  return back;
+}
+
+/** Phase 4b, advance: frame t + 1's saved states join the history (a failure is recorded). */
+function advance(run: Run, t: number, elites: Elite[], next: Elite[], verdict: Verdict): void {
+  const { retry, settings } = run;
+  if (verdict !== 'ok') {
+    run.failed.add(t + 1 - run.first);
+    retry.quietUntil = t + 1 + QUIET_FRAMES;
+  }
+  if (t + 1 >= retry.failureFrame) {
+    // past the frame that failed: the next failure opens a new window
+    retry.failureFrame = -1;
+    retry.windowRetries = 0;
+  }
+  // every sample went unstable: keep the previous states so the run can go on
+  run.history.push(next.length === 0 ? elites.map((e) => ({ ...e, parent: e, frame: t + 1, distance: undefined })) : next);
   // a rollback goes back at most `rollback` frames from a frame at most that
   // far behind the last rollback's, `retries` times per failure
-  const rollbackReach = settings.rollback * (settings.retries + 1) + 1;
-  const failed = new Set<number>();
-  let evaluated = 0;
-  let retries = 0;
-  let attempt = 0;
-  let failureFrame = -1;  // the frame whose failure is being retried
-  let windowRetries = 0;
-  let quietUntil = -1;     // after giving up, no more retries until this frame
-  let cancelled = false;
-  const stepQuats = new Float64Array(8 * 17 * 4);
+  const old = run.history.length - 1 - (settings.rollback * (settings.retries + 1) + 1);
+  if (old > 0) run.history[old] = [];
+}
 
-  for (let t = first; t < last; ) {
-    if (hooks.signal?.aborted) {
-      cancelled = true;
-      break;
-    }
-    const elites = history[t - first];
-    const k = elites.length;
-    const samples = settings.samples * 2 ** (failureFrame >= 0 ? windowRetries : 0);
-    const states = new Float64Array(k * S);
-    elites.forEach((e, i) => states.set(e.state, i * S));
-    controlStepTargets(ref, t, stepQuats);
-    const base = {
-      seed: (settings.seed + attempt * 7919) >>> 0, frame: t + 1,
-      qposPrev: ref.qpos.subarray(t * ref.nq, (t + 1) * ref.nq).slice(),
-      qpos: ref.qpos.subarray((t + 1) * ref.nq, (t + 2) * ref.nq).slice(),
-      qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
-      stepQuats, starts: k, states, keep: settings.saved,
-    };
-    const lineage = new Float64Array(k * TARGET_DOF);
-    elites.forEach((e, i) => {
-      if (e.record) lineage.set(e.record.subarray(RECORD.offset, RECORD.offset + TARGET_DOF), i * TARGET_DOF);
-    });
-    const { records: pooled, costs, evaluated: simulated } = await frameSampler({ ref, pool, base, samples, lineage });
-    evaluated += simulated;
+/** Phase 5, emit: progress of the frame just done. */
+function emitProgress(run: Run, t: number, t0: number, next: Elite[], costs: Float64Array, onProgress: TrackHooks['onProgress']): void {
+  if (!onProgress) return;
+  const S = run.pool.stateSize;
+  const seconds = (performance.now() - t0) / 1000;
+  const done = t - run.first;
+  const total = run.last - run.first;
+  const elites = new Float64Array(next.length * S);
+  next.forEach((e, i) => elites.set(e.state, i * S));
+  onProgress({
+    frame: t, done, total, seconds,
+    framesPerSecond: done / seconds, etaSeconds: ((total - done) * seconds) / done,
+    bestCost: next[0]?.cost ?? Infinity, retries: run.retry.total,
+    samplesPerSecond: run.evaluated / seconds, costs, elites,
+  });
+}
 
-    // K best over all batches; equal costs ordered by sample id, so the split
-    // over workers cannot change the result
-    pooled.sort((a, b) => a[RECORD.cost] - b[RECORD.cost] || a[RECORD.sample] - b[RECORD.sample]);
-    const next: Elite[] = pooled.slice(0, settings.saved).map((r) => {
-      const record = r.slice();
-      return { state: record.subarray(RECORD.state, RECORD.state + S), cost: r[RECORD.cost], parent: elites[r[RECORD.start]], record };
-    });
-
-    const best = next[0];
-    const refPelvisZ = ref.qpos[(t + 1) * ref.nq + 2];
-    const fell = !best || best.state[1 + 2] < refPelvisZ - settings.fallDrop;
-    const bad = fell || best.cost > settings.costBound;
-
-    if (bad && t + 1 > quietUntil && (failureFrame < 0 || windowRetries < settings.retries)) {
-      // SAMCON-style: back up a few frames and try again with more samples
-      if (failureFrame < 0) windowRetries = 0;
-      failureFrame = Math.max(failureFrame, t + 1);
-      windowRetries++;
-      retries++;
-      attempt++;
-      const back = Math.max(first, t + 1 - settings.rollback);
-      if (history[back - first].length === 0) throw new Error(`tracker: rollback to frame ${back}, whose saved states were already freed`);
-      history.length = back - first + 1;
-      t = back;
-      continue;
-    }
-    if (bad) {
-      failed.add(t + 1 - first);
-      quietUntil = t + 1 + 15;
-    }
-    if (t + 1 >= failureFrame) {
-      // past the frame that failed: the next failure opens a new window
-      failureFrame = -1;
-      windowRetries = 0;
-    }
-    const stop = bad && fell && settings.stopAtFall;
-    if (next.length === 0) {
-      // every sample went unstable: keep the previous states so the run can go on
-      history.push(elites.map((e) => ({ ...e, parent: e })));
-    } else {
-      history.push(next);
-    }
-    const old = history.length - 1 - rollbackReach;
-    if (old > 0) history[old] = [];
-    t++;
-
-    const seconds = (performance.now() - t0) / 1000;
-    const done = t - first;
-    const total = last - first;
-    hooks.onProgress?.({
-      frame: t, done, total, seconds,
-      framesPerSecond: done / seconds, etaSeconds: ((total - done) * seconds) / done,
-      bestCost: best?.cost ?? Infinity, retries,
-      samplesPerSecond: evaluated / seconds, costs,
-      elites: (() => {
-        const out = new Float64Array(next.length * S);
-        next.forEach((e, i) => out.set(e.state, i * S));
-        return out;
-      })(),
-    });
-    if (stop) break;
-  }
-
-  // Backtrack from the best final state through the parents.
+/** The output: backtracked from the best final state through the parents, judged by the one success rule. */
+function finish(run: Run, t0: number, cancelled: boolean): PhysicalMotion {
+  const { ref, history } = run;
   const frames = history.length;
   const nq = ref.nq;
   const out: PhysicalMotion = {
-    fps: 30, first, frames, nq,
+    fps: 30, first: run.first, frames, nq,
     qpos: new Float64Array(frames * nq), cost: new Float64Array(frames),
     contacts: new Float64Array(frames * 3), torques: new Float64Array(frames * TARGET_DOF),
-    failedFrames: [...failed].sort((a, b) => a - b), success: false, cancelled,
-    stats: { seconds: (performance.now() - t0) / 1000, samplesEvaluated: evaluated, retries, workers: pool.size, workerRestarts: pool.restarts },
-    settings, groundShift: ref.groundShift,
+    failedFrames: [...run.failed].sort((a, b) => a - b), success: false, outcome: null, cancelled,
+    stats: { seconds: (performance.now() - t0) / 1000, samplesEvaluated: run.evaluated, retries: run.retry.total, workers: run.pool.size, workerRestarts: run.pool.restarts },
+    settings: run.settings, groundShift: ref.groundShift,
   };
   let e: Elite | null = history[frames - 1][0];
   for (let f = frames - 1; f >= 0 && e; f--, e = e.parent) {
@@ -336,8 +451,42 @@ export async function track(ref: TrackingReference, pool: SamplerPool, settingsI
       out.torques.set(e.record.subarray(RECORD.torques, RECORD.torques + TARGET_DOF), f * TARGET_DOF);
     }
   }
-  out.success = !cancelled && out.failedFrames.length === 0 && frames === last - first + 1;
+  out.outcome = judgeRun(out, ref);
+  out.success = !cancelled && out.outcome.success;
   return out;
+}
+
+/**
+ * Tracks frames [first, last] of `ref`: per frame sample → select → judge →
+ * roll back or advance → emit, then the chain of the best final state.
+ */
+export async function track(ref: TrackingReference, pool: SamplerPool, settingsIn: Partial<TrackSettings>, hooks: TrackHooks = {}): Promise<PhysicalMotion> {
+  const settings = checkedSettings(ref, settingsIn, hooks);
+  const frameSampler = hooks.sampler ?? distributionSampler(hooks.distribution ?? gaussianAroundReference(DEFAULT_STD, settings.lineage));
+  const run = startRun(ref, pool, settings);
+  const t0 = performance.now();
+  let cancelled = false;
+  for (let t = run.first; t < run.last; ) {
+    if (hooks.signal?.aborted) {
+      cancelled = true;
+      break;
+    }
+    const { elites, rollouts } = await sampleFrame(run, t, frameSampler);
+    const next = selectElites(run, t, elites, rollouts.records);
+    const verdict = judgeFrame(run, t, next[0]);
+    if (verdict !== 'ok') {
+      const back = rollBack(run, t);
+      if (back !== null) {
+        t = back;
+        continue;
+      }
+    }
+    advance(run, t, elites, next, verdict);
+    t++;
+    emitProgress(run, t, t0, next, rollouts.costs, hooks.onProgress);
+    if (verdict === 'fall' && settings.stopAtFall) break;
+  }
+  return finish(run, t0, cancelled);
 }
 
 /** sha256 of a float array's bits, hex. */

@@ -2,7 +2,8 @@
 // output (the simulated motion) side by side, from the tracker worker's
 // metrics report (web/src/metrics, docs/metrics.md), then the output's
 // accuracy against the input and the outcome of the run.
-import { BALANCE_TOLERANCE, FALL_DISTANCE, type PlausibilityReport, type RunOutcome, type TrackingReport } from '../metrics/index';
+import { BALANCE_TOLERANCE, FALL_DISTANCE, OFF_TRACK_MPJPE, OFF_TRACK_WINDOW, type PlausibilityReport, type TrackingReport } from '../metrics/index';
+import { RUN_REASONS } from '../tracking/summary';
 import { fmt } from './dom';
 
 const num = (v: number | null, digits: number): string => (v === null || !Number.isFinite(v) ? '–' : fmt(v, digits));
@@ -81,18 +82,9 @@ export function renderMetrics(table: HTMLTableElement, report: TrackingReport | 
   span('MPJPE / PA / global (mm)', `${num(acc.mpjpeMm, 1)} / ${num(acc.paMpjpeMm, 1)} / ${num(acc.globalMpjpeMm, 1)}`,
     'output joints against the input: root-relative, after Procrustes alignment, in world coordinates');
   span('acceleration error (mm/frame²)', num(acc.accelErrorMmPerFrame2, 2), 'mean difference of the joint accelerations, output vs input');
+  span('joint-angle error (°)', num(acc.jointAngleDeg, 1), 'mean angle between the output\'s and the input\'s local rotation of the 17 joints the character moves');
   const run = report.run;
   span('run', run.success ? 'success' : `failed at frame ${run.failedAt}: ${RUN_REASONS[run.reason!]}`,
-    `PHC's test of a run: it fails at the first frame whose joints are on average over ${FALL_DISTANCE} m from the input's, or that the tracker gave up on, or that it did not reach`);
+    `the one success rule: a run fails at the first frame whose pelvis fell, whose joints are on average over ${FALL_DISTANCE} m from the input's (PHC), ` +
+    `that starts a ${OFF_TRACK_WINDOW}-frame stretch averaging over ${OFF_TRACK_MPJPE * 1000} mm root-relative joint error, that the tracker gave up on, or that it did not reach`);
 }
-
-/**
- * The metrics' reasons in words. Their 'fall' is PHC's test (the joints far
- * from the input's), which a body can fail standing: the status line's "fell"
- * is the tracker's test (the pelvis down), and the two must not read alike.
- */
-const RUN_REASONS: Record<NonNullable<RunOutcome['reason']>, string> = {
-  fall: `joints over ${FALL_DISTANCE} m from the input's`,
-  tracker: 'the tracker gave up on it',
-  incomplete: 'the output ends there',
-};

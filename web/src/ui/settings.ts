@@ -1,11 +1,15 @@
 // Tracking settings: the form's fields, their validation (the same ranges as
-// `mocon track`) and their defaults. The learned prior is on by default when
-// the build has one (models/prior.onnx, as `mocon track` defaults to it) and
-// cannot be switched on when it has none. Choosing a control mode puts its
-// number of saved states into that field.
+// `mocon track`) and their defaults, which are `mocon track`'s: the robust
+// mode, Gaussian sampling with lineage ρ = DEFAULT_LINEAGE, the floor where
+// the feet rest. The learned prior is off by default (it has not passed its
+// gate, docs/prior.md) and cannot be switched on when the build has none.
+// Choosing a control mode puts its number of saved states into that field;
+// switching the prior on sets ρ to 0 (it applies to Gaussian sampling only)
+// and off back to the default.
 
 import { DEFAULT_MODE, MODES, isModeName, modeSummary, unknownMode, type ModeName } from '../tracking/modes';
-import { MAX_LINEAGE } from '../tracking/tracker';
+import { DEFAULT_FLOOR, FLOOR_RULES, isFloorRule, type FloorRule } from '../tracking/reference';
+import { DEFAULT_LINEAGE, MAX_LINEAGE } from '../tracking/tracker';
 import { input, select } from './dom';
 
 export interface Settings {
@@ -23,10 +27,31 @@ export interface Settings {
   mode: ModeName;
   /** offsets that follow their lineage, ρ (Gaussian sampling only; `mocon track --lineage`) */
   lineage: number;
+  /** where the reference stands (`mocon track --floor`) */
+  floor: FloorRule;
 }
 
-export const defaultSettings = (priorAvailable: boolean): Settings =>
-  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: priorAvailable, refine: false, mode: DEFAULT_MODE, lineage: 0 });
+export const defaultSettings = (): Settings =>
+  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: false, refine: false, mode: DEFAULT_MODE, lineage: DEFAULT_LINEAGE, floor: DEFAULT_FLOOR });
+
+/** What a field left out of a form or a link means. */
+export interface AbsentSettings {
+  prior: boolean;
+  mode: ModeName;
+  /** ρ when the run samples the Gaussian (beside the prior it is 0) */
+  lineage: number;
+  floor: FloorRule;
+}
+
+export const CURRENT_ABSENT: AbsentSettings = { prior: false, mode: DEFAULT_MODE, lineage: DEFAULT_LINEAGE, floor: DEFAULT_FLOOR };
+
+/**
+ * What a left-out field meant in links of version 1, written before the
+ * defaults changed: the prior on when the build had one, the paper mode,
+ * offsets drawn afresh, the floor at the clip's lowest point. Such a link
+ * reproduces its run bit for bit.
+ */
+export const legacyAbsent = (priorAvailable: boolean): AbsentSettings => ({ prior: priorAvailable, mode: 'paper', lineage: 0, floor: 'lowest' });
 
 export class SettingsError extends Error {
   constructor(readonly field: string, message: string) {
@@ -61,8 +86,9 @@ export function parseFrameRange(field: string, v: string): [number, number] {
 }
 
 /**
- * What a form or a link gives; prior and refine: '1', '0', or null for the
- * default; mode: a mode's name or null for the default; lineage: ρ or null for 0.
+ * What a form or a link gives; prior and refine: '1', '0', or null; mode: a
+ * mode's name or null; lineage: ρ or null; floor: a rule or null (null: the
+ * AbsentSettings).
  */
 export interface RawSettings {
   samples: string;
@@ -73,30 +99,32 @@ export interface RawSettings {
   refine: string | null;
   mode: string | null;
   lineage: string | null;
+  floor: string | null;
 }
 
-/** Checks a full settings object (from the form or a link). */
-export function validateSettings(raw: RawSettings, priorAvailable: boolean, prefix = ''): Settings {
+/** Checks a full settings object (from the form or a link); `absent` says what a null field means. */
+export function validateSettings(raw: RawSettings, priorAvailable: boolean, prefix = '', absent: AbsentSettings = CURRENT_ABSENT): Settings {
   const samples = int(`${prefix}samples`, raw.samples, 1, 1_000_000);
   const saved = int(`${prefix}saved`, raw.saved, 1, 4096);
   if (saved > samples) throw new SettingsError(`${prefix}saved`, `(${saved}) cannot exceed samples (${samples})`);
   const seed = int(`${prefix}seed`, raw.seed, 0, 2 ** 31 - 1);
   const [first, last] = parseFrameRange(`${prefix}frames`, raw.frames);
   if (raw.prior !== null && raw.prior !== '0' && raw.prior !== '1') throw new SettingsError(`${prefix}prior`, `0 or 1 expected, got '${raw.prior}'`);
-  const prior = raw.prior === null ? priorAvailable : raw.prior === '1';
+  const prior = raw.prior === null ? absent.prior : raw.prior === '1';
   if (prior && !priorAvailable) {
     throw new SettingsError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
   }
   if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new SettingsError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
   if (raw.mode !== null && !isModeName(raw.mode)) throw new SettingsError(`${prefix}mode`, unknownMode(raw.mode));
-  const lineage = raw.lineage === null ? 0 : fraction(`${prefix}lineage`, raw.lineage, MAX_LINEAGE);
+  const lineage = raw.lineage === null ? (prior ? 0 : absent.lineage) : fraction(`${prefix}lineage`, raw.lineage, MAX_LINEAGE);
   if (lineage > 0 && prior) {
     throw new SettingsError(`${prefix}lineage`, 'applies to Gaussian sampling: switch the prior off (it was trained on offsets drawn afresh each frame), or set 0');
   }
-  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? DEFAULT_MODE, lineage };
+  if (raw.floor !== null && !isFloorRule(raw.floor)) throw new SettingsError(`${prefix}floor`, `one of ${FLOOR_RULES.join(', ')} expected, got '${raw.floor}'`);
+  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? absent.mode, lineage, floor: raw.floor ?? absent.floor };
 }
 
-/** The settings the tracker takes (the prior, the refinement and the mode travel in the request on their own). */
+/** The settings the tracker takes (the prior, the refinement and the mode travel in the request on their own; the floor is a tracker setting). */
 export function trackSettings(s: Settings): Omit<Settings, 'prior' | 'refine' | 'mode'> {
   const { prior: _prior, refine: _refine, mode: _mode, ...rest } = s;
   return rest;
@@ -113,10 +141,11 @@ export class SettingsForm {
     refine: input('track-refine'),
     mode: select('track-mode'),
     lineage: input('track-lineage'),
+    floor: select('track-floor'),
   };
 
   constructor(readonly priorAvailable: boolean) {
-    this.set(defaultSettings(priorAvailable));
+    this.set(defaultSettings());
     this.fields.prior.title = priorAvailable
       ? 'sample around the learned prior (models/prior.onnx); off: a Gaussian around the reference'
       : 'no trained prior in this build (models/prior.onnx): sampling is a Gaussian around the reference';
@@ -125,6 +154,10 @@ export class SettingsForm {
       const mode = this.fields.mode.value;
       if (isModeName(mode)) this.fields.saved.value = String(MODES[mode].saved);
       this.describeMode();
+    });
+    // ρ applies to Gaussian sampling: the prior brings 0, the Gaussian its default
+    this.fields.prior.addEventListener('change', () => {
+      this.fields.lineage.value = String(this.fields.prior.checked ? 0 : DEFAULT_LINEAGE);
     });
     this.setEnabled(true);
   }
@@ -139,8 +172,14 @@ export class SettingsForm {
     const f = this.fields;
     return validateSettings({
       samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value, prior: f.prior.checked ? '1' : '0',
-      refine: f.refine.checked ? '1' : '0', mode: f.mode.value, lineage: f.lineage.value,
+      refine: f.refine.checked ? '1' : '0', mode: f.mode.value, lineage: f.lineage.value, floor: f.floor.value,
     }, this.priorAvailable);
+  }
+
+  /** The floor rule the form shows now (the ghost of a loaded motion stands on it). */
+  floor(): FloorRule {
+    const v = this.fields.floor.value;
+    return isFloorRule(v) ? v : DEFAULT_FLOOR;
   }
 
   set(s: Settings): void {
@@ -152,6 +191,7 @@ export class SettingsForm {
     this.fields.refine.checked = s.refine;
     this.fields.mode.value = s.mode;
     this.fields.lineage.value = String(s.lineage);
+    this.fields.floor.value = s.floor;
     this.describeMode();
   }
 

@@ -2,19 +2,28 @@
 // user clip deflated + base64url), the settings and the seed, so that opening
 // it reproduces the same run (`run=1` starts it). Every field is validated with
 // a readable error.
-//   #v=1&src=demo&samples=1000&saved=20&seed=1&frames=0:89&prior=0&run=1
-//   #v=1&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
+//   #v=2&src=demo&samples=1000&saved=400&seed=1&frames=0:89&prior=0&refine=0&mode=robust&lineage=0.9&floor=contact&run=1
+//   #v=2&src=clip&name=walk.bvh&clip=<base64url of deflate(bytes)>&…
 // `scene=stairs|box|slope` names a preset scene (absent: the flat ground); a
 // dropped scene mesh is not carried (it stays on the user's machine).
-// `mode=robust` names the control mode (absent: the default, paper);
-// `lineage=0.9` the offsets' lineage ρ (absent: 0).
+// A link writes every setting that has a default (prior, refine, mode,
+// lineage ρ, floor), so a change of defaults cannot change what it runs.
+// Version 1 links, written before, left some out: there an absent field
+// means what it meant then (settings.ts, legacyAbsent), and they reproduce
+// their runs bit for bit.
+// A BVH clip's reading: `up=y` its up axis and `units=cm` its unit (absent:
+// the rule links were made with before, the rest pose), `calibration=trim`
+// or `keep` its leading T-pose frames (absent: kept, as before).
 import { deflateSync, inflateSync } from 'fflate';
 
 import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
-import { DEFAULT_MODE } from '../tracking/modes';
-import { validateSettings, type Settings } from './settings';
+import { AXIS_NAMES } from '../motion/bvh-axes';
+import { UNIT_METRES, type Axis, type LengthUnit } from '../motion/types';
+import { CURRENT_ABSENT, legacyAbsent, validateSettings, type Settings } from './settings';
 
-export const SHARE_VERSION = 1;
+export const SHARE_VERSION = 2;
+/** The versions a link may have: 1 (defaults before the robust mode, absent fields as then), 2. */
+const VERSIONS = ['1', '2'];
 /** Largest encoded clip a link carries (characters of base64url). */
 export const MAX_CLIP_CHARS = 16 * 1024;
 /** Largest clip accepted from a link once inflated (bytes). */
@@ -22,11 +31,16 @@ const MAX_CLIP_BYTES = 16 * 1024 * 1024;
 
 export type ShareSource = { kind: 'demo' } | { kind: 'clip'; name: string; bytes: Uint8Array };
 
+/** How a clip is read (BVH): each field absent in links made before these keys. */
+export interface ShareRead { up?: Axis; units?: LengthUnit; calibration?: 'trim' | 'keep' }
+
 export interface ShareState {
   source: ShareSource;
   settings: Settings;
   /** a preset scene; null or absent: the flat ground */
   scene?: PresetName | null;
+  /** a clip's reading; absent: as links without these keys were read */
+  read?: ShareRead;
   run: boolean;
 }
 
@@ -70,6 +84,10 @@ export function encodeShare(state: ShareState): string {
     p.set('src', 'clip');
     p.set('name', state.source.name);
     p.set('clip', clip);
+    const r = state.read;
+    if (r?.up) p.set('up', r.up);
+    if (r?.units) p.set('units', r.units);
+    if (r?.calibration) p.set('calibration', r.calibration);
   }
   const s = state.settings;
   p.set('samples', String(s.samples));
@@ -77,15 +95,16 @@ export function encodeShare(state: ShareState): string {
   p.set('seed', String(s.seed));
   p.set('frames', `${s.first}:${s.last}`);
   p.set('prior', s.prior ? '1' : '0');
-  if (s.refine) p.set('refine', '1');
-  if (s.mode !== DEFAULT_MODE) p.set('mode', s.mode);
-  if (s.lineage !== 0) p.set('lineage', String(s.lineage));
+  p.set('refine', s.refine ? '1' : '0');
+  p.set('mode', s.mode);
+  p.set('lineage', String(s.lineage));
+  p.set('floor', s.floor);
   if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'scene', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'scene', 'up', 'units', 'calibration', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -102,7 +121,8 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
     if (v === null) throw new ShareLinkError(k, 'missing');
     return v;
   };
-  if (need('v') !== String(SHARE_VERSION)) throw new ShareLinkError('v', `version ${SHARE_VERSION} expected, got '${p.get('v')}'`);
+  const version = need('v');
+  if (!VERSIONS.includes(version)) throw new ShareLinkError('v', `version ${VERSIONS.join(' or ')} expected, got '${version}'`);
   let source: ShareSource;
   const src = need('src');
   if (src === 'demo') source = { kind: 'demo' };
@@ -124,8 +144,11 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   let settings: Settings;
   try {
     settings = validateSettings(
-      { samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine'), mode: p.get('mode'), lineage: p.get('lineage') },
-      priorAvailable);
+      {
+        samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine'),
+        mode: p.get('mode'), lineage: p.get('lineage'), floor: p.get('floor'),
+      },
+      priorAvailable, '', version === '1' ? legacyAbsent(priorAvailable) : CURRENT_ABSENT);
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
     throw new Error(`shared link: ${(e as Error).message}`);
@@ -134,8 +157,23 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   if (scene !== null && !isPresetName(scene)) {
     throw new ShareLinkError('scene', `one of ${PRESET_NAMES.join(', ')} expected (links carry preset scenes only), got '${scene}'`);
   }
+  const read: ShareRead = {};
+  const up = p.get('up'), units = p.get('units'), calibration = p.get('calibration');
+  if (up !== null) {
+    if (!AXIS_NAMES.includes(up as Axis)) throw new ShareLinkError('up', `one of ${AXIS_NAMES.join(', ')} expected, got '${up}'`);
+    read.up = up as Axis;
+  }
+  if (units !== null) {
+    if (!Object.keys(UNIT_METRES).includes(units)) throw new ShareLinkError('units', `one of ${Object.keys(UNIT_METRES).join(', ')} expected, got '${units}'`);
+    read.units = units as LengthUnit;
+  }
+  if (calibration !== null) {
+    if (calibration !== 'trim' && calibration !== 'keep') throw new ShareLinkError('calibration', `'trim' or 'keep' expected, got '${calibration}'`);
+    read.calibration = calibration;
+  }
+  if (Object.keys(read).length && source.kind !== 'clip') throw new ShareLinkError(Object.keys(read)[0], 'applies to a clip (src=clip), not to the demo');
   const run = p.get('run');
   if (run !== null && run !== '0' && run !== '1') throw new ShareLinkError('run', `0 or 1 expected, got '${run}'`);
   // no scene field: the flat ground (the state then has none either, as encodeShare was given)
-  return { source, settings, ...(scene === null ? {} : { scene }), run: run === '1' };
+  return { source, settings, ...(scene === null ? {} : { scene }), ...(Object.keys(read).length ? { read } : {}), run: run === '1' };
 }

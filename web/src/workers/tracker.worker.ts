@@ -15,15 +15,16 @@ import demoBvhUrl from '@motion-data/Boxing_Toes.bvh?url';
 
 import { Scene, type CharacterDescription, type Core, type Sim } from '../engine/core';
 import { loadCoreBrowser } from '../engine/load-browser';
-import { globalMpjpePerFrame, type TrackingReport } from '../metrics/index';
+import { globalMpjpePerFrame, type RunOutcome, type TrackingReport } from '../metrics/index';
 import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
-import { readMotion, type MotionFormat, type ReferenceMotion } from '../motion/index';
+import { readMotion, type MotionFormat, type ReadOptions, type ReferenceMotion } from '../motion/index';
+import { motionNotes, plausibilityWarnings, readChoice } from '../motion/plausibility';
 import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
 import { evaluateTracking, inputBalance, firstFall, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
 import { spawnBrowserWorker } from '../tracking/pool-browser';
-import type { TrackingReference } from '../tracking/reference';
+import type { FloorRule, TrackingReference } from '../tracking/reference';
 import { DEFAULT_MODE, underMode, type ModeName } from '../tracking/modes';
 import { sceneReference, trackMotion } from '../tracking/session';
 import type { SceneInput } from '../scene/index';
@@ -34,12 +35,14 @@ import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from 
 import { costHistogram } from '../view/cost-scale';
 import type { BodyMeshData } from '../view/skinned-body';
 
-export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; bytes: Uint8Array };
+/** read: how a file is read (BVH up axis, units, calibration frames); absent: the defaults */
+export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; bytes: Uint8Array; read?: ReadOptions };
 
 /** joints: 72 SMPL T-pose joints of a shape-specific character; null or absent for the default one */
 export type TrackerRequest =
   /** scene: the scene the reference is lifted onto (and tracked in); null or absent: the flat ground */
-  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null }
+  /** floor: where the reference stands (absent: the default rule), as the run will put it */
+  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null; floor?: FloorRule }
   /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
   /** prior false: sample a Gaussian around the reference instead of the learned prior (the default, as in the CLI) */
   /** mode: the control mode (tracking/modes.ts; absent: the default), applied under `settings` as `mocon track --mode` does */
@@ -75,7 +78,11 @@ export type TrackerMessage =
     /** 30 Hz reference frames */
     frames: number; nbody: number; description: CharacterDescription;
     /** frames × nbody × 7 body poses of the character posed at the reference (world, z-up) */
-    poses: Float64Array; referenceHash: string; warnings: string[];
+    poses: Float64Array; referenceHash: string;
+    /** how the file was read (motionNotes) and what looks wrong with it, each with its fix (plausibilityWarnings) */
+    notes: string[]; warnings: string[];
+    /** a BVH's reading as a link writes it (readChoice); null for other formats and the demo */
+    read: ReturnType<typeof readChoice>;
   }
   | { type: 'load-error'; id: number; message: string }
   | { type: 'progress'; done: number; total: number; framesPerSecond: number; etaSeconds: number; bestCost: number; retries: number; samplesPerSecond: number }
@@ -92,6 +99,8 @@ export type TrackerMessage =
   }
   | {
     type: 'done'; hash: string; referenceHash: string; success: boolean; cancelled: boolean; frames: number; failedFrames: number[];
+    /** the one success rule's verdict on the run (web/src/metrics/success.ts) */
+    outcome: RunOutcome | null;
     /** first result frame whose pelvis fell below the reference's by the fall drop (firstFall); null: it did not fall */
     fellAt: number | null;
     seconds: number; samplesPerSecond: number; qpos: Float64Array; nq: number;
@@ -131,7 +140,7 @@ function core(): Promise<Core> {
 }
 
 async function loadSource(source: MotionSource): Promise<ReferenceMotion> {
-  if (source.kind === 'file') return readMotion(source.bytes, source.name);
+  if (source.kind === 'file') return readMotion(source.bytes, source.name, source.read);
   const res = await fetch(demoBvhUrl);
   if (!res.ok) throw new Error(`cannot fetch the demo motion: HTTP ${res.status}`);
   return demoMotion(await res.text());
@@ -150,7 +159,7 @@ function posesOf(sim: Sim, qpos: Float64Array, nq: number, frames: number): Floa
   return out;
 }
 
-async function load(id: number, source: MotionSource, joints: number[] | null | undefined, sceneInput: SceneInput | null): Promise<void> {
+async function load(id: number, source: MotionSource, joints: number[] | null | undefined, sceneInput: SceneInput | null, floor?: FloorRule): Promise<void> {
   const c = await core();
   const motion = await loadSource(source);
   const character = c.buildCharacter(joints ?? undefined);
@@ -159,13 +168,14 @@ async function load(id: number, source: MotionSource, joints: number[] | null | 
     const sim = character.simulate();
     try {
       // the ghost stands where the tracker will start: lifted onto the scene as trackMotion lifts it
-      const ref = sceneReference(c, motion, character, sim, scene);
+      const ref = sceneReference(c, motion, character, sim, scene, floor);
       const poses = posesOf(sim, ref.qpos, ref.nq, ref.frames);
       post({
         type: 'loaded', id, name: source.kind === 'demo' ? 'demo' : source.name,
         sourceFps: motion.meta.sourceFps, sourceFrames: motion.meta.sourceFrames,
         frames: ref.frames, nbody: sim.dims.nbody, description: character.description, poses,
-        referenceHash: await floatsHash(ref.qpos), warnings: motion.meta.warnings ?? [],
+        referenceHash: await floatsHash(ref.qpos), notes: motionNotes(motion), warnings: plausibilityWarnings(motion),
+        read: source.kind === 'file' ? readChoice(motion) : null,
       }, [poses.buffer]);
     } finally {
       sim.free();
@@ -245,7 +255,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     const qpos = result.qpos.slice(); // the worker keeps its own for export
     const referencePoses = refinement ? posesOf(sim, reference.qpos, reference.nq, reference.frames) : null;
     post({
-      type: 'done', hash, referenceHash, success: result.success, cancelled: result.cancelled, frames: result.frames,
+      type: 'done', hash, referenceHash, success: result.success, outcome: result.outcome, cancelled: result.cancelled, frames: result.frames,
       failedFrames: result.failedFrames, fellAt: firstFall(result, reference), seconds: s.seconds, samplesPerSecond: s.samplesEvaluated / s.seconds,
       qpos, nq: result.nq, first: result.first, poses, referencePoses, series, report,
     }, [qpos.buffer, poses.buffer, ...(referencePoses ? [referencePoses.buffer] : []), series.cost.buffer, series.rootHeight.buffer, series.contacts.buffer, series.jointError.buffer,
@@ -300,7 +310,7 @@ self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
       return;
     case 'load':
       try {
-        await load(msg.id, msg.source, msg.joints, msg.scene ?? null);
+        await load(msg.id, msg.source, msg.joints, msg.scene ?? null, msg.floor);
       } catch (e) {
         post({ type: 'load-error', id: msg.id, message: message(e) });
       }
