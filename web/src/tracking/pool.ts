@@ -2,10 +2,13 @@
 // a `spawn` that returns a WorkerPort (pool-node.ts, pool-browser.ts).
 // Batches go to idle workers first-come; a worker that dies or errors is
 // replaced and its batch rerun on the replacement, a bounded number of times.
-import type { FromWorker, InitMessage, OptimizeMessage, RunMessage } from './protocol';
+// A frame's reference and start states (K of them: hundreds of states) go to
+// a worker once, before the first of its batches that the worker takes, not
+// with every batch (protocol.ts).
+import type { FrameMessage, FromWorker, InitMessage, OptimizeMessage, RangeMessage, RunMessage, ToWorker } from './protocol';
 
 export interface WorkerPort {
-  post(msg: InitMessage | RunMessage | OptimizeMessage): void;
+  post(msg: ToWorker): void;
   /** every message from the worker */
   onMessage(cb: (msg: FromWorker) => void): void;
   /** the worker died (uncaught error, exit, out of memory) */
@@ -38,10 +41,19 @@ interface Slot {
   isReady: boolean;
   busy: boolean;
   generation: number;
+  /** the frame the worker holds (FrameMessage.frameId; -1: none) */
+  frameId: number;
 }
 
+/** A frame to sample: a run request without its range (the batches of runFrame share it). */
+export type FrameSamples = Omit<RunMessage, 'id' | 'type' | 'first' | 'count'>;
+
+type Work =
+  | { kind: 'range'; frame: FrameMessage; range: Omit<RangeMessage, 'id'> }
+  | { kind: 'optimize'; msg: OptimizeMessage };
+
 interface Job {
-  msg: RunMessage | OptimizeMessage;
+  work: Work;
   restarts: number;
   // resolved with a RunResult for 'run', an OptimizeResult for 'optimize'
   resolve: (r: RunResult | OptimizeResult) => void;
@@ -61,6 +73,7 @@ export class SamplerPool {
   private queue: Job[] = [];
   private running = new Map<number, { job: Job; slot: number }>();
   private nextId = 1;
+  private nextFrame = 1;
   private closed = false;
 
   private constructor(
@@ -97,7 +110,7 @@ export class SamplerPool {
       rejectReady = rej;
     });
     ready.catch(() => {}); // a replacement's start failure is handled by startFailed, not by an awaiter
-    const slot: Slot = { port, ready, isReady: false, busy: false, generation };
+    const slot: Slot = { port, ready, isReady: false, busy: false, generation, frameId: -1 };
     const startFailed = (err: Error): void => {
       rejectReady(err);
       this.startFailed(index, slot, err);
@@ -191,24 +204,46 @@ export class SamplerPool {
       slot.busy = true;
       const id = this.nextId++;
       this.running.set(id, { job, slot: i });
-      slot.port.post({ ...job.msg, id });
+      const { work } = job;
+      if (work.kind === 'range') {
+        if (slot.frameId !== work.frame.frameId) {
+          slot.port.post(work.frame);
+          slot.frameId = work.frame.frameId;
+        }
+        slot.port.post({ ...work.range, id });
+      } else {
+        slot.frameId = -1; // CMA-ES replaces the worker's reference and start states
+        slot.port.post({ ...work.msg, id });
+      }
     }
   }
 
+  /**
+   * The batches [first, first + count) of one frame, on the next free
+   * workers; each worker that takes one is sent the frame once. The frame's
+   * arrays must not change until the promise settles.
+   */
+  runFrame(frame: FrameSamples, ranges: readonly (readonly [first: number, count: number])[]): Promise<RunResult[]> {
+    const { seed, frame: f, keep, qposPrev, qpos, qvel, stepQuats, starts, states, mean, std } = frame;
+    const message: FrameMessage = { type: 'frame', frameId: this.nextFrame++, qposPrev, qpos, qvel, stepQuats, starts, states, mean, std };
+    return Promise.all(ranges.map(([first, count]) =>
+      this.submit({ kind: 'range', frame: message, range: { type: 'range', frameId: message.frameId, seed, frame: f, first, count, keep } }) as Promise<RunResult>));
+  }
+
   /** Runs one batch on the next free worker. */
-  run(msg: Omit<RunMessage, 'id' | 'type'>): Promise<RunResult> {
-    return this.submit({ ...msg, type: 'run', id: 0 }) as Promise<RunResult>;
+  async run(msg: Omit<RunMessage, 'id' | 'type'>): Promise<RunResult> {
+    return (await this.runFrame(msg, [[msg.first, msg.count]]))[0];
   }
 
   /** CMA-ES from one start state on the next free worker (Sampler.optimize). */
   optimize(msg: Omit<OptimizeMessage, 'id' | 'type'>): Promise<OptimizeResult> {
-    return this.submit({ ...msg, type: 'optimize', id: 0 }) as Promise<OptimizeResult>;
+    return this.submit({ kind: 'optimize', msg: { ...msg, type: 'optimize', id: 0 } }) as Promise<OptimizeResult>;
   }
 
-  private submit(msg: RunMessage | OptimizeMessage): Promise<RunResult | OptimizeResult> {
+  private submit(work: Work): Promise<RunResult | OptimizeResult> {
     if (this.closed) return Promise.reject(new Error('sampler pool is closed'));
     return new Promise((resolve, reject) => {
-      this.queue.push({ msg, restarts: 0, resolve, reject });
+      this.queue.push({ work, restarts: 0, resolve, reject });
       this.pump();
     });
   }

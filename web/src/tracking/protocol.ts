@@ -1,7 +1,10 @@
 // Messages between the tracker and its sampler workers (Web Workers in the
-// browser, worker_threads in Node). Workers hold no per-frame state: every
-// run message carries the reference and the start states, so a replaced
-// worker can take over any batch.
+// browser, worker_threads in Node). The pool's callers hand it whole
+// requests (RunMessage, OptimizeMessage); on the wire a frame's reference and
+// start states go to each worker once (FrameMessage), and its batches of
+// samples follow as small RangeMessages naming that frame. The pool keeps the
+// frame until its batches are done, so a replaced worker is sent it again and
+// can take over any batch.
 import type { CharacterOptions, CostWeights } from '../engine/core';
 
 export interface InitMessage {
@@ -38,6 +41,33 @@ export interface RunMessage extends FrameRequest {
   keep: number;
 }
 
+/** What a worker samples from: the frame's reference and start states (a RunMessage without its range). */
+export interface FrameMessage {
+  type: 'frame';
+  /** the pool's number for this frame, named by its ranges */
+  frameId: number;
+  qposPrev: Float64Array;
+  qpos: Float64Array;
+  qvel: Float64Array;
+  stepQuats: Float64Array;
+  starts: number;
+  states: Float64Array;
+  mean: Float64Array;
+  std: Float64Array;
+}
+
+/** A batch of the frame the worker was last sent: sample ids [first, first + count). */
+export interface RangeMessage {
+  type: 'range';
+  id: number;
+  frameId: number;
+  seed: number;
+  frame: number;
+  first: number;
+  count: number;
+  keep: number;
+}
+
 /** CMA-ES (Neural MoCon, Huang et al., CVPR 2022, supplementary Sec. 1.2) from one start state on one frame: Sampler.optimize. */
 export interface OptimizeMessage extends FrameRequest {
   type: 'optimize';
@@ -48,7 +78,8 @@ export interface OptimizeMessage extends FrameRequest {
   sigma0: number;
 }
 
-export type ToWorker = InitMessage | RunMessage | OptimizeMessage;
+/** What goes over the wire; an optimize message replaces the worker's frame. */
+export type ToWorker = InitMessage | FrameMessage | RangeMessage | OptimizeMessage;
 
 export type FromWorker =
   | { type: 'ready'; version: string; recordSize: number; stateSize: number }
