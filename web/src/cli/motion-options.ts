@@ -26,7 +26,7 @@ export function motionOptions(cmd: Command): Command {
 
 /** The read options of the CLI options, checked. */
 export function readOptions(o: MotionCliOptions): ReadOptions {
-  if (o.units !== undefined && !(o.units in UNIT_METRES)) throw new Error(`--units must be one of ${Object.keys(UNIT_METRES).join(', ')}, got '${o.units}'`);
+  if (o.units !== undefined && !Object.keys(UNIT_METRES).includes(o.units)) throw new Error(`--units must be one of ${Object.keys(UNIT_METRES).join(', ')}, got '${o.units}'`);
   if (o.bvhUp !== undefined && !AXIS_NAMES.includes(o.bvhUp as Axis)) throw new Error(`--bvh-up must be one of ${AXIS_NAMES.join(', ')}, got '${o.bvhUp}'`);
   return {
     bvh: {

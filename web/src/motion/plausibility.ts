@@ -7,7 +7,7 @@
 import { calibrationNote } from './calibration';
 import { fkAll } from './fk';
 import { smplIndex } from './skeleton';
-import type { ReferenceMotion } from './types';
+import type { Axis, LengthUnit, ReferenceMotion } from './types';
 
 /** Limits of the check (a person, read right, stays well inside them). */
 export const PLAUSIBLE = {
@@ -47,6 +47,13 @@ export function motionNotes(m: ReferenceMotion): string[] {
   if (cal) notes.push(cal);
   for (const w of m.meta.warnings ?? []) notes.push(w);
   return notes;
+}
+
+/** How a BVH was read, as a link writes it so that opening the link reads it the same way; null for other formats. */
+export function readChoice(m: ReferenceMotion): { up: Axis; units: LengthUnit; calibration: 'trim' | 'keep' } | null {
+  const r = m.meta.retarget;
+  if (!r) return null;
+  return { up: r.upAxis, units: r.units, calibration: m.meta.calibration && !m.meta.calibration.kept ? 'trim' : 'keep' };
 }
 
 /** The checks a misread motion fails, each with its likely fix; empty when it looks like a person. */

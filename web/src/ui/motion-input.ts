@@ -1,6 +1,10 @@
 // Files in (motions, body models): drag-and-drop anywhere on the page, or a file picker.
 // Only hands the bytes on; parsing happens in the tracker worker, and the
 // caller replaces the current motion only once that succeeded.
+import type { ReadOptions } from '../motion/index';
+import type { Axis, LengthUnit } from '../motion/types';
+import { $, input, select } from './dom';
+import type { ShareRead } from './share-link';
 
 export interface DroppedFile {
   name: string;
@@ -55,4 +59,66 @@ export function installMotionInput(
     target.classList.remove('dragging');
     void take(ev.dataTransfer?.files);
   });
+}
+
+/**
+ * How a dropped BVH is read: up axis and units (detected, or what the user
+ * chose), its leading T-pose frames trimmed or kept. The fields' choices in,
+ * ReadOptions out; a link's reading in (ShareRead), the fields then show it.
+ * After a load: how the file was read (notes, under a details line) and what
+ * looks wrong with it (warnings, visible, each with its fix).
+ */
+export class ReadPanel {
+  private readonly up = select('read-up');
+  private readonly units = select('read-units');
+  private readonly keep = input('read-keep-calibration');
+
+  constructor(onChange: () => void) {
+    for (const el of [this.up, this.units, this.keep]) el.addEventListener('change', onChange);
+  }
+
+  /** The read options of the fields ('auto': detected; 'rest': the rest-pose rule of links made before). */
+  options(): ReadOptions {
+    const up = this.up.value, units = this.units.value;
+    return {
+      bvh: {
+        ...(up === 'rest' ? { upRule: 'rest' as const } : up !== 'auto' ? { upAxis: up as Axis } : {}),
+        ...(units !== 'auto' ? { units: units as LengthUnit } : {}),
+      },
+      keepCalibration: this.keep.checked,
+    };
+  }
+
+  /** Shows a link's reading in the fields (absent keys: as links made before them were read). */
+  set(read: ShareRead | undefined): void {
+    this.up.value = read?.up ?? 'rest';
+    this.units.value = read?.units ?? 'auto';
+    this.keep.checked = read?.calibration !== 'trim';
+  }
+
+  setEnabled(on: boolean): void {
+    for (const el of [this.up, this.units, this.keep]) el.disabled = !on;
+  }
+
+  /** After a load: warnings visible (or none), notes under the details line. */
+  show(notes: readonly string[], warnings: readonly string[]): void {
+    const warn = $('motion-warning');
+    warn.hidden = warnings.length === 0;
+    warn.replaceChildren(...warnings.map((w) => Object.assign(document.createElement('li'), { textContent: w })));
+    const details = $('motion-notes') as HTMLDetailsElement;
+    details.hidden = notes.length === 0;
+    $('motion-notes-summary').textContent = `How the file was read (${notes.length} note${notes.length === 1 ? '' : 's'})`;
+    $('motion-notes-list').replaceChildren(...notes.map((n) => Object.assign(document.createElement('li'), { textContent: n })));
+  }
+}
+
+/** The read options of a link's reading (absent keys: the rest-pose rule, calibration kept). */
+export function linkReadOptions(read: ShareRead | undefined): ReadOptions {
+  return {
+    bvh: {
+      ...(read?.up ? { upAxis: read.up } : { upRule: 'rest' as const }),
+      ...(read?.units ? { units: read.units } : {}),
+    },
+    keepCalibration: read?.calibration !== 'trim',
+  };
 }

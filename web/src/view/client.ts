@@ -144,6 +144,11 @@ export class ViewClient {
       case 'scene-file':
         this.reply(e.id, e.mesh, e.message);
         return;
+      case 'camera':
+        // for the page's tests: where the view looks and whether it moved to frame the reference
+        this.container.dataset.cameraTarget = e.target.map((v) => v.toFixed(2)).join(',');
+        this.container.dataset.framed = String(e.framed);
+        return;
       case 'cursor':
         this.canvas.style.cursor = e.cursor;
         return;

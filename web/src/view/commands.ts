@@ -68,6 +68,11 @@ export type ViewEvent =
   | { type: 'screenshot'; id: number; png: Blob | null; message: string }
   /** mesh null: the file could not be used, message says why */
   | { type: 'scene-file'; id: number; mesh: TriangleMesh | null; message: string }
+  /**
+   * Where the camera looks after a reference was shown (target in simulation
+   * coordinates, m) and whether it moved to frame it.
+   */
+  | { type: 'camera'; target: [number, number, number]; distance: number; framed: boolean }
   /** the cursor the camera controls ask for over the canvas */
   | { type: 'cursor'; cursor: string }
   /** fatal: the view cannot draw at all (no WebGL, context lost) */

@@ -11,15 +11,21 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
+import type { CharacterDescription } from '../engine/core';
 import { readSceneMesh } from '../scene/mesh-file';
 import { errorText } from '../ui/dom';
 import { awaited, MAX_CANDIDATES, type ViewCommand, type ViewEvent } from './commands';
 import { CharacterMesh } from './character-mesh';
+import { framing, inView, referenceBounds } from './framing';
 import { PointerProxy } from './pointer-proxy';
 import { DEFAULT_CAMERA, SceneView } from './scene';
 import { SceneMesh } from './scene-mesh';
 import { SkinnedBody } from './skinned-body';
 import { MotionStage } from './stage';
+
+/** How far the camera may orbit out (framing a large reference raises it), and its default distance to the target, m. */
+const MAX_DISTANCE = 15;
+const DEFAULT_DISTANCE = Math.hypot(...DEFAULT_CAMERA.position.map((v, i) => v - DEFAULT_CAMERA.target[i]));
 
 // Workers get animation frames in Chromium and Firefox; elsewhere a 60 Hz timer.
 const nextFrame: (cb: () => void) => void = typeof requestAnimationFrame === 'function'
@@ -83,6 +89,7 @@ export class ViewHost {
       case 'reference':
         stage.setReference(c.description, c.poses);
         view.precompile(stage.group);
+        this.frameReference(view, c.poses, c.description);
         break;
       case 'result':
         stage.setResult(c.poses, c.first);
@@ -162,7 +169,7 @@ export class ViewHost {
     controls.cursorStyle = 'grab'; // the view can be dragged: "grab", "grabbing" while it is
     controls.maxPolarAngle = Math.PI / 2 - 0.02; // stay above the ground
     controls.minDistance = 0.5;
-    controls.maxDistance = 15;
+    controls.maxDistance = MAX_DISTANCE;
     controls.update();
     // damping: update() at every frame moves the camera on after a drag, with a 'change' each time
     controls.addEventListener('change', () => {
@@ -170,6 +177,24 @@ export class ViewHost {
       this.queueFrame();
     });
     this.controls = controls;
+  }
+
+  /** Moves the camera so the whole reference is in view, when part of it is not (framing.ts); says where it looks. */
+  private frameReference(view: SceneView, poses: Float64Array, desc: CharacterDescription): void {
+    const controls = this.controls;
+    const box = referenceBounds(poses, desc, view.world);
+    if (controls === null || box === null) return;
+    const framed = !inView(box, view.camera);
+    if (framed) {
+      const to = framing(box, view.camera, controls.target, DEFAULT_DISTANCE);
+      controls.maxDistance = Math.max(MAX_DISTANCE, 1.5 * to.position.distanceTo(to.target));
+      controls.target.copy(to.target);
+      view.camera.position.copy(to.position);
+      controls.update();
+    }
+    // in simulation coordinates (z-up), as the motion's positions are
+    const t = view.world.worldToLocal(controls.target.clone());
+    this.emit({ type: 'camera', target: [t.x, t.y, t.z], distance: view.camera.position.distanceTo(controls.target), framed });
   }
 
   // The idle character stands in only while nothing else shows the physical

@@ -1,0 +1,74 @@
+// How the app reads a motion: the demo greets without a warning (its notes
+// under a details line, the view as it was); a motion that fails the
+// plausibility check shows the warning with the option that fixes it, and
+// the link carries the reading; a motion far from the origin is framed.
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+
+import { expect, test } from '@playwright/test';
+
+import { bvhHead, dropFile, pngStats } from './helpers';
+
+const boxing = bvhHead(readFileSync(resolve('.cache/motion/Boxing_Toes.bvh'), 'utf8'), 20);
+
+test('the demo greets without a warning; how it was read is under a details line', async ({ page }) => {
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await expect(page.locator('#motion-warning')).toBeHidden();
+  await expect(page.locator('#motion-status')).toHaveText('');
+  await expect(page.locator('#motion-notes')).toBeVisible();
+  await expect(page.locator('#motion-notes-list li').first()).toBeHidden(); // closed
+  await page.locator('#motion-notes-summary').click();
+  await expect(page.locator('#motion-notes-list')).toContainText("1 frame line(s) after the 3069 declared in 'Frames' were ignored");
+  // at the origin: the default camera stays
+  await expect(page.locator('#view')).toHaveAttribute('data-framed', 'false', { timeout: 20_000 });
+});
+
+test('read upside down: a visible warning naming the option; read from the motion: none; the link carries the reading', async ({ page }) => {
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await page.selectOption('#read-up', '-y');
+  await dropFile(page, 'boxing.bvh', boxing);
+  await expect(page.locator('#motion-name')).toHaveText('boxing.bvh', { timeout: 20_000 });
+  const warning = page.locator('#motion-warning');
+  await expect(warning).toBeVisible();
+  await expect(warning).toContainText('the head is below the pelvis in 100 % of frames');
+  await expect(warning).toContainText('--bvh-up');
+  await expect(warning).toContainText('Up axis');
+  expect(await page.locator('#share-url').inputValue()).toMatch(/&up=-y&units=cm&calibration=keep/);
+  // choosing the detected axis reads the file again: no warning, the reason said
+  await page.selectOption('#read-up', 'auto');
+  await expect(warning).toBeHidden({ timeout: 20_000 });
+  await page.locator('#motion-notes-summary').click();
+  await expect(page.locator('#motion-notes-list')).toContainText(/up y: the head is above the feet in \d+ % of frames/);
+  expect(await page.locator('#share-url').inputValue()).toMatch(/&up=y&units=cm&calibration=keep/);
+});
+
+test('a motion far from the origin is framed', async ({ page }, testInfo) => {
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  const frames = 30;
+  const far = [40, 25, 0];
+  const clip = {
+    format: 'mocon-motion', version: 1, fps: 30, frames,
+    trans: Array.from({ length: frames }, (_, f) => [far[0] + 0.02 * f, far[1], 0.95]),
+    poses: Array.from({ length: frames }, () => [Math.PI / 2, ...new Array(71).fill(0)]),
+  };
+  await dropFile(page, 'far.json', JSON.stringify(clip));
+  await expect(page.locator('#motion-name')).toHaveText('far.json', { timeout: 20_000 });
+  // the camera moved to look at it (its target in simulation coordinates)
+  await expect.poll(async () => {
+    const t = (await page.locator('#view').getAttribute('data-camera-target'))!.split(',').map(Number);
+    return Math.hypot(t[0] - far[0], t[1] - far[1]);
+  }, { timeout: 20_000 }).toBeLessThan(1.5);
+  // and it is on screen: the ghost's pixels differ from the empty background (the
+  // idle character, standing at the origin, is out of this view; the view never
+  // settles while it moves, so a frame drawn after the framing is taken)
+  await page.locator('#panel').evaluate((el: HTMLElement) => (el.style.visibility = 'hidden'));
+  const drawn = Number(await page.locator('#view').getAttribute('data-frames'));
+  await expect.poll(async () => Number(await page.locator('#view').getAttribute('data-frames'))).toBeGreaterThan(drawn);
+  const shot = await page.locator('#view canvas').screenshot({ path: testInfo.outputPath('far.png') });
+  const stats = await pngStats(page, shot);
+  console.log(`far motion framed: RGB variance ${stats.variance.toFixed(1)}`);
+  expect(stats.variance).toBeGreaterThan(100);
+});
