@@ -1,8 +1,10 @@
 // npm run bench: throughput figures as ratios measured in one run, written to
 // docs/benchmarks.md together with the command that made them. Absolute
 // numbers on this shared machine are noisy; the ratios are what we track.
+//   npm run bench                 everything but the profile (whose section is kept)
+//   npm run bench -- --profile    only the profile of real tracking (scripts/bench-profile.ts), into its section
 import { execFileSync } from 'node:child_process';
-import { readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { cpus } from 'node:os';
 import { resolve } from 'node:path';
 
@@ -15,7 +17,8 @@ import { makeReference } from '../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
 import { benchPrior, priorLines } from './bench-prior';
 import { benchSdf, sdfLines } from './bench-sdf';
-import { benchTrackingSection } from './eval-report';
+import { profileLines, trackingRates, TRACK_COMMAND, type TrackRate } from './bench-profile';
+import { benchTrackingSection, DEFAULT_EVAL_JSON, replaceSection } from './eval-report';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
 const STEPS = 20_000;
@@ -134,17 +137,41 @@ async function poolRate(workers: number, core: Core, frames: number, samples: nu
   }
 }
 
-// The success table of the last `npm run eval` (docs/eval.json), as eval.md has it.
+// The success table of the last `npm run eval` in the default mode (DEFAULT_EVAL_JSON), as eval.md has it.
 function trackingSection(): string {
   try {
-    return benchTrackingSection(readFileSync(resolve(repoRoot, 'docs/eval.json'), 'utf8'));
+    return benchTrackingSection(readFileSync(resolve(repoRoot, DEFAULT_EVAL_JSON), 'utf8'));
   } catch (err) {
     return benchTrackingSection(err instanceof Error ? err : new Error(String(err)));
   }
 }
 
+const PROFILE = { begin: '<!-- profile:begin', end: '<!-- profile:end -->' };
+
+// the profile section of the file as it is, to be kept by a run without --profile
+function keptProfile(path: string): string[] {
+  if (!existsSync(path)) return [];
+  const md = readFileSync(path, 'utf8');
+  const a = md.indexOf(PROFILE.begin);
+  const b = md.indexOf(PROFILE.end, a);
+  return a >= 0 && b > a ? [md.slice(a, b + PROFILE.end.length), ''] : [];
+}
+
+async function profileOnly(core: Core, path: string): Promise<void> {
+  const section = (await profileLines(core, 'npm run bench -- --profile')).join('\n');
+  const md = existsSync(path) ? readFileSync(path, 'utf8') : '# Benchmarks\n';
+  writeFileSync(path, replaceSection(md, PROFILE.begin, PROFILE.end, section));
+  console.log(section);
+  console.log(`written to ${path}`);
+}
+
+const trackRow = (r: TrackRate, humanoid: number): string =>
+  `| ${r.workers} | ${fmt(r.samplesPerSecond)} | ${r.framesPerSecond.toFixed(2)} | ${(r.samplesPerSecond / humanoid).toFixed(3)} | \`${r.hash.slice(0, 12)}\` |`;
+
 async function main(): Promise<void> {
   const core = await loadCoreNode();
+  const path = resolve(repoRoot, 'docs/benchmarks.md');
+  if (process.argv.includes('--profile')) return profileOnly(core, path);
   const humanoid = resolve(repoRoot, '.cache/third_party/mujoco/model/humanoid/humanoid.xml');
   const bare = await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid);
   // character stepping and the sampler in the same rounds, so their ratios
@@ -176,6 +203,8 @@ async function main(): Promise<void> {
     const b = await poolRate(2, core, 10, 1000);
     if (b.samplesPerSecond > two.samplesPerSecond) two = b;
   }
+  const real = await trackingRates(core);
+  const humanoidBest = Math.max(...real.humanoid);
 
   const lines = [
     '# Benchmarks',
@@ -218,11 +247,21 @@ async function main(): Promise<void> {
     `| 2 | ${fmt(two.samplesPerSecond)} | ${two.framesPerSecond.toFixed(2)} |`,
     `| 2 workers / 1 worker | ${(two.samplesPerSecond / one.samplesPerSecond).toFixed(2)} | |`,
     '',
+    `## Real tracking (\`${TRACK_COMMAND} --workers W\`, in-process: the same session, pool and tracker)`,
+    '',
+    `Against native bare \`humanoid.xml\` steps/s measured before, between and after the two runs (${real.humanoid.map(fmt).join(' / ')}; the best is the divisor).`,
+    '',
+    '| workers | samples/s | frames/s | samples/s ÷ humanoid steps/s | result hash |',
+    '|---:|---:|---:|---:|---|',
+    trackRow(real.one, humanoidBest),
+    trackRow(real.two, humanoidBest),
+    `| 2 workers ÷ (2 × 1 worker) | ${(real.two.samplesPerSecond / (2 * real.one.samplesPerSecond)).toFixed(2)} | | | |`,
+    '',
+    ...keptProfile(path),
   ];
   lines.push(...sdfLines(await benchSdf(core)));
   lines.push(...priorLines(await benchPrior(core)));
   lines.push(trackingSection(), '');
-  const path = resolve(repoRoot, 'docs/benchmarks.md');
   writeFileSync(path, lines.join('\n'));
   console.log(lines.join('\n'));
   console.log(`written to ${path}`);

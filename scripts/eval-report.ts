@@ -4,6 +4,10 @@
 // Table 5, and the sections of docs/eval.md they replace.
 import { BALANCE_TOLERANCE, successRate } from '../web/src/metrics/index';
 import { METHOD_LABELS, type MethodName } from '../web/src/tracking/methods';
+import { DEFAULT_MODE } from '../web/src/tracking/modes';
+
+/** The main table of the default mode, which docs/benchmarks.md repeats. */
+export const DEFAULT_EVAL_JSON = `docs/eval-${DEFAULT_MODE}.json`;
 
 export interface Plausibility {
   penetrationMeanMm: number;
@@ -86,11 +90,6 @@ export function rateText(outcomes: readonly boolean[]): string {
 /** "4/5": runs that never fell, of all (a run can fail on its cost bound and still stand) */
 const withoutFall = (rs: readonly Run[]): string => `${rs.filter((r) => r.fellAt === null).length}/${rs.length}`;
 
-function failedText(r: Run): string {
-  if (r.success) return 'success';
-  return `failed at ${r.failedFrames.slice(0, 4).join(', ')}${r.failedFrames.length > 4 ? ', …' : ''}`;
-}
-
 function unavailableLines(unavailable: readonly Unavailable[]): string[] {
   return unavailable.map((u) => `**${u.method} (${METHOD_LABELS[u.method]}) was not run: ${u.reason}.**`);
 }
@@ -117,13 +116,13 @@ export const BENCH_TRACKING = { begin: '<!-- tracking:begin (scripts/eval.ts, sc
 
 /**
  * docs/benchmarks.md's section with the success table of the last main
- * `npm run eval`, from the text of docs/eval.json (or the error reading it):
+ * `npm run eval` in the default mode, from the text of its JSON (or the error reading it):
  * npm run eval writes it when it writes that file, npm run bench with the
  * rest of benchmarks.md, so the two never disagree.
  */
 export function benchTrackingSection(evalJson: string | Error): string {
-  const head = [BENCH_TRACKING.begin, '## Tracking quality (the last `npm run eval`: docs/eval.json, tables in [eval.md](eval.md))', ''];
-  const unreadable = (why: string): string[] => [`docs/eval.json could not be read (${why}): run \`npm run eval\`.`];
+  const head = [BENCH_TRACKING.begin, `## Tracking quality (the last \`npm run eval\` in the default mode: ${DEFAULT_EVAL_JSON}, tables in [eval.md](eval.md))`, ''];
+  const unreadable = (why: string): string[] => [`${DEFAULT_EVAL_JSON} could not be read (${why}): run \`npm run eval\`.`];
   const body = ((): string[] => {
     if (evalJson instanceof Error) return unreadable(evalJson.message);
     let e: { command?: unknown; seeds?: unknown; runs?: unknown } | null;
@@ -165,22 +164,10 @@ export function trackingTables(runs: readonly Run[], unavailable: readonly Unava
       );
     }
   }
-  lines.push('', ...runsTable(runs));
   return lines;
 }
 
-/** One row per run. */
-export function runsTable(runs: readonly Run[]): string[] {
-  const lines = ['### Runs', '', '| clip | method | samples | seed | result | fell at | MPJPE mm | max penetration mm | retries | rollouts | s | result hash |', '|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|'];
-  for (const r of runs) {
-    lines.push(
-      `| ${r.clip} | ${r.method} | ${r.samples} | ${r.seed} | ${failedText(r)} | ${r.fellAt ?? '–'} | ${fmt(r.mpjpeMm)} | ${fmt(r.output.penetrationMaxMm)} | ${r.retries} | ${r.rollouts} | ${fmt(r.seconds, 0)} | \`${r.hash.slice(0, 16)}\` |`,
-    );
-  }
-  return lines;
-}
-
-/** The seed's Table 5 (Sec. 2): lift-leg success rates, and which of our methods stands for each. */
+/** The paper's Table 5 (Sec. 2): lift-leg success rates, and which of our methods stands for each. */
 export const TABLE5: readonly { method: MethodName; paper: string; rate: number }[] = [
   { method: 'prior', paper: 'Neural MoCon', rate: 0.97 },
   { method: 'cmaes', paper: 'Liu et al. 2015', rate: 0.9 },

@@ -12,6 +12,7 @@
 //   npm run eval -- --clips demo --methods gaussian --seeds 5 --cost-bound off   (only falls fail a frame)
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
+//   npm run eval -- --clips demo --methods gaussian --mode robust --lineage 0.9 --substeps 1   (offsets along their lineage; MuJoCo steps per control step)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --workers 1 --shard 0/2   (and 1/2 beside it: one process per core; then without --shard for the report)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --cached   (tracks nothing: reports the seeds 1 … k whose every run is in the cache)
@@ -19,12 +20,13 @@
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
-import { dirname, resolve } from 'node:path';
+import { basename, dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 
 import { parseShard, type Shard } from '../web/src/batch/manifest';
 import type { RunKey } from '../web/src/batch/sidecar';
 import { runKey } from '../web/src/cli/batch';
+import { parseLineage } from '../web/src/cli/track';
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot, wasmPath } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
@@ -34,15 +36,16 @@ import { resample, trim } from '../web/src/motion/process';
 import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
 import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
 import { evaluateTracking, fallNote, firstFall } from '../web/src/tracking/evaluate';
-import { parseMethods, METHOD_LABELS, type MethodSpec } from '../web/src/tracking/methods';
+import { parseMethods, METHOD_LABELS, type MethodHooks, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { DEFAULT_MODE, MODES, modeNamed, type ModeName } from '../web/src/tracking/modes';
+import { DEFAULT_FLOOR, floorRuleNamed, type FloorRule } from '../web/src/tracking/reference';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
 import { cachedRun, keepRun, NOT_CACHED, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
-import { BENCH_TRACKING, benchTrackingSection, liftLegTable, replaceSection, runsTable, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
+import { BENCH_TRACKING, benchTrackingSection, DEFAULT_EVAL_JSON, liftLegTable, replaceSection, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
   name: string;
@@ -81,18 +84,18 @@ const LIFT_LEG_CLIP: ClipDef = {
 /**
  * Where a report goes: its section of BASE.md (between its markers) and its
  * JSON beside it. The main tables and the lift leg each have one per control
- * mode, the default mode's under the plain names, so that a report of
- * another mode into docs/ stands beside the default's instead of replacing it.
+ * mode, named by it, so that a report of one mode into docs/ stands beside
+ * the other's instead of replacing it (and a change of the default mode
+ * moves no table).
  */
 export function reportPlace(o: Pick<Options, 'liftLeg' | 'mode' | 'outBase'>): { title: string; begin: string; end: string; json: string } {
-  const other = o.mode === DEFAULT_MODE ? null : o.mode;
-  const name = (o.liftLeg ? 'lift-leg' : 'eval') + (other ? `-${other}` : '');
-  const flags = [o.liftLeg ? '--lift-leg' : '', other ? `--mode ${other}` : ''].filter(Boolean).join(' ');
+  const name = `${o.liftLeg ? 'lift-leg' : 'eval'}-${o.mode}`;
+  const flags = [o.liftLeg ? '--lift-leg' : '', `--mode ${o.mode}`].filter(Boolean).join(' ');
   return {
-    title: (o.liftLeg ? 'Lift leg (seed Table 5)' : 'Tracking per clip, method and sample budget') + (other ? `, ${other} mode` : ''),
-    begin: `<!-- ${name}:begin (scripts/eval.ts${flags ? ' ' + flags : ''}) -->`,
+    title: `${o.liftLeg ? "Lift leg (the paper's Table 5)" : 'Tracking per clip, method and sample budget'}, ${o.mode} mode`,
+    begin: `<!-- ${name}:begin (scripts/eval.ts ${flags}) -->`,
     end: `<!-- ${name}:end -->`,
-    json: `${o.outBase}${o.liftLeg ? '-lift-leg' : ''}${other ? `-${other}` : ''}.json`,
+    json: `${o.outBase}${o.liftLeg ? '-lift-leg' : ''}-${o.mode}.json`,
   };
 }
 
@@ -115,6 +118,10 @@ interface Options {
   costBound: number;
   /** K: start states saved per frame */
   saved: number;
+  /** ρ of offsets that follow their lineage (Gaussian sampling only; 0: drawn afresh, the paper's SAMCON baseline) */
+  lineage: number;
+  /** where the reference stands (web/src/tracking/reference.ts) */
+  floor: FloorRule;
   /** the run cache (--runs; scripts/eval-runs.ts), null: every run is tracked */
   runsDir: string | null;
   /** --shard i/n: track only seeds s with (s - 1) mod n = i into the run cache, and report nothing */
@@ -136,6 +143,14 @@ function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean,
   const g = Number(gainScale);
   if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${gainScale}'`);
   return { ...o, gainScale: g };
+}
+
+// MuJoCo steps per 1/240 s control step (docs/character.md); absent: the character's default
+function substepsArg(v: string | undefined, base: CharacterOptions): CharacterOptions {
+  if (v === undefined) return base;
+  const n = Number(v);
+  if (!Number.isInteger(n) || n < 1 || n > 16) throw new Error(`--substeps: expected an integer in [1, 16], got '${v}'`);
+  return { ...base, substeps: n };
 }
 
 // "off": only a fall fails a frame (for telling falls from drift, docs/tracking.md)
@@ -180,6 +195,9 @@ export function parseOptions(argv: string[]): Options {
       weights: { type: 'string' },
       'cost-bound': { type: 'string' },
       saved: { type: 'string' },
+      lineage: { type: 'string' },
+      floor: { type: 'string' },
+      substeps: { type: 'string' },
       mode: { type: 'string' },
       runs: { type: 'string' },
       shard: { type: 'string' },
@@ -190,7 +208,8 @@ export function parseOptions(argv: string[]): Options {
   const liftLeg = a['lift-leg'] ?? false;
   const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : '10'));
   const samples = a.samples ?? (quick ? '60' : String(DEFAULT_SETTINGS.samples));
-  const defaultMethods = quick || liftLeg || a.samples ? 'gaussian,cmaes,prior' : 'gaussian=1000,cmaes=1000,prior=1000/250/100';
+  // budgets of at least the robust mode's 400 saved states
+  const defaultMethods = quick || liftLeg || a.samples ? 'gaussian,cmaes,prior' : 'gaussian=1000,cmaes=1000,prior=1000/400';
   const methods = parseMethods(a.methods ?? defaultMethods, samples);
   const clipNames = (a.clips ?? (quick ? 'demo' : 'demo,01_01')).split(',').map((s) => s.trim());
   if (liftLeg && a.clips) throw new Error('--lift-leg tracks the lift-leg motion; --clips does not apply');
@@ -211,10 +230,14 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
-  const character = characterArgs(a['gain-scale'], a['no-target-velocity'] ?? false, m.options);
+  const character = substepsArg(a.substeps, characterArgs(a['gain-scale'], a['no-target-velocity'] ?? false, m.options));
+  const lineage = parseLineage(a.lineage);
+  if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
   const costBound = costBoundArg(a['cost-bound'], m.costBound);
-  const saved = intArg('saved', a.saved ?? String(m.saved));
+  // the quick run's 60 samples are fewer than the robust mode's 400 saved states: it keeps 20, the paper's
+  const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved));
+  const floor = floorRuleNamed(a.floor ?? DEFAULT_FLOOR, '--floor');
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
   const runsDir = a.runs === undefined ? null : runsDirArg(a.runs);
@@ -224,7 +247,7 @@ export function parseOptions(argv: string[]): Options {
   const cachedOnly = a.cached ?? false;
   if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
   if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, runsDir, shard, cachedOnly, command };
+  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, lineage, floor, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -331,6 +354,10 @@ export function completeSeeds(runs: Run[], missing: Missing[], seeds: number): {
   return { seeds: gap - 1, runs: runs.filter((r) => r.seed < gap), lacks, why };
 }
 
+// with a lineage the tracker draws the Gaussian offsets itself (it refuses a distribution beside one)
+const hooksOf = (m: Extract<LoadedMethod, { available: true }>, lineage: number): MethodHooks =>
+  lineage > 0 && m.name === 'gaussian' ? {} : m.hooks;
+
 async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number; missing: Missing[] }> {
   const character = core.buildCharacter();
   const sim = character.simulate();
@@ -352,7 +379,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
           const m = loaded.find((x) => x.name === spec.name)!;
           if (!m.available) continue;
           for (const samples of spec.budgets) {
-            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true };
+            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true, lineage: o.lineage, floor: o.floor };
             const engineKey = (): Promise<RunKey> => runKey(core, settings, base.mjcf, null, false, o.weights);
             const key: RunCacheKey = {
               format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await engineKey(),
@@ -371,7 +398,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               missing.push({ seed, run: `${clip.name} ${spec.name} N=${samples}`, reason: hit && !hit.run ? hit.reason : NOT_CACHED });
               continue;
             }
-            const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...m.hooks, options: o.character, weights: o.weights });
+            const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...hooksOf(m, o.lineage), options: o.character, weights: o.weights });
             const r = evaluateTracking(result, ref, sim);
             const run: Run = {
               clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, ref),
@@ -400,7 +427,10 @@ function characterLine(o: Options): string {
   const names = Object.keys(o.weights) as (keyof CostWeights)[];
   const isDefault = names.every((k) => o.weights[k] === DEFAULT_WEIGHTS[k]);
   const pd = o.character.targetVelocity === false ? 'PD damping against zero velocity' : 'PD damping against the reference\'s joint velocity';
-  return `Mode ${o.mode}. Character: Table 1 gains × ${o.character.gainScale ?? 1}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
+  const steps = o.character.substeps === undefined ? '' : `; ${o.character.substeps} MuJoCo step${o.character.substeps === 1 ? '' : 's'} per control step`;
+  const lineage = o.lineage > 0 ? `Gaussian offsets follow their lineage, ρ = ${o.lineage}` : "Gaussian offsets drawn afresh each frame, ρ = 0 (the paper's SAMCON baseline)";
+  const floor = o.floor === 'contact' ? 'floor where the feet rest (median lowest point over the contact frames)' : "floor at the clip's lowest point";
+  return `Mode ${o.mode}; ${floor}; ${lineage}. Character: Table 1 gains × ${o.character.gainScale ?? 1}${steps}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
 }
 
 function failureLine(o: Options): string {
@@ -474,21 +504,21 @@ async function main(): Promise<void> {
 
   const place = reportPlace(o);
   const note = cacheLine(o, runs, cached) + cachedNote;
-  const tables = o.liftLeg ? [...liftLegTable(runs, unavailable), '', ...runsTable(runs)] : trackingTables(runs, unavailable);
+  const tables = [...(o.liftLeg ? liftLegTable(runs, unavailable) : trackingTables(runs, unavailable)), '', `Every run (seed, result, frame of a fall, MPJPE, retries, rollouts, seconds, result hash) is in ${basename(place.json)} beside this page.`];
   const section = [place.begin, `## ${place.title}`, '', ...header({ ...o, seeds }, seconds, note), ...tables, place.end].join('\n');
   const mdPath = `${o.outBase}.md`;
   const jsonPath = place.json;
   mkdirSync(dirname(mdPath), { recursive: true });
   const md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Evaluation\n';
   writeFileSync(mdPath, replaceSection(md, place.begin, place.end, section));
-  const { methods, clips, frames, workers, command, mode, character, weights, saved } = o;
+  const { methods, clips, frames, workers, command, mode, character, weights, saved, lineage } = o;
   const costBound = Number.isFinite(o.costBound) ? o.costBound : 'off';
-  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, character, weights, costBound, seconds, cachedRuns: cached, unavailable, runs }, null, 1) + '\n';
+  const json = JSON.stringify({ command, clips: clips.map(({ name, description, frames: f }) => ({ name, description, frames: frames ?? f })), methods, seeds, workers, mode, saved, lineage, floor: o.floor, character, weights, costBound, seconds, cachedRuns: cached, unavailable, runs }, null, 1) + '\n';
   writeFileSync(jsonPath, json);
   const written = [mdPath, jsonPath];
   // the main run into docs/ is the one docs/benchmarks.md repeats
   const benchPath = resolve(repoRoot, 'docs/benchmarks.md');
-  if (!o.liftLeg && jsonPath === resolve(repoRoot, 'docs/eval.json') && existsSync(benchPath)) {
+  if (!o.liftLeg && jsonPath === resolve(repoRoot, DEFAULT_EVAL_JSON) && existsSync(benchPath)) {
     writeFileSync(benchPath, replaceSection(readFileSync(benchPath, 'utf8'), BENCH_TRACKING.begin, BENCH_TRACKING.end, benchTrackingSection(json)));
     written.push(benchPath);
   }

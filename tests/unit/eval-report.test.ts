@@ -40,7 +40,7 @@ describe('eval tables', () => {
     expect(rateText([...Array(97).fill(true), ...Array(3).fill(false)])).toBe('97/100 = 97 % (92–99 %)');
   });
 
-  it('has one success row and an input and output row per group, a row per run, and says what was not run', () => {
+  it('has one success row and an input and output row per group, no row per run (those are in the JSON), and says what was not run', () => {
     const md = trackingTables(runs, [{ method: 'prior', reason: 'models/prior.onnx not found' }]).join('\n');
     expect(md).toContain('**prior (learned prior (Neural MoCon)) was not run: models/prior.onnx not found.**');
     expect(md).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 2/2 | 41.5 | 30.0 | 50.0 | 4.00 | 1000 | 3000 | 10 |');
@@ -51,9 +51,8 @@ describe('eval tables', () => {
     expect(md).toContain('| demo | gaussian | 1000 | input | 1.0 / 0.0 | 2.0 | 0.100 | 3.00 | 0.500 |');
     expect(md).toContain('| demo | gaussian | 1000 | output | 1.0 / 5.0 | 2.0 | 0.100 | 3.00 | – |');
     expect(md).toContain('more than 5 cm off the body\'s support');
-    expect(md).toContain('| 01_01 | gaussian | 1000 | 1 | failed at 12, 13 | 14 | 41.0 | 5.0 | 2 | 30000 | 10 |');
-    expect(md).toContain('| demo | gaussian | 1000 | 2 | failed at 12, 13 | – | 42.0 |');
-    expect(md.match(/^\| (demo|01_01) \| \w+ \| \d+ \| \d \| /gm)).toHaveLength(runs.length);
+    expect(md).not.toContain('### Runs');
+    expect(md).not.toContain('failed at 12, 13');
   });
 
   it('puts the lift-leg rates beside the paper\'s 97 / 90 / 83 %', () => {
@@ -67,15 +66,15 @@ describe('eval tables', () => {
     for (const line of md.split('\n')) expect(line.split('|')).toHaveLength(13);
   });
 
-  it('renders docs/benchmarks.md\'s copy of the success table from docs/eval.json, between its markers, or says why it cannot', () => {
+  it('renders docs/benchmarks.md\'s copy of the success table from the default mode\'s JSON, between its markers, or says why it cannot', () => {
     const section = benchTrackingSection(JSON.stringify({ command: 'npm run eval -- --seeds 2', seeds: 2, runs }));
     expect(section.startsWith(BENCH_TRACKING.begin + '\n## Tracking quality')).toBe(true);
     expect(section.endsWith('\n' + BENCH_TRACKING.end)).toBe(true);
     expect(section).toContain('Made by `npm run eval -- --seeds 2`; seeds 1–2.');
     expect(section).toContain('| demo | gaussian | 1000 | 1/2 = 50 % (9–91 %) | 2/2 | 41.5 |');
-    expect(benchTrackingSection('{"command": "x", "seeds": 2}')).toContain('docs/eval.json could not be read (expected command (string), seeds (integer) and runs (array)): run `npm run eval`.');
+    expect(benchTrackingSection('{"command": "x", "seeds": 2}')).toContain('docs/eval-robust.json could not be read (expected command (string), seeds (integer) and runs (array)): run `npm run eval`.');
     expect(benchTrackingSection('null')).toContain('expected command (string)');
-    expect(benchTrackingSection('{')).toMatch(/docs\/eval.json could not be read \(.*JSON.*\)/);
+    expect(benchTrackingSection('{')).toMatch(/docs\/eval-robust.json could not be read \(.*JSON.*\)/);
     expect(benchTrackingSection(new Error('ENOENT: no such file'))).toContain('could not be read (ENOENT: no such file)');
     // what npm run eval does to benchmarks.md: its section replaced, the measurements kept
     const bench = `# Benchmarks\n\nmeasured\n\n${benchTrackingSection(new Error('none yet'))}\n`;
@@ -91,10 +90,13 @@ describe('eval tables', () => {
 });
 
 describe('eval options', () => {
-  it('the full run is the method comparison: demo and 01_01, gaussian and cmaes at 1000, the prior at 1000, 250, 100, 10 seeds', () => {
+  it('the full run is the method comparison in the robust mode: demo and 01_01, gaussian and cmaes at 1000, the prior at 1000 and 400, 10 seeds', () => {
     const o = parseOptions([]);
+    expect(o.mode).toBe('robust');
     expect(o.clips.map((c) => c.name)).toEqual(['demo', '01_01']);
-    expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000, 250, 100] }]);
+    expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000, 400] }]);
+    // the baseline names its ρ: offsets drawn afresh (the paper's SAMCON); the floor where the feet rest
+    expect(o).toMatchObject({ lineage: 0, floor: 'contact', saved: 400 });
     expect(o.seeds).toBe(10);
     expect(o.frames).toBeNull();
     expect(o.command).toBe('npm run eval');
@@ -115,7 +117,7 @@ describe('eval options', () => {
     expect(o.clips[0].frames).toEqual([0, 120]);
     expect(o.seeds).toBe(100);
     expect(o.methods).toEqual([{ name: 'gaussian', budgets: [1000] }, { name: 'cmaes', budgets: [1000] }, { name: 'prior', budgets: [1000] }]);
-    expect(parseOptions(['--lift-leg', '--seeds', '3', '--samples', '250']).command).toBe('npm run eval -- --lift-leg --seeds 3 --samples 250');
+    expect(parseOptions(['--lift-leg', '--seeds', '3', '--samples', '500']).command).toBe('npm run eval -- --lift-leg --seeds 3 --samples 500');
   });
 
   it('--shard i/n splits the seeds between processes that share one --runs DIR: disjoint, covering 1 … M', () => {
@@ -133,18 +135,22 @@ describe('eval options', () => {
     }
   });
 
-  it('a report of another control mode has its own section and JSON, so it does not replace the default mode\'s', () => {
+  it('a report of each control mode has its own section and JSON, named by the mode, so neither replaces the other', () => {
     const place = (...argv: string[]) => reportPlace(parseOptions(argv));
-    // the default (paper) mode keeps the names docs/eval.md has always had
-    expect(place()).toEqual({ title: 'Tracking per clip, method and sample budget', begin: '<!-- eval:begin (scripts/eval.ts) -->', end: '<!-- eval:end -->', json: expect.stringMatching(/docs\/eval\.json$/) });
-    expect(place('--lift-leg')).toMatchObject({ begin: '<!-- lift-leg:begin (scripts/eval.ts --lift-leg) -->', end: '<!-- lift-leg:end -->', json: expect.stringMatching(/docs\/eval-lift-leg\.json$/) });
-    const robust = place('--lift-leg', '--mode', 'robust');
-    expect(robust).toMatchObject({ title: 'Lift leg (seed Table 5), robust mode', begin: '<!-- lift-leg-robust:begin (scripts/eval.ts --lift-leg --mode robust) -->', end: '<!-- lift-leg-robust:end -->' });
+    expect(place()).toEqual({
+      title: 'Tracking per clip, method and sample budget, robust mode', begin: '<!-- eval-robust:begin (scripts/eval.ts --mode robust) -->', end: '<!-- eval-robust:end -->',
+      json: expect.stringMatching(/docs\/eval-robust\.json$/),
+    });
+    expect(place('--mode', 'paper')).toMatchObject({ begin: '<!-- eval-paper:begin (scripts/eval.ts --mode paper) -->', json: expect.stringMatching(/docs\/eval-paper\.json$/) });
+    const paper = place('--lift-leg', '--mode', 'paper');
+    expect(paper).toMatchObject({ title: "Lift leg (the paper's Table 5), paper mode", begin: '<!-- lift-leg-paper:begin (scripts/eval.ts --lift-leg --mode paper) -->', end: '<!-- lift-leg-paper:end -->', json: expect.stringMatching(/docs\/eval-lift-leg-paper\.json$/) });
+    const robust = place('--lift-leg');
+    expect(robust).toMatchObject({ title: "Lift leg (the paper's Table 5), robust mode", begin: '<!-- lift-leg-robust:begin (scripts/eval.ts --lift-leg --mode robust) -->', end: '<!-- lift-leg-robust:end -->' });
     expect(robust.json).toMatch(/docs\/eval-lift-leg-robust\.json$/);
     expect(place('--mode', 'robust', '--methods', 'gaussian', '--out', '/tmp/x/e').json).toBe('/tmp/x/e-robust.json');
     // both sections in one file: each report replaces only its own
-    const paperSection = `${place('--lift-leg').begin}\npaper\n${place('--lift-leg').end}`;
-    let md = replaceSection('# Evaluation\n', place('--lift-leg').begin, place('--lift-leg').end, paperSection);
+    const paperSection = `${paper.begin}\npaper\n${paper.end}`;
+    let md = replaceSection('# Evaluation\n', paper.begin, paper.end, paperSection);
     md = replaceSection(md, robust.begin, robust.end, `${robust.begin}\nrobust 1\n${robust.end}`);
     md = replaceSection(md, robust.begin, robust.end, `${robust.begin}\nrobust 2\n${robust.end}`);
     expect(md).toContain(paperSection);
@@ -188,29 +194,33 @@ describe('eval options', () => {
     }
   });
 
-  it('--gain-scale and --weights set the tracking character and the cost; the defaults are Table 1 and DEFAULT_WEIGHTS', () => {
-    const d = parseOptions([]);
+  it('--gain-scale and --weights set the tracking character and the cost; the paper mode\'s are Table 1 and DEFAULT_WEIGHTS', () => {
+    const d = parseOptions(['--mode', 'paper']);
     expect(d.character).toEqual({});
     expect(d.weights).toEqual(DEFAULT_WEIGHTS);
-    const o = parseOptions(['--lift-leg', '--gain-scale', '2', '--weights', 'root=5, com=200,balance=5000']);
+    const o = parseOptions(['--lift-leg', '--mode', 'paper', '--gain-scale', '2', '--weights', 'root=5, com=200,balance=5000']);
     expect(o.character).toEqual({ gainScale: 2 });
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
-    expect(o.command).toBe('npm run eval -- --lift-leg --gain-scale 2 --weights root=5, com=200,balance=5000');
+    expect(o.command).toBe('npm run eval -- --lift-leg --mode paper --gain-scale 2 --weights root=5, com=200,balance=5000');
     expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2 });
     expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/--no-target-velocity' does not take an argument/);
   });
 
-  it('--cost-bound sets the failure bound, or turns it off so that only falls fail; the default is the tracker\'s', () => {
-    expect(parseOptions([]).costBound).toBe(DEFAULT_SETTINGS.costBound);
+  it('--cost-bound sets the failure bound, or turns it off so that only falls fail; the paper mode\'s is the tracker\'s', () => {
+    expect(parseOptions(['--mode', 'paper']).costBound).toBe(DEFAULT_SETTINGS.costBound);
+    expect(parseOptions([]).costBound).toBe(Infinity);
     expect(parseOptions(['--cost-bound', '60']).costBound).toBe(60);
     expect(parseOptions(['--cost-bound', 'off']).costBound).toBe(Infinity);
   });
 
-  it('--saved sets K, the start states kept per frame, up to the smallest budget; the default is the tracker\'s', () => {
-    expect(parseOptions([]).saved).toBe(DEFAULT_SETTINGS.saved);
+  it('--saved sets K, the start states kept per frame, up to the smallest budget; the default is the mode\'s', () => {
+    expect(parseOptions(['--mode', 'paper']).saved).toBe(DEFAULT_SETTINGS.saved);
+    expect(parseOptions([]).saved).toBe(400);
     expect(parseOptions(['--saved', '200', '--methods', 'gaussian']).saved).toBe(200);
     expect(() => parseOptions(['--saved', '0'])).toThrow(/--saved: expected a positive integer, got '0'/);
-    expect(() => parseOptions(['--saved', '200'])).toThrow(/--saved: expected at most the smallest sample budget \(100\), got 200/);
+    expect(() => parseOptions(['--saved', '500'])).toThrow(/--saved: expected at most the smallest sample budget \(400\), got 500/);
+    // the quick run's 60 samples keep the paper's 20
+    expect(parseOptions(['--quick']).saved).toBe(20);
   });
 
   it('--mode robust sets the gains, weights, cost bound and K of the robust mode; each flag overrides its part', () => {
@@ -218,11 +228,12 @@ describe('eval options', () => {
     expect(o).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 }, costBound: Infinity, saved: 400 });
     const over = parseOptions(['--mode', 'robust', '--methods', 'gaussian', '--saved', '100', '--gain-scale', '1.5', '--weights', 'com=100', '--cost-bound', '60']);
     expect(over).toMatchObject({ character: { gainScale: 1.5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 100, balance: 5000 }, costBound: 60, saved: 100 });
-    expect(parseOptions([]).character).toEqual({});
-    expect(parseOptions([])).toMatchObject({ mode: 'paper', weights: DEFAULT_WEIGHTS, costBound: DEFAULT_SETTINGS.costBound, saved: DEFAULT_SETTINGS.saved });
+    expect(parseOptions(['--mode', 'paper']).character).toEqual({});
+    expect(parseOptions(['--mode', 'paper'])).toMatchObject({ mode: 'paper', weights: DEFAULT_WEIGHTS, costBound: DEFAULT_SETTINGS.costBound, saved: DEFAULT_SETTINGS.saved });
+    expect(parseOptions([])).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, saved: 400 });
     expect(() => parseOptions(['--mode', 'fast'])).toThrow("--mode: one of paper, robust expected, got 'fast'");
-    // the default budgets include N = 100, fewer than robust's 400 saved states
-    expect(() => parseOptions(['--mode', 'robust'])).toThrow(/--saved: expected at most the smallest sample budget \(100\), got 400/);
+    expect(() => parseOptions(['--floor', 'median'])).toThrow("--floor: one of contact, lowest expected, got 'median'");
+    expect(parseOptions(['--floor', 'lowest']).floor).toBe('lowest');
   });
 
   it('names a bad option', () => {

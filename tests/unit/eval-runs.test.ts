@@ -138,12 +138,12 @@ describe('eval run cache', () => {
     const report = evaluate('--cached');
     expect(report.status, report.stderr).toBe(0);
     expect(report.stderr).toContain('eval: --cached: reporting seeds 1–1 of 1–2: seed 2 lacks demo gaussian N=60 (not in the run cache)');
-    const json = JSON.parse(readFileSync(join(d, 'eval.json'), 'utf8'));
+    const json = JSON.parse(readFileSync(join(d, 'eval-robust.json'), 'utf8'));
     expect(json).toMatchObject({ seeds: 1, cachedRuns: 1 });
     expect(json.runs.map((x: Run) => x.seed)).toEqual([1]);
     expect(readFileSync(join(d, 'eval.md'), 'utf8')).toContain('seed 1, K = 20. 1 of the 1 runs were taken from the run cache');
     // nothing was tracked: the cache holds the shard's run only
-    expect(readdirSync(d).filter((f) => f.startsWith('demo-'))).toEqual(kept);
+    expect(readdirSync(d).filter((f) => f.startsWith('demo-'))).toEqual(kept.filter((f) => f.startsWith('demo-')));
     const empty = dir();
     const none = spawnSync('npx', [...evalArgs.slice(0, -4), '--runs', empty, '--out', join(empty, 'eval'), '--cached'], { cwd: repoRoot, encoding: 'utf8', timeout: 120_000 });
     expect(none.status).toBe(1);

@@ -70,6 +70,8 @@ export async function runKey(
       stopAtFall: s.stopAtFall || undefined,
       // offsets drawn afresh (lineage 0): no key (earlier sidecars stay complete)
       lineage: s.lineage || undefined,
+      // the floor at the lowest point, the rule before 'contact': no key (earlier sidecars stay complete)
+      floor: s.floor === 'lowest' ? undefined : s.floor,
       weights, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
       // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
       scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,
