@@ -11,11 +11,13 @@
 // reference motion, the settings and the model: the key holds the batch's
 // run key (the same rule `mocon batch` uses to skip complete items) plus the
 // rest. Any change to web/src outside the front end (ui/, view/) is a new
-// key: stale runs are redone, never reused.
+// key: stale runs are redone, never reused. Keys are compared and hashed as
+// every resumable job's are (web/src/batch/job-key.ts).
 import { existsSync, mkdirSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { join, relative, resolve } from 'node:path';
 
-import { canonicalJson, writeFileAtomic } from '../web/src/batch/sidecar';
+import { differText, keyDifferences, keyHash } from '../web/src/batch/job-key';
+import { writeFileAtomic } from '../web/src/batch/sidecar';
 import { sha256Hex } from '../web/src/batch/manifest';
 import type { RunKey } from '../web/src/batch/sidecar';
 import type { CharacterOptions } from '../web/src/engine/core';
@@ -77,7 +79,7 @@ export const priorSha256 = (onnxPath: string): string =>
 /** File of a run in the cache: readable names, the key's hash to tell settings apart. */
 export function runFile(dir: string, key: RunCacheKey): string {
   const s = key.run.settings as { samples: number; seed: number };
-  return join(dir, `${key.clip}-${key.method}-${s.samples}-seed${s.seed}-${sha256Hex(canonicalJson(key)).slice(0, 16)}.json`);
+  return join(dir, `${key.clip}-${key.method}-${s.samples}-seed${s.seed}-${keyHash(key).slice(0, 16)}.json`);
 }
 
 /** The reason a lookup gives when the run was never kept (anything else: the kept file was unusable). */
@@ -101,7 +103,8 @@ export function cachedRun(dir: string, key: RunCacheKey): CacheLookup {
     return { run: null, reason: `${where}: expected a JSON run record (${(e as Error).message})` };
   }
   if (record?.format !== RUN_FORMAT) return { run: null, reason: `${where}: format: expected '${RUN_FORMAT}'` };
-  if (canonicalJson(record.key) !== canonicalJson(key)) return { run: null, reason: `${where}: key: not this run's` };
+  const differs = keyDifferences(record.key, key);
+  if (differs.length > 0) return { run: null, reason: `${where}: key: not this run's (${differText(differs)})` };
   const r = record.run;
   const s = key.run.settings as { samples: number; seed: number };
   const expected = `${where}: run: expected the fields of a run of ${key.clip} ${key.method} N=${s.samples} seed ${s.seed}`;

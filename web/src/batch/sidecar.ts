@@ -183,7 +183,7 @@ export function completeness(dir: string, stem: string, inputSha256: string, key
   if (sc === null) return { complete: false, reason: existsSync(join(dir, stem + OUTPUT_SUFFIX)) ? 'sidecar missing' : 'new' };
   if (sc.status !== 'tracked') return { complete: false, reason: 'failed before' };
   if (sc.inputSha256 !== inputSha256) return { complete: false, reason: 'input changed' };
-  const differ = keyDifferences({ settings: sc.settings, engine: sc.engine }, key);
+  const differ = keyDifferences(sc, key);
   if (differ.length > 0) return { complete: false, reason: `${differ[0]} changed` };
   let out: Buffer;
   try {

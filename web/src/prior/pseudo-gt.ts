@@ -12,7 +12,8 @@ import { join } from 'node:path';
 import { unzipSync, zipSync } from 'fflate';
 
 import { shardOf, sha256Hex, outputStem, type Shard } from '../batch/manifest';
-import { canonicalJson, writeFileAtomic } from '../batch/sidecar';
+import { differText, keyDifferences, type EngineKey } from '../batch/job-key';
+import { writeFileAtomic } from '../batch/sidecar';
 import { RECORD, TARGET_DOF, type Character, type CostWeights } from '../engine/core';
 import { readMotion } from '../motion/index';
 import { mirrorMotion } from '../motion/mirror';
@@ -123,10 +124,10 @@ export interface UnitKey {
   first: number;
   count: number;
   settings: { seed: number; generations: number; population: number; sigma0: number; noise: number; startNoise: typeof START_NOISE; weights: CostWeights };
-  engine: { version: string; wasmSha256: string; characterSha256: string };
+  engine: EngineKey;
 }
 
-export function unitKey(u: Unit, s: PseudoGtSettings, weights: CostWeights, engine: UnitKey['engine']): UnitKey {
+export function unitKey(u: Unit, s: PseudoGtSettings, weights: CostWeights, engine: EngineKey): UnitKey {
   return {
     format: PSEUDO_GT_FORMAT, clip: u.clip.rel, clipSha256: u.clip.sha256, mirror: u.mirror, chunk: u.chunk, first: u.first, count: u.count,
     settings: { seed: s.seed, generations: s.generations, population: s.population, sigma0: s.sigma0, noise: s.noise, startNoise: START_NOISE, weights },
@@ -220,12 +221,8 @@ export function unitStatus(path: string, key: UnitKey): 'done' | 'missing' {
   }
   const meta = readUnitMeta(bytes);
   if (!meta) return 'missing'; // unreadable (not ours, or damaged outside our atomic writes): redo it
-  const have = meta.key as unknown as Record<string, unknown>;
-  const want = key as unknown as Record<string, unknown>;
-  const differs = Object.keys(want).filter((k) => canonicalJson(have[k]) !== canonicalJson(want[k]));
-  if (differs.length > 0) {
-    throw new Error(`${path}: was made by another run (${differs.join(', ')} differ${differs.length === 1 ? 's' : ''}); use a new --out directory or remove the file`);
-  }
+  const differs = keyDifferences(meta.key, key);
+  if (differs.length > 0) throw new Error(`${path}: was made by another run (${differText(differs)}); use a new --out directory or remove the file`);
   return 'done';
 }
 
@@ -279,7 +276,7 @@ export interface PseudoGtRun {
   character: Character;
   pool: SamplerPool;
   weights: CostWeights;
-  engine: UnitKey['engine'];
+  engine: EngineKey;
   onProgress?: (p: PseudoGtProgress) => void;
   signal?: AbortSignal;
 }
