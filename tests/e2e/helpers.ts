@@ -1,4 +1,4 @@
-// Shared pieces of the browser suites: the CLI's hash for the same inputs,
+// Shared pieces of the browser suites: the CLI's summary and hash for the same inputs,
 // filling the track form, a shared link reopened in a fresh page,
 // console/page errors, and PNG statistics decoded by the page itself.
 import { spawnSync } from 'node:child_process';
@@ -8,6 +8,8 @@ import { join, resolve } from 'node:path';
 
 import { expect, type BrowserContext, type Page } from '@playwright/test';
 
+import type { RunSummary } from '../../web/src/tracking/summary';
+
 export interface TrackInputs {
   samples: string;
   saved: string;
@@ -15,14 +17,34 @@ export interface TrackInputs {
   frames: string;
 }
 
+/** What `mocon track demo … --json` prints on stdout (web/src/cli/track.ts): the run's summary and how it ran. */
+export type CliSummary = RunSummary & {
+  mode: string;
+  sampling: string;
+  settings: { samples: number; saved: number; seed: number; first: number; last: number | null; lineage: number; floor: string };
+  resultHash: string;
+  referenceHash: string;
+};
+
+/**
+ * `mocon track demo --quiet --json --out TMP` with these options and no
+ * others (the CLI's defaults for the rest): its JSON summary. A run that
+ * fails still prints one (exit 3); anything else is an error.
+ */
+export function cliDemoRun(options: string[]): CliSummary {
+  const out = join(mkdtempSync(join(tmpdir(), 'mocon-e2e-')), 'cli.npz');
+  const r = spawnSync('node', [resolve('bin/mocon.js'), 'track', 'demo', '--out', out, '--quiet', '--json', ...options],
+    { encoding: 'utf8', maxBuffer: 64 * 1024 * 1024 });
+  const line = r.stdout.trim().split('\n').pop() ?? '';
+  if (!line.startsWith('{') || (r.status !== 0 && r.status !== 3)) throw new Error(`the CLI printed no summary (exit ${r.status}): ${r.stderr}`);
+  const summary = JSON.parse(line) as CliSummary;
+  if (!/^[0-9a-f]{64}$/.test(summary.resultHash)) throw new Error(`the CLI's summary has no result hash: ${line}`);
+  return summary;
+}
+
 /** `mocon track demo …` with these settings (and `extra` options, e.g. a scene): the result hash it prints. */
 export function cliDemoHash(s: TrackInputs, extra: string[] = []): string {
-  const out = join(mkdtempSync(join(tmpdir(), 'mocon-e2e-')), 'cli.npz');
-  const r = spawnSync('node', [resolve('bin/mocon.js'), 'track', 'demo', '--out', out, '--quiet',
-    '--samples', s.samples, '--saved', s.saved, '--seed', s.seed, '--frames', s.frames, ...extra], { encoding: 'utf8' });
-  const m = /result hash ([0-9a-f]{64})/.exec(r.stderr);
-  if (!m) throw new Error(`the CLI printed no hash (exit ${r.status}): ${r.stderr}`);
-  return m[1];
+  return cliDemoRun(['--samples', s.samples, '--saved', s.saved, '--seed', s.seed, '--frames', s.frames, ...extra]).resultHash;
 }
 
 /** Fills the track form's samples, saved states, seed and frames. */
@@ -33,9 +55,9 @@ export async function fillTrackForm(page: Page, s: TrackInputs): Promise<void> {
   await page.fill('#track-frames', s.frames);
 }
 
-/** Waits for the run's result hash and checks it is `expected`. */
-export async function expectResultHash(page: Page, expected: string): Promise<void> {
-  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 120_000 });
+/** Waits (up to `timeout` ms) for the run's result hash and checks it is `expected`. */
+export async function expectResultHash(page: Page, expected: string, timeout = 120_000): Promise<void> {
+  await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout });
   expect(await page.locator('#track-hash').textContent()).toBe(expected);
 }
 
