@@ -4,6 +4,7 @@ import { Command } from 'commander';
 import { registerBatch } from './batch';
 import { registerBatchReport } from './batch-report';
 import { registerConvert } from './convert';
+import { registerPerturb } from './perturb';
 import { registerPseudoGt } from './pseudo-gt';
 import { registerRefine } from './refine';
 import { registerTrack } from './track';
@@ -14,6 +15,7 @@ export function buildProgram(): Command {
     .exitOverride()
     .configureOutput({ writeErr: (s) => process.stderr.write(s) });
   registerConvert(program);
+  registerPerturb(program);
   registerTrack(program);
   registerRefine(program);
   registerBatch(program);
