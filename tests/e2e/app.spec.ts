@@ -25,9 +25,9 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   // (its 3 s budget is held by first-frame.spec.ts, over several first visits)
   await expect(page.locator('#first-frame')).toHaveText(/^[\d,]+ ms$/, { timeout: 20_000 });
   const firstFrameMs = Number((await page.locator('#first-frame').textContent())!.replace(/[^\d]/g, ''));
-  // The learned prior: on by default when the build has one (as in the CLI), else off and locked.
+  // The learned prior: off by default (as in the CLI); it can be switched on when the build has one, else it is locked.
   const priorBuilt = existsSync(resolve('models/prior.onnx'));
-  await expect(page.locator('#track-prior')).toBeChecked({ checked: priorBuilt });
+  await expect(page.locator('#track-prior')).not.toBeChecked();
   await expect(page.locator('#track-prior')).toBeEnabled({ enabled: priorBuilt });
 
   await fillTrackForm(page, settings);
@@ -52,7 +52,7 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   await expect(page.locator('#metrics caption')).toContainText('30 frames at 30 Hz');
   await expect(page.locator('#metrics thead th')).toHaveText(['', 'input', 'output']);
   const rows = page.locator('#metrics tbody tr');
-  await expect(rows).toHaveCount(8);
+  await expect(rows).toHaveCount(9);
   for (let i = 0; i < 4; i++) {
     const cells = await rows.nth(i).locator('td').allTextContents();
     expect(cells[0]).toMatch(/^(floor penetration|floating|foot sliding|jitter)/);
@@ -63,6 +63,12 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   expect(balance[0]).toBe('unbalanced frames (%)');
   expect(balance[1]).toMatch(/^\d+(\.\d)? \(\d+\/30\)$/);
   expect(balance[2]).toBe('simulated');
+  // accuracy against the input, then the run's verdict by the one success rule
+  const accuracy = await Promise.all([5, 6, 7, 8].map((i) => rows.nth(i).locator('td').allTextContents()));
+  expect(accuracy.map((c) => c[0])).toEqual(['MPJPE / PA / global (mm)', 'acceleration error (mm/frame²)', 'joint-angle error (°)', 'run']);
+  expect(accuracy[0][1]).toMatch(/^\d+\.\d \/ \d+\.\d \/ \d+\.\d$/);
+  expect(accuracy[2][1]).toMatch(/^\d+\.\d$/);
+  expect(accuracy[3][1]).toMatch(/^(success|failed at frame \d+: .+)$/);
   await expect(page.locator('#tl-frame')).toHaveText(/^\d+ \/ 30$/);
   await page.locator('#tl-play').focus();
   await page.keyboard.press('Space'); // pause (it plays after tracking)
@@ -88,7 +94,8 @@ test('demo → Track 30 frames = CLI hash; the shared link reproduces it in a fr
   const link = await page.locator('#share-url').inputValue();
   expect(link).toContain('src=demo');
   expect(link).toContain('run=1');
-  expect(link).toContain(`prior=${priorBuilt ? 1 : 0}`);
+  expect(link).toMatch(/#v=2&/);
+  for (const field of ['prior=0', 'refine=0', 'mode=robust', 'lineage=0.9', 'floor=contact']) expect(link).toContain(`&${field}&`);
   await expect(page.locator('#messages')).toBeHidden();
   expect(problems).toEqual([]);
 

@@ -52,6 +52,6 @@ test('dist/ from a plain static server, under a sub-path, no COOP/COEP: the demo
   await page.click('#track-start');
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/, { timeout: 90_000 });
   expect(await page.locator('#track-hash').textContent()).toBe(cliDemoHash(settings));
-  expect(await page.locator('#share-url').inputValue()).toMatch(new RegExp(`^${url}#v=1&src=demo&`));
+  expect(await page.locator('#share-url').inputValue()).toMatch(new RegExp(`^${url}#v=2&src=demo&`));
   expect(problems).toEqual([]);
 });
