@@ -9,7 +9,6 @@
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
 import { resolve } from 'node:path';
-import { parseArgs } from 'node:util';
 
 import { Scene, type Core } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../web/src/engine/load-node';
@@ -23,13 +22,16 @@ import { walkOntoBox, walkUpStairs } from '../web/src/scene/terrain-motions';
 import { modeNamed, underMode, type ModeName } from '../web/src/tracking/modes';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { trackMotion } from '../web/src/tracking/session';
+import { parseScriptArgs, scriptCommand } from './args';
 
-const { values: args } = parseArgs({
-  options: {
-    samples: { type: 'string', default: '1000' }, seeds: { type: 'string', default: '1' },
-    modes: { type: 'string', default: 'paper,robust' }, workers: { type: 'string' },
-  },
-});
+const args = parseScriptArgs<{ samples: string; seeds: string; modes: string; workers?: string }>(
+  scriptCommand('npx tsx scripts/eval-terrain.ts', 'tracking on the stairs and box presets, into docs/eval.md and docs/eval-terrain.json')
+    .option('--samples <n>', 'samples per frame (>= 20)', '1000')
+    .option('--seeds <list>', 'seeds, e.g. 1,2', '1')
+    .option('--modes <list>', 'control modes', 'paper,robust')
+    .option('--workers <n>', 'sampler workers (default: one per core)'),
+  process.argv.slice(2),
+);
 const samples = Number(args.samples);
 const seeds = String(args.seeds).split(',').map(Number);
 const modes = String(args.modes).split(',').map((m) => modeNamed(m, '--modes'));

@@ -21,7 +21,6 @@
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
 import { basename, dirname, resolve } from 'node:path';
-import { parseArgs } from 'node:util';
 
 import { parseShard, type Shard } from '../web/src/batch/manifest';
 import type { RunKey } from '../web/src/batch/sidecar';
@@ -44,6 +43,7 @@ import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
+import { parseScriptArgs, scriptCommand } from './args';
 import { cachedRun, keepRun, NOT_CACHED, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
 import { BENCH_TRACKING, benchTrackingSection, DEFAULT_EVAL_JSON, liftLegTable, replaceSection, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
@@ -176,36 +176,41 @@ function weightsArg(v: string | undefined, base: CostWeights): CostWeights {
   return w;
 }
 
+/** The command line as given; parseOptions turns it into Options. */
+interface EvalArgs {
+  quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
+  prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string;
+  lineage?: string; floor?: string; substeps?: string; mode?: string; runs?: string; shard?: string; cached?: boolean;
+}
+
+const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per clip × method × sample budget over seeds, into docs/eval.md and its JSON (see the header of scripts/eval.ts)')
+  .option('--quick', 'every method once on a few frames, into .cache/eval-quick/')
+  .option('--lift-leg', "the paper's Table 5 protocol on the lift-leg motion")
+  .option('--seeds <n>', 'seeds 1..n')
+  .option('--samples <list>', 'sample budgets, e.g. 1000,250')
+  .option('--methods <list>', 'methods, e.g. gaussian=1000,cmaes,prior=1000/400')
+  .option('--clips <list>', 'clips, e.g. demo,01_01')
+  .option('--frames <A:B>', 'frames A..B of each clip')
+  .option('--workers <n>', 'sampler workers')
+  .option('--prior <file>', 'the prior model (.onnx)')
+  .option('--out <base>', 'report base path (BASE.md, BASE.json)')
+  .option('--gain-scale <x>', "multiplies Table 1's gains")
+  .option('--no-target-velocity', 'PD damps the velocity, not its error')
+  .option('--weights <NAME=VALUE,…>', "cost weights that replace the mode's")
+  .option('--cost-bound <x|off>', 'the cost above which a frame fails')
+  .option('--saved <k>', 'saved states per frame')
+  .option('--lineage <rho>', 'offsets that follow their lineage (gaussian only)')
+  .option('--floor <rule>', 'where the floor is')
+  .option('--substeps <n>', 'MuJoCo steps per control step')
+  .option('--mode <name>', 'control mode')
+  .option('--runs <dir>', 'run cache: keep each finished run there and take the ones it has')
+  .option('--shard <i/n>', 'track shard i of n of the runs into --runs, reporting nothing')
+  .option('--cached', 'track nothing: report the seeds whose every run is in --runs');
+
 export function parseOptions(argv: string[]): Options {
-  const { values: a } = parseArgs({
-    args: argv,
-    options: {
-      quick: { type: 'boolean', default: false },
-      'lift-leg': { type: 'boolean', default: false },
-      seeds: { type: 'string' },
-      samples: { type: 'string' },
-      methods: { type: 'string' },
-      clips: { type: 'string' },
-      frames: { type: 'string' },
-      workers: { type: 'string' },
-      prior: { type: 'string' },
-      out: { type: 'string' },
-      'gain-scale': { type: 'string' },
-      'no-target-velocity': { type: 'boolean', default: false },
-      weights: { type: 'string' },
-      'cost-bound': { type: 'string' },
-      saved: { type: 'string' },
-      lineage: { type: 'string' },
-      floor: { type: 'string' },
-      substeps: { type: 'string' },
-      mode: { type: 'string' },
-      runs: { type: 'string' },
-      shard: { type: 'string' },
-      cached: { type: 'boolean', default: false },
-    },
-  });
+  const a = parseScriptArgs<EvalArgs>(evalCommand(), argv);
   const quick = a.quick ?? false;
-  const liftLeg = a['lift-leg'] ?? false;
+  const liftLeg = a.liftLeg ?? false;
   const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : '10'));
   const samples = a.samples ?? (quick ? '60' : String(DEFAULT_SETTINGS.samples));
   // budgets of at least the robust mode's 400 saved states
@@ -230,11 +235,11 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
-  const character = substepsArg(a.substeps, characterArgs(a['gain-scale'], a['no-target-velocity'] ?? false, m.options));
+  const character = substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options));
   const lineage = parseLineage(a.lineage);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
-  const costBound = costBoundArg(a['cost-bound'], m.costBound);
+  const costBound = costBoundArg(a.costBound, m.costBound);
   // the quick run's 60 samples are fewer than the robust mode's 400 saved states: it keeps 20, the paper's
   const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved));
   const floor = floorRuleNamed(a.floor ?? DEFAULT_FLOOR, '--floor');

@@ -18,6 +18,7 @@ import { readBvh } from '../web/src/motion/bvh-retarget';
 import { mirrorMotion } from '../web/src/motion/mirror';
 import { resample } from '../web/src/motion/process';
 import { POSE_PRIOR_FORMAT, PRIOR_JOINTS, PRIOR_DIM } from '../web/src/refine/prior';
+import { parseScriptArgs, scriptCommand } from './args';
 
 const FILES = ['01_01.bvh', '01_03.bvh', 'Boxing_Toes.bvh'];
 /** radians: standard deviation added in quadrature on every axis */
@@ -56,8 +57,10 @@ function lowerInverse(l: Float64Array, n: number): Float64Array {
 const round = (v: number): number => Number(v.toPrecision(7));
 
 function main(): void {
-  const outArg = process.argv.indexOf('--out');
-  const out = outArg > 0 ? process.argv[outArg + 1] : resolve(repoRoot, 'models/pose-prior.json');
+  const { out } = parseScriptArgs<{ out: string }>(
+    scriptCommand('npx tsx scripts/fit-pose-prior.ts', "fits the refinement's Gaussian pose prior to the CMU clips").option('--out <file>', 'where to write it', resolve(repoRoot, 'models/pose-prior.json')),
+    process.argv.slice(2),
+  );
   const rows: number[][] = [];
   const data = FILES.map((file) => {
     const path = resolve(repoRoot, '.cache/motion', file);

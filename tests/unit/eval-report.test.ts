@@ -203,7 +203,7 @@ describe('eval options', () => {
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
     expect(o.command).toBe('npm run eval -- --lift-leg --mode paper --gain-scale 2 --weights root=5, com=200,balance=5000');
     expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2 });
-    expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/--no-target-velocity' does not take an argument/);
+    expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/unknown option '--no-target-velocity=1'/);
   });
 
   it('--cost-bound sets the failure bound, or turns it off so that only falls fail; the paper mode\'s is the tracker\'s', () => {
