@@ -1,13 +1,17 @@
 // Honest about failures: a motion no character can follow (the body leaps
-// 1.5 m into the air and hangs there) is tracked; the frames that fail are
-// listed in the status, marked on the timeline one by one, and the result is
-// still shown. Nothing about it is an error of the page.
+// 1.5 m into the air and hangs there) is tracked; the status gives the one
+// success rule's verdict (the first failed frame and why) and the frames the
+// tracker gave up on, those are marked on the timeline one by one, and the
+// result is still shown. Nothing about it is an error of the page.
 import { expect, test } from '@playwright/test';
 
 import { dropFile, watchProblems } from './helpers';
 
 const FRAMES = 30;
-const LEAP_AT = 12;
+// Most still frames on the ground: the default floor rule stands the motion
+// on the median lowest point of its still frames, which must be the ground's
+// (with most of them in the air, the standing frames would be underground).
+const LEAP_AT = 18;
 
 /** Our JSON motion format (docs/motion.md): SMPL rest pose, upright (z-up), leaping at LEAP_AT. */
 function leapingMotion(): string {
@@ -29,19 +33,19 @@ test('frames that fail are listed and marked on the timeline, the result still s
   await expect(page.locator('#motion-frames')).toHaveText(String(FRAMES));
 
   for (const [k, v] of Object.entries({ samples: '24', saved: '4', seed: '1', frames: `0:${FRAMES - 1}` })) await page.fill(`#track-${k}`, v);
-  // the Gaussian around the reference: a rest pose standing still is far from
-  // the prior's training data (it fails from frame 2 with 24 samples), and
-  // this test is about how failures are shown, not about the prior
-  await page.uncheck('#track-prior');
+  // the default sampling, a Gaussian around the reference (the prior is off)
+  await expect(page.locator('#track-prior')).not.toBeChecked();
   await page.click('#track-start');
-  // after the failed frames: where the character fell, or that it failed on its cost and did not fall
-  const line = /^failed at frames ([\d, ]+) \((fell at \d+|cost above the bound; it did not fall)\): \d+ frames in/;
+  // the verdict, then the frames given up and where the character fell (or that it failed on its cost and did not fall)
+  const line = /^failed at frame (\d+): (.+) \(frames given up: ([\d, ]+) \((fell at \d+|cost above the bound; it did not fall)\)\): \d+ frames in/;
   await expect(page.locator('#track-status')).toHaveText(line, { timeout: 150_000 });
   const status = (await page.locator('#track-status').textContent())!;
-  const failed = line.exec(status)![1].split(', ').map(Number);
+  const [, firstFailed, reason, givenUp] = line.exec(status)!;
+  const failed = givenUp.split(', ').map(Number);
   console.log(status);
   expect(failed.length).toBeGreaterThan(0);
   for (const f of failed) expect(f).toBeGreaterThanOrEqual(LEAP_AT - 1); // nothing fails before the leap
+  expect(Number(firstFailed)).toBeGreaterThanOrEqual(LEAP_AT - 1); // (an off-track window would fail from its first frame: here 0)
 
   // One mark per failed frame, at its place on the timeline.
   const marks = page.locator('#tl-marks .tl-fail');
@@ -58,11 +62,9 @@ test('frames that fail are listed and marked on the timeline, the result still s
   await expect(page.locator('#track-hash')).toHaveText(/^[0-9a-f]{64}$/);
   await expect(page.locator('#export-npz')).toBeEnabled();
   await expect(page.locator('#messages')).toBeHidden();
-  // The metrics' own test of the run (PHC's: the joints far from the input's)
-  // in words that do not read like the status's "fell" (the pelvis down).
+  // The metrics table's verdict is the status's: one success rule.
   const verdict = page.locator('#metrics tbody tr').last().locator('td');
   await expect(verdict.first()).toHaveText('run');
-  await expect(verdict.last()).toHaveText(/^failed at frame \d+: (joints over 0\.5 m from the input's|the tracker gave up on it)$/);
-  expect(Number(/frame (\d+)/.exec((await verdict.last().textContent())!)![1])).toBeGreaterThanOrEqual(LEAP_AT - 1);
+  await expect(verdict.last()).toHaveText(`failed at frame ${firstFailed}: ${reason}`);
   expect(problems).toEqual([]);
 });
