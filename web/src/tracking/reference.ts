@@ -162,6 +162,16 @@ function medianWhere(values: Float64Array, flags: Uint8Array): number | null {
   return picked.length % 2 ? picked[h] : (picked[h - 1] + picked[h]) / 2;
 }
 
+/** World positions (frames × 24 × 3) of the SMPL joints of the character's qpos frames. */
+export function qposJoints(qpos: Float64Array, desc: CharacterDescription): Float64Array {
+  const frames = qpos.length / desc.nq;
+  const qposadr = new Array<number>(SMPL_JOINTS).fill(-1);
+  for (const j of desc.joints) qposadr[j.smpl] = j.qposadr;
+  const joints = new Float64Array(frames * SMPL_JOINTS * 3);
+  for (let f = 0; f < frames; f++) fkQpos(qpos, f * desc.nq, qposadr, joints.subarray(f * SMPL_JOINTS * 3, (f + 1) * SMPL_JOINTS * 3));
+  return joints;
+}
+
 /**
  * Lowers `qpos` (already on its lowest point) in place so that the median
  * clearance over its contact frames is 0; returns the height added (≤ 0).
@@ -171,11 +181,7 @@ function restOnContacts(sim: Sim, qpos: Float64Array, desc: CharacterDescription
   const { nq } = desc;
   const frames = qpos.length / nq;
   if (frames < 2) return 0;
-  const qposadr = new Array<number>(SMPL_JOINTS).fill(-1);
-  for (const j of desc.joints) qposadr[j.smpl] = j.qposadr;
-  const joints = new Float64Array(frames * SMPL_JOINTS * 3);
-  for (let f = 0; f < frames; f++) fkQpos(qpos, f * nq, qposadr, joints.subarray(f * SMPL_JOINTS * 3, (f + 1) * SMPL_JOINTS * 3));
-  const contact = footContacts({ fps: FRAME_RATE, frames, joints });
+  const contact = footContacts({ fps: FRAME_RATE, frames, joints: qposJoints(qpos, desc) });
   const median = medianWhere(clearances(sim, qpos, nq, sdf), contact);
   if (median === null) return 0;
   for (let o = 2; o < qpos.length; o += nq) qpos[o] -= median;
