@@ -14,6 +14,8 @@ export interface MotionCliOptions {
   units?: string;
   /** --keep-calibration: keep the T-pose frames a BVH take starts with */
   keepCalibration?: boolean;
+  /** --contacts: keep the BVH's foot contacts on the SMPL body (the root follows the planted feet) */
+  contacts?: boolean;
 }
 
 /** Adds --bvh-up, --units and --keep-calibration to a command. */
@@ -21,7 +23,8 @@ export function motionOptions(cmd: Command): Command {
   return cmd
     .option('--bvh-up <axis>', `BVH up axis: ${AXIS_NAMES.join(', ')} (default: detected from the motion, docs/motion.md)`)
     .option('--units <unit>', `BVH length unit: ${Object.keys(UNIT_METRES).join(', ')} (default: detected from the rest pose)`)
-    .option('--keep-calibration', 'BVH: keep the T-pose frames a take starts with (default: trimmed, with a note)');
+    .option('--keep-calibration', 'BVH: keep the T-pose frames a take starts with (default: trimmed, with a note)')
+    .option('--contacts', 'BVH: keep its foot contacts on the SMPL body: the root follows the planted feet, which then slide less (docs/motion.md)');
 }
 
 /** The read options of the CLI options, checked. */
@@ -32,6 +35,7 @@ export function readOptions(o: MotionCliOptions): ReadOptions {
     bvh: {
       ...(o.units ? { units: o.units as LengthUnit } : {}),
       ...(o.bvhUp ? { upAxis: o.bvhUp as Axis } : {}),
+      ...(o.contacts ? { contacts: true } : {}),
     },
     ...(o.keepCalibration ? { keepCalibration: true } : {}),
   };
@@ -39,7 +43,7 @@ export function readOptions(o: MotionCliOptions): ReadOptions {
 
 /** The read options a result depends on, for run keys; undefined when all are the defaults. */
 export function readKey(o: MotionCliOptions): Record<string, unknown> | undefined {
-  const r = { bvhUp: o.bvhUp, units: o.units, keepCalibration: o.keepCalibration || undefined };
+  const r = { bvhUp: o.bvhUp, units: o.units, keepCalibration: o.keepCalibration || undefined, contacts: o.contacts || undefined };
   return Object.values(r).some((v) => v !== undefined) ? r : undefined;
 }
 
@@ -55,6 +59,6 @@ export function readReport(m: ReferenceMotion): string {
 export function readInput(bytes: Uint8Array, name: string, o: MotionCliOptions, demo: (() => ReferenceMotion) | null = null): ReferenceMotion {
   const read = readOptions(o);
   if (!demo) return readMotion(bytes, name, read);
-  if (readKey(o)) throw new Error('--bvh-up, --units and --keep-calibration apply to motion files; the demo is read as docs/motion.md describes');
+  if (readKey(o)) throw new Error('--bvh-up, --units, --keep-calibration and --contacts apply to motion files; the demo is read as docs/motion.md describes');
   return demo();
 }

@@ -10,7 +10,9 @@
 import { AXIS_VECTORS, snapAxis, upFromMotion, upFromRest, type UpRule } from './bvh-axes';
 import { bvhWorld, parseBvh, type BvhFile } from './bvh';
 import { BVH_PRESETS, HEURISTIC_KEYWORDS, normalizeJointName, type TargetSpec } from './bvh-presets';
+import { contactOffsets, contactSliding, jointContacts } from './contacts';
 import { MotionFormatError } from './errors';
+import { fkAll } from './fk';
 import {
   dot, fitRotation, norm, quatBetween, quatConj, quatFromMat3, quatMul, quatNormalize, quatRotate, sub,
   writeAxisAngleAt, type Mat3, type Quat, type Vec3,
@@ -24,6 +26,7 @@ export interface BvhReadOptions {
   upRule?: UpRule;            // how to detect it: 'motion' (default) or 'rest' (the rest pose alone, as before)
   scale?: 'smpl' | 'source';  // 'smpl' (default): scale translation to SMPL size; 'source': keep metres
   preset?: string;            // force a preset by name (default: best match)
+  contacts?: boolean;         // keep the source's foot contacts (contacts.ts): the root follows the planted feet
 }
 
 /** +90° about x: SMPL's y-up body frame to the z-up world (the AMASS standing root orientation). */
@@ -313,9 +316,11 @@ export function retargetBvh(bvh: BvhFile, options: BvhReadOptions = {}): Referen
   const trans = new Float64Array(n * 3);
   const axesInv = quatConj(plan.axes);
   const G: Quat[] = new Array(24);
+  const source = options.contacts ? new Float64Array(n * 72) : null;
   for (let f = 0; f < n; f++) {
     const world = bvhWorld(bvh, f);
     const tp = bvhTargetPositions(bvh, plan, f, world.positions);
+    source?.set(tp, 72 * f);
     // Work in the SMPL body frame (y-up): undo the final y-up → z-up turn on the targets.
     const T: Vec3[] = plan.targets.map((t, k) =>
       t ? quatRotate(quatConj(Y_UP_TO_Z_UP), [tp[3 * k], tp[3 * k + 1], tp[3 * k + 2]]) : [0, 0, 0]);
@@ -350,7 +355,7 @@ export function retargetBvh(bvh: BvhFile, options: BvhReadOptions = {}): Referen
   // Frame times are written rounded (.0083333 for 120 Hz): snap to a near integer rate.
   const raw = 1 / bvh.frameTime;
   const fps = Math.abs(raw - Math.round(raw)) < 0.01 ? Math.round(raw) : raw;
-  return {
+  const motion: ReferenceMotion = {
     fps,
     frames: n,
     trans,
@@ -366,6 +371,36 @@ export function retargetBvh(bvh: BvhFile, options: BvhReadOptions = {}): Referen
       retarget: plan.report,
       ...(bvh.warnings.length ? { warnings: bvh.warnings } : {}),
     },
+  };
+  if (source) motion.meta.retarget = { ...plan.report, contacts: keepContacts(source, motion) };
+  return motion;
+}
+
+/**
+ * Moves the retargeted root (`m.trans`, in place) so the source's planted
+ * foot points (found on `source`, the BVH's joints at SMPL scale) stay
+ * planted on the SMPL body; returns what it measured.
+ */
+function keepContacts(source: Float64Array, m: ReferenceMotion): NonNullable<RetargetReport['contacts']> {
+  const { fps, frames: n } = m;
+  const flags = jointContacts(source, n, fps);
+  const copied = fkAll(m);
+  const offsets = contactOffsets(copied, n, flags);
+  const kept = copied.slice();
+  for (let f = 0; f < n; f++) {
+    for (let i = 0; i < 2; i++) {
+      m.trans[3 * f + i] += offsets[2 * f + i];
+      for (let j = 0; j < 24; j++) kept[72 * f + 3 * j + i] += offsets[2 * f + i];
+    }
+  }
+  let planted = 0;
+  for (let f = 0; f < n; f++) if (flags.subarray(4 * f, 4 * f + 4).some(Boolean)) planted++;
+  const mmPerS = (v: number | null) => (v === null ? null : 1000 * v);
+  return {
+    frames: planted,
+    slidingSourceMmPerS: mmPerS(contactSliding(source, n, fps, flags)),
+    slidingCopiedMmPerS: mmPerS(contactSliding(copied, n, fps, flags)),
+    slidingKeptMmPerS: mmPerS(contactSliding(kept, n, fps, flags)),
   };
 }
 

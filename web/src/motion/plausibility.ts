@@ -42,6 +42,9 @@ export function motionNotes(m: ReferenceMotion): string[] {
   if (r) {
     notes.push(`up ${r.upAxis}: ${r.upReason}`);
     notes.push(`units ${r.units}: ${r.unitsReason}`);
+    const c = r.contacts;
+    const mm = (v: number | null) => (v === null ? '–' : v.toFixed(0));
+    if (c) notes.push(`contacts kept: a foot planted in ${c.frames} of ${m.meta.sourceFrames} frames; sliding on them ${mm(c.slidingSourceMmPerS)} mm/s in the source, ${mm(c.slidingCopiedMmPerS)} copied, ${mm(c.slidingKeptMmPerS)} kept`);
   }
   const cal = calibrationNote(m);
   if (cal) notes.push(cal);

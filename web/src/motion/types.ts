@@ -30,6 +30,8 @@ export interface RetargetReport {
   upAxis: Axis;                                // source up axis (detected or overridden)
   upReason: string;                            // why that axis ('given' when overridden)
   unitsReason: string;                         // why those units ('given' when overridden)
+  /** when the contacts were kept (BvhReadOptions.contacts): frames with a planted foot, and the sliding (mm/s) on them */
+  contacts?: { frames: number; slidingSourceMmPerS: number | null; slidingCopiedMmPerS: number | null; slidingKeptMmPerS: number | null };
 }
 
 export interface MotionMeta {
