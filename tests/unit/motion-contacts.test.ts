@@ -7,9 +7,21 @@ import { describe, expect, it } from 'vitest';
 import { parseBvh } from '../../web/src/motion/bvh';
 import { bvhTargetPositions, planRetarget, retargetBvh } from '../../web/src/motion/bvh-retarget';
 import { contactOffsets, contactSliding, jointContacts } from '../../web/src/motion/contacts';
+import { fkAll } from '../../web/src/motion/fk';
+import { plausibilityReport } from '../../web/src/metrics/index';
 import { norm, sub } from '../../web/src/motion/rotation';
 import { SMPL_REST, smplIndex } from '../../web/src/motion/skeleton';
 import { cachedBvh } from './motion-fixtures';
+
+/** Penetration, floating (on the frames `contact` marks) and skating of joint positions, on their own floor (lowest foot joint). */
+function footFigures(joints: Float64Array, frames: number, fps: number, contact: Uint8Array): string {
+  const p = joints.slice();
+  let lo = Infinity;
+  for (let t = 0; t < frames; t++) for (const j of [7, 8, 10, 11]) lo = Math.min(lo, p[72 * t + 3 * j + 2]);
+  for (let i = 2; i < p.length; i += 3) p[i] -= lo;
+  const r = plausibilityReport({ fps, frames, joints: p }, { contact });
+  return `penetration ${r.penetration.meanMm.toFixed(1)} mm, floating ${r.floating.meanMm!.toFixed(1)} mm, skating ${r.footSkating!.ratio.toFixed(3)}`;
+}
 
 /** Source leg length (hip → knee → ankle, at SMPL scale) over SMPL's. */
 function legRatio(file: string): number {
@@ -36,6 +48,14 @@ describe('contact-preserving retargeting', () => {
       expect(kept.poses).toEqual(plain.poses);
       for (let t = 0; t < kept.frames; t++) expect(kept.trans[3 * t + 2]).toBe(plain.trans[3 * t + 2]);
       expect(plain.meta.retarget!.contacts).toBeUndefined();
+      // the same figures the metrics give any motion: heights are untouched, so floating and penetration stay
+      const plan = planRetarget(bvh);
+      const source = new Float64Array(kept.frames * 72);
+      for (let t = 0; t < kept.frames; t++) source.set(bvhTargetPositions(bvh, plan, t), 72 * t);
+      const flags = jointContacts(source, kept.frames, kept.fps);
+      const any = Uint8Array.from({ length: kept.frames }, (_, t) => (flags.subarray(4 * t, 4 * t + 4).some(Boolean) ? 1 : 0));
+      for (let i = 0; i < source.length; i++) if (Number.isNaN(source[i])) source[i] = source[i % 3]; // unmapped joints: at the pelvis
+      console.log(`  source ${footFigures(source, kept.frames, kept.fps, any)}\n  copied ${footFigures(fkAll(plain), plain.frames, plain.fps, any)}\n  kept   ${footFigures(fkAll(kept), kept.frames, kept.fps, any)}`);
     });
   }
 
