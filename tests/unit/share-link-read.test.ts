@@ -21,9 +21,11 @@ const clip: ShareState = { source: { kind: 'clip', name: 'take.bvh', bytes }, se
 
 describe('share link reading keys', () => {
   it('carries up, units and calibration and restores them', () => {
-    const text = encodeShare({ ...clip, read: { up: '-z', units: 'cmu', calibration: 'trim' } });
-    expect(text).toMatch(/up=-z&units=cmu&calibration=trim/);
-    expect(decodeShare(text, false)).toEqual({ ...clip, read: { up: '-z', units: 'cmu', calibration: 'trim' } });
+    const text = encodeShare({ ...clip, read: { up: '-z', units: 'cmu', calibration: 'trim', contacts: true } });
+    expect(text).toMatch(/up=-z&units=cmu&calibration=trim&contacts=1/);
+    expect(decodeShare(text, false)).toEqual({ ...clip, read: { up: '-z', units: 'cmu', calibration: 'trim', contacts: true } });
+    expect(linkReadOptions({ contacts: true }).bvh!.contacts).toBe(true);
+    expect(linkReadOptions({}).bvh!.contacts).toBeUndefined();
   });
 
   it('a link without them reads the file as before: the rest-pose rule, the T-pose frame kept', () => {
@@ -46,6 +48,7 @@ describe('share link reading keys', () => {
     expect(() => decodeShare(`${base}&up=north`, false)).toThrow(/^shared link: up: one of x, y, z, -x, -y, -z expected, got 'north'$/);
     expect(() => decodeShare(`${base}&units=toString`, false)).toThrow(/^shared link: units: one of m, cm/);
     expect(() => decodeShare(`${base}&calibration=drop`, false)).toThrow(/^shared link: calibration: 'trim' or 'keep' expected/);
+    expect(() => decodeShare(`${base}&contacts=yes`, false)).toThrow(/^shared link: contacts: 0 or 1 expected, got 'yes'$/);
     expect(() => decodeShare('#v=1&src=demo&samples=32&saved=4&seed=3&frames=0:9&up=y', false)).toThrow(/^shared link: up: applies to a clip/);
   });
 });

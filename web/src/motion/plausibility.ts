@@ -53,10 +53,13 @@ export function motionNotes(m: ReferenceMotion): string[] {
 }
 
 /** How a BVH was read, as a link writes it so that opening the link reads it the same way; null for other formats. */
-export function readChoice(m: ReferenceMotion): { up: Axis; units: LengthUnit; calibration: 'trim' | 'keep' } | null {
+export function readChoice(m: ReferenceMotion): { up: Axis; units: LengthUnit; calibration: 'trim' | 'keep'; contacts?: true } | null {
   const r = m.meta.retarget;
   if (!r) return null;
-  return { up: r.upAxis, units: r.units, calibration: m.meta.calibration && !m.meta.calibration.kept ? 'trim' : 'keep' };
+  return {
+    up: r.upAxis, units: r.units, calibration: m.meta.calibration && !m.meta.calibration.kept ? 'trim' : 'keep',
+    ...(r.contacts ? { contacts: true as const } : {}),
+  };
 }
 
 /** The checks a misread motion fails, each with its likely fix; empty when it looks like a person. */

@@ -63,7 +63,7 @@ export function installMotionInput(
 
 /**
  * How a dropped BVH is read: up axis and units (detected, or what the user
- * chose), its leading T-pose frames trimmed or kept. The fields' choices in,
+ * chose), its leading T-pose frames trimmed or kept, its foot contacts kept. The fields' choices in,
  * ReadOptions out; a link's reading in (ShareRead), the fields then show it.
  * After a load: how the file was read (notes, under a details line) and what
  * looks wrong with it (warnings, visible, each with its fix).
@@ -72,9 +72,10 @@ export class ReadPanel {
   private readonly up = select('read-up');
   private readonly units = select('read-units');
   private readonly keep = input('read-keep-calibration');
+  private readonly contacts = input('read-contacts');
 
   constructor(onChange: () => void) {
-    for (const el of [this.up, this.units, this.keep]) el.addEventListener('change', onChange);
+    for (const el of [this.up, this.units, this.keep, this.contacts]) el.addEventListener('change', onChange);
   }
 
   /** The read options of the fields ('auto': detected; 'rest': the rest-pose rule of links made before). */
@@ -84,6 +85,7 @@ export class ReadPanel {
       bvh: {
         ...(up === 'rest' ? { upRule: 'rest' as const } : up !== 'auto' ? { upAxis: up as Axis } : {}),
         ...(units !== 'auto' ? { units: units as LengthUnit } : {}),
+        ...(this.contacts.checked ? { contacts: true } : {}),
       },
       keepCalibration: this.keep.checked,
     };
@@ -94,10 +96,11 @@ export class ReadPanel {
     this.up.value = read?.up ?? 'rest';
     this.units.value = read?.units ?? 'auto';
     this.keep.checked = read?.calibration !== 'trim';
+    this.contacts.checked = read?.contacts === true;
   }
 
   setEnabled(on: boolean): void {
-    for (const el of [this.up, this.units, this.keep]) el.disabled = !on;
+    for (const el of [this.up, this.units, this.keep, this.contacts]) el.disabled = !on;
   }
 
   /** After a load: warnings visible (or none), notes under the details line. */
@@ -118,6 +121,7 @@ export function linkReadOptions(read: ShareRead | undefined): ReadOptions {
     bvh: {
       ...(read?.up ? { upAxis: read.up } : { upRule: 'rest' as const }),
       ...(read?.units ? { units: read.units } : {}),
+      ...(read?.contacts ? { contacts: true } : {}),
     },
     keepCalibration: read?.calibration !== 'trim',
   };

@@ -13,7 +13,8 @@
 // their runs bit for bit.
 // A BVH clip's reading: `up=y` its up axis and `units=cm` its unit (absent:
 // the rule links were made with before, the rest pose), `calibration=trim`
-// or `keep` its leading T-pose frames (absent: kept, as before).
+// or `keep` its leading T-pose frames (absent: kept, as before), `contacts=1`
+// its foot contacts kept (absent: rotations copied, as before).
 import { deflateSync, inflateSync } from 'fflate';
 
 import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
@@ -32,7 +33,7 @@ const MAX_CLIP_BYTES = 16 * 1024 * 1024;
 export type ShareSource = { kind: 'demo' } | { kind: 'clip'; name: string; bytes: Uint8Array };
 
 /** How a clip is read (BVH): each field absent in links made before these keys. */
-export interface ShareRead { up?: Axis; units?: LengthUnit; calibration?: 'trim' | 'keep' }
+export interface ShareRead { up?: Axis; units?: LengthUnit; calibration?: 'trim' | 'keep'; contacts?: boolean }
 
 export interface ShareState {
   source: ShareSource;
@@ -88,6 +89,7 @@ export function encodeShare(state: ShareState): string {
     if (r?.up) p.set('up', r.up);
     if (r?.units) p.set('units', r.units);
     if (r?.calibration) p.set('calibration', r.calibration);
+    if (r?.contacts) p.set('contacts', '1');
   }
   const s = state.settings;
   p.set('samples', String(s.samples));
@@ -104,7 +106,7 @@ export function encodeShare(state: ShareState): string {
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'scene', 'up', 'units', 'calibration', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'scene', 'up', 'units', 'calibration', 'contacts', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -170,6 +172,11 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   if (calibration !== null) {
     if (calibration !== 'trim' && calibration !== 'keep') throw new ShareLinkError('calibration', `'trim' or 'keep' expected, got '${calibration}'`);
     read.calibration = calibration;
+  }
+  const contacts = p.get('contacts');
+  if (contacts !== null) {
+    if (contacts !== '0' && contacts !== '1') throw new ShareLinkError('contacts', `0 or 1 expected, got '${contacts}'`);
+    if (contacts === '1') read.contacts = true;
   }
   if (Object.keys(read).length && source.kind !== 'clip') throw new ShareLinkError(Object.keys(read)[0], 'applies to a clip (src=clip), not to the demo');
   const run = p.get('run');
