@@ -172,17 +172,23 @@ export function qposJoints(qpos: Float64Array, desc: CharacterDescription): Floa
   return joints;
 }
 
+/** How far above the clip's lowest point (m) a frame with a slow foot still counts as standing for the floor rule. */
+export const CONTACT_BAND = 0.15;
+
 /**
  * Lowers `qpos` (already on its lowest point) in place so that the median
- * clearance over its contact frames is 0; returns the height added (≤ 0).
+ * clearance over its contact frames (a slow foot, the body within
+ * CONTACT_BAND of the lowest point) is 0; returns the height added (≤ 0).
  * No contact frame (every foot always moving): nothing changes.
  */
 function restOnContacts(sim: Sim, qpos: Float64Array, desc: CharacterDescription, sdf?: SceneSdf | null): number {
   const { nq } = desc;
   const frames = qpos.length / nq;
   if (frames < 2) return 0;
-  const contact = footContacts({ fps: FRAME_RATE, frames, joints: qposJoints(qpos, desc) });
-  const median = medianWhere(clearances(sim, qpos, nq, sdf), contact);
+  const clearance = clearances(sim, qpos, nq, sdf);
+  // a slow foot high above the lowest point is not standing (the apex of a jump, a clip held in the air)
+  const contact = footContacts({ fps: FRAME_RATE, frames, joints: qposJoints(qpos, desc) }).map((c, f) => (c && clearance[f] < CONTACT_BAND ? 1 : 0));
+  const median = medianWhere(clearance, contact);
   if (median === null) return 0;
   for (let o = 2; o < qpos.length; o += nq) qpos[o] -= median;
   return -median;
