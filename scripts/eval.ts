@@ -16,6 +16,7 @@
 //   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --workers 1 --shard 0/2   (and 1/2 beside it: one process per core; then without --shard for the report)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --cached   (tracks nothing: reports the seeds 1 … k whose every run is in the cache)
+//   npm run eval -- --suite --runs .cache/eval-runs   (10 s windows of real motion and the lift leg, clean and at perturb level 2, 5 seeds; --noise 0,2,3; scripts/eval-suite.ts)
 // Methods: web/src/tracking/methods.ts; a method whose model is missing is
 // reported as not run, with the reason.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -42,9 +43,10 @@ import { DEFAULT_FLOOR, floorRuleNamed, type FloorRule } from '../web/src/tracki
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
-import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
+import { DEFAULT_LINEAGE, DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
 import { parseScriptArgs, scriptCommand } from './args';
 import { cachedRun, keepRun, NOT_CACHED, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
+import { parseNoiseLevels, SUITE_NOISE, suiteClips, suiteTables, type SuiteClip } from './eval-suite';
 import { BENCH_TRACKING, benchTrackingSection, DEFAULT_EVAL_JSON, liftLegTable, replaceSection, trackingTables, type Plausibility, type Run, type Unavailable } from './eval-report';
 
 interface ClipDef {
@@ -88,20 +90,24 @@ const LIFT_LEG_CLIP: ClipDef = {
  * the other's instead of replacing it (and a change of the default mode
  * moves no table).
  */
-export function reportPlace(o: Pick<Options, 'liftLeg' | 'mode' | 'outBase'>): { title: string; begin: string; end: string; json: string } {
-  const name = `${o.liftLeg ? 'lift-leg' : 'eval'}-${o.mode}`;
-  const flags = [o.liftLeg ? '--lift-leg' : '', `--mode ${o.mode}`].filter(Boolean).join(' ');
+export function reportPlace(o: Pick<Options, 'liftLeg' | 'mode' | 'outBase'> & { suite?: Options['suite'] }): { title: string; begin: string; end: string; json: string } {
+  const kind = o.suite ? 'suite' : o.liftLeg ? 'lift-leg' : null;
+  const name = `${kind ?? 'eval'}-${o.mode}`;
+  const flags = [kind ? `--${kind}` : '', `--mode ${o.mode}`].filter(Boolean).join(' ');
+  const what = o.suite ? 'Suite: window × method × noise level' : o.liftLeg ? "Lift leg (the paper's Table 5)" : 'Tracking per clip, method and sample budget';
   return {
-    title: `${o.liftLeg ? "Lift leg (the paper's Table 5)" : 'Tracking per clip, method and sample budget'}, ${o.mode} mode`,
+    title: `${what}, ${o.mode} mode`,
     begin: `<!-- ${name}:begin (scripts/eval.ts ${flags}) -->`,
     end: `<!-- ${name}:end -->`,
-    json: `${o.outBase}${o.liftLeg ? '-lift-leg' : ''}-${o.mode}.json`,
+    json: `${o.outBase}${kind ? `-${kind}` : ''}-${o.mode}.json`,
   };
 }
 
 interface Options {
   quick: boolean;
   liftLeg: boolean;
+  /** --suite: the suite's windows × noise levels (scripts/eval-suite.ts), which are then the clips; null otherwise */
+  suite: SuiteClip[] | null;
   seeds: number;
   methods: MethodSpec[];
   clips: ClipDef[];
@@ -181,11 +187,14 @@ interface EvalArgs {
   quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
   prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string;
   lineage?: string; floor?: string; substeps?: string; mode?: string; runs?: string; shard?: string; cached?: boolean;
+  suite?: boolean; noise?: string;
 }
 
 const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per clip × method × sample budget over seeds, into docs/eval.md and its JSON (see the header of scripts/eval.ts)')
   .option('--quick', 'every method once on a few frames, into .cache/eval-quick/')
   .option('--lift-leg', "the paper's Table 5 protocol on the lift-leg motion")
+  .option('--suite', 'the suite: 10 s windows of real motion and the lift leg, clean and with perturb noise (scripts/eval-suite.ts)')
+  .option('--noise <levels>', `--suite: noise levels, 0 (clean) to 3 (default ${SUITE_NOISE.join(',')})`)
   .option('--seeds <n>', 'seeds 1..n')
   .option('--samples <list>', 'sample budgets, e.g. 1000,250')
   .option('--methods <list>', 'methods, e.g. gaussian=1000,cmaes,prior=1000/400')
@@ -211,14 +220,19 @@ export function parseOptions(argv: string[]): Options {
   const a = parseScriptArgs<EvalArgs>(evalCommand(), argv);
   const quick = a.quick ?? false;
   const liftLeg = a.liftLeg ?? false;
-  const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : '10'));
+  const suite = a.suite ?? false;
+  if (suite && liftLeg) throw new Error('--suite and --lift-leg: give one of them (the suite has the lift leg among its windows)');
+  if (a.noise !== undefined && !suite) throw new Error('--noise: applies to --suite only');
+  const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : suite ? '5' : '10'));
   const samples = a.samples ?? (quick ? '60' : String(DEFAULT_SETTINGS.samples));
   // budgets of at least the robust mode's 400 saved states
-  const defaultMethods = quick || liftLeg || a.samples ? 'gaussian,cmaes,prior' : 'gaussian=1000,cmaes=1000,prior=1000/400';
+  // the suite measures the tracker at its defaults
+  const defaultMethods = suite ? 'gaussian' : quick || liftLeg || a.samples ? 'gaussian,cmaes,prior' : 'gaussian=1000,cmaes=1000,prior=1000/400';
   const methods = parseMethods(a.methods ?? defaultMethods, samples);
   const clipNames = (a.clips ?? (quick ? 'demo' : 'demo,01_01')).split(',').map((s) => s.trim());
   if (liftLeg && a.clips) throw new Error('--lift-leg tracks the lift-leg motion; --clips does not apply');
-  const clips = liftLeg ? [LIFT_LEG_CLIP] : clipNames.map((n) => {
+  const suiteList = suite ? suiteClips(a.clips ? clipNames : null, parseNoiseLevels(a.noise ?? SUITE_NOISE.join(','))) : null;
+  const clips = liftLeg ? [LIFT_LEG_CLIP] : suiteList ?? clipNames.map((n) => {
     const c = CLIPS[n];
     if (!c) throw new Error(`--clips: unknown clip '${n}' (expected ${Object.keys(CLIPS).join(', ')})`);
     return c;
@@ -236,7 +250,8 @@ export function parseOptions(argv: string[]): Options {
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
   const character = substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options));
-  const lineage = parseLineage(a.lineage);
+  // the suite measures the tracker at its defaults (ρ 0.9); the method comparisons name the paper's ρ 0
+  const lineage = parseLineage(a.lineage, suite ? DEFAULT_LINEAGE : 0);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
   const costBound = costBoundArg(a.costBound, m.costBound);
@@ -252,7 +267,7 @@ export function parseOptions(argv: string[]): Options {
   const cachedOnly = a.cached ?? false;
   if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
   if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
-  return { quick, liftLeg, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, lineage, floor, runsDir, shard, cachedOnly, command };
+  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, lineage, floor, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -410,7 +425,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               frames: result.frames, seconds: result.stats.seconds, rollouts: result.stats.samplesEvaluated,
               samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds, retries: result.stats.retries, hash: await resultHash(result),
               mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
-              accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, output: plausibility(r.output), input: plausibility(r.reference),
+              accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, jointAngleDeg: r.accuracy.jointAngleDeg, output: plausibility(r.output), input: plausibility(r.reference),
             };
             sameEngine(await engineKey());
             if (o.runsDir !== null) keepRun(o.runsDir, key, run);
@@ -509,7 +524,7 @@ async function main(): Promise<void> {
 
   const place = reportPlace(o);
   const note = cacheLine(o, runs, cached) + cachedNote;
-  const tables = [...(o.liftLeg ? liftLegTable(runs, unavailable) : trackingTables(runs, unavailable)), '', `Every run (seed, result, frame of a fall, MPJPE, retries, rollouts, seconds, result hash) is in ${basename(place.json)} beside this page.`];
+  const tables = [...(o.suite ? suiteTables(runs, o.suite, unavailable) : o.liftLeg ? liftLegTable(runs, unavailable) : trackingTables(runs, unavailable)), '', `Every run (seed, result, frame of a fall, MPJPE, retries, rollouts, seconds, result hash) is in ${basename(place.json)} beside this page.`];
   const section = [place.begin, `## ${place.title}`, '', ...header({ ...o, seeds }, seconds, note), ...tables, place.end].join('\n');
   const mdPath = `${o.outBase}.md`;
   const jsonPath = place.json;

@@ -1,13 +1,12 @@
 // Contact labels from a reference (tracking/contacts.ts) on hand-made
 // motions with known answers, and on a reference the engine placed on its floor.
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 
-import type { Character, Core, Sim } from '../../web/src/engine/core';
-import { loadCoreNode } from '../../web/src/engine/load-node';
 import { CONTACT_SPEED, MetricsError, SKATING_HEIGHT, type MetricMotion } from '../../web/src/metrics/index';
 import type { ReferenceMotion } from '../../web/src/motion/types';
 import { contactLabels, FOOT_POINTS, referenceContacts } from '../../web/src/tracking/contacts';
 import { makeReference } from '../../web/src/tracking/reference';
+import { characterFixture } from './sim-fixture';
 
 const FPS = 30;
 type Point = (t: number) => [number, number, number];
@@ -90,18 +89,7 @@ describe('contactLabels on hand-made motions', () => {
 });
 
 describe('referenceContacts', () => {
-  let core: Core;
-  let ch: Character;
-  let sim: Sim;
-  beforeAll(async () => {
-    core = await loadCoreNode();
-    ch = core.buildCharacter();
-    sim = ch.simulate();
-  });
-  afterAll(() => {
-    sim.free();
-    ch.free();
-  });
+  const fx = characterFixture();
 
   it('a character standing still, put on its floor by the floor rule, has both feet planted', () => {
     const frames = 20;
@@ -112,7 +100,7 @@ describe('referenceContacts', () => {
       trans[3 * f + 2] = 0.5;                  // floating: the floor rule puts it down
     }
     const m: ReferenceMotion = { fps: 30, frames, poses, trans, meta: { source: 'test', format: 'json', sourceFps: 30, sourceFrames: frames, units: 'm', upAxis: 'z', steps: [] } };
-    const l = referenceContacts(makeReference(m, ch, sim));
+    const l = referenceContacts(makeReference(m, fx.character(), fx.sim()));
     expect(ones(l.left)).toBe(frames);
     expect(ones(l.right)).toBe(frames);
   });
