@@ -11,13 +11,14 @@ import { bvhHead, dropFile, pngStats } from './helpers';
 
 const boxing = bvhHead(readFileSync(resolve('.cache/motion/Boxing_Toes.bvh'), 'utf8'), 20);
 
-test('the demo greets without a warning; how it was read is under a details line', async ({ page }) => {
+test('the demo greets without a warning; how it was read is under a details line', async ({ page }, testInfo) => {
   await page.goto('/');
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
   await expect(page.locator('#motion-warning')).toBeHidden();
   await expect(page.locator('#motion-status')).toHaveText('');
   await expect(page.locator('#motion-notes')).toBeVisible();
   await expect(page.locator('#motion-notes-list li').first()).toBeHidden(); // closed
+  await page.screenshot({ path: testInfo.outputPath('greeting.png') });
   await page.locator('#motion-notes-summary').click();
   await expect(page.locator('#motion-notes-list')).toContainText("1 frame line(s) after the 3069 declared in 'Frames' were ignored");
   // at the origin: the default camera stays
@@ -34,7 +35,7 @@ test('read upside down: a visible warning naming the option; read from the motio
   await expect(warning).toBeVisible();
   await expect(warning).toContainText('the head is below the pelvis in 100 % of frames');
   await expect(warning).toContainText('--bvh-up');
-  await expect(warning).toContainText('Up axis');
+  await expect(warning).toContainText('(the app: BVH up axis)');
   expect(await page.locator('#share-url').inputValue()).toMatch(/&up=-y&units=cm&calibration=keep/);
   // choosing the detected axis reads the file again: no warning, the reason said
   await page.selectOption('#read-up', 'auto');

@@ -60,7 +60,7 @@ export function upFromMotion(file: string, head: readonly Vec3[], feet: readonly
   if (best.share < MIN_SHARE || best.share - second.share < MIN_LEAD) {
     const seen = ranked.filter((r) => r.share > 0).map((r) => `${r.a} ${pct(r.share)}`).join(', ') || 'no frame';
     throw new MotionFormatError(file, 'up axis', 'a motion whose head stands above its feet along one axis in most frames',
-      `head above the feet: ${seen}; pass the up axis: --bvh-up ${AXIS_NAMES.join('|')} (the app: the Up axis field)`);
+      `head above the feet: ${seen}; pass the up axis: --bvh-up ${AXIS_NAMES.join('|')} (the app: the BVH up axis field)`);
   }
   return { up: best.a, reason: `the head is above the feet in ${pct(best.share)} of frames` };
 }

@@ -28,8 +28,8 @@ export const PLAUSIBLE = {
 
 /** The options that fix a misread file, CLI and app. */
 export const FIX = {
-  up: '--bvh-up x|y|z|-x|-y|-z (the app: Up axis)',
-  units: '--units m|cm|mm|inch|cmu (the app: Units)',
+  up: '--bvh-up x|y|z|-x|-y|-z (the app: BVH up axis)',
+  units: '--units m|cm|mm|inch|cmu (the app: BVH units)',
   world: 'a file that is not z-up: mocon convert IN OUT --up y',
 } as const;
 
