@@ -132,15 +132,17 @@ describe('run key', () => {
     expect({ ...robust.engine, characterSha256: null }).toEqual({ ...paper.engine, characterSha256: null });
   });
 
-  it('holds the lineage ρ of --lineage; at 0 it has none, as the sidecars written before it', async () => {
+  it('holds the lineage ρ (default 0.9); at 0 it has none, as the sidecars written before it; the floor rule unless it is the old one', async () => {
     const core = await loadCoreNode();
     const ch = core.buildCharacter();
     try {
-      const keyOf = (lineage?: string) => runKey(core, trackSettings({ samples: '100', seed: '3', lineage }, 1).settings, ch.mjcf);
-      const json = async (lineage?: string) => JSON.parse(JSON.stringify(await keyOf(lineage))) as RunKey;
-      expect(Object.keys((await json()).settings)).not.toContain('lineage');
-      expect(await json('0')).toEqual(await json());
-      expect((await json('0.9')).settings.lineage).toBe(0.9);
+      const keyOf = (lineage?: string, floor?: string) => runKey(core, trackSettings({ samples: '100', saved: '20', seed: '3', lineage, floor }, 1).settings, ch.mjcf);
+      const json = async (lineage?: string, floor?: string) => JSON.parse(JSON.stringify(await keyOf(lineage, floor))) as RunKey;
+      expect((await json()).settings.lineage).toBe(0.9);
+      expect(Object.keys((await json('0')).settings)).not.toContain('lineage');
+      expect((await json('0.5')).settings.lineage).toBe(0.5);
+      expect((await json()).settings.floor).toBe('contact');
+      expect(Object.keys((await json(undefined, 'lowest')).settings)).not.toContain('floor');
     } finally {
       ch.free();
     }

@@ -142,9 +142,9 @@ describe('lineage: mocon track --lineage', () => {
     expect(parseLineage(undefined)).toBe(0);
     expect(DEFAULT_LINEAGE).toBe(0.9);
     expect(parseLineage('0.9')).toBe(0.9);
-    expect(trackSettings({ samples: '100', seed: '1', lineage: '0.5' }, 1).settings.lineage).toBe(0.5);
-    expect(trackSettings({ samples: '100', seed: '1' }, 1).settings.lineage).toBe(DEFAULT_LINEAGE);
-    expect(trackSettings({ samples: '100', seed: '1' }, 1, false).settings.lineage).toBe(0);
+    expect(trackSettings({ samples: '1000', seed: '1', lineage: '0.5' }, 1).settings.lineage).toBe(0.5);
+    expect(trackSettings({ samples: '1000', seed: '1' }, 1).settings.lineage).toBe(DEFAULT_LINEAGE);
+    expect(trackSettings({ samples: '1000', seed: '1' }, 1, false).settings.lineage).toBe(0);
     for (const bad of ['1', '-0.2', 'x', '', ' ']) expect(() => parseLineage(bad)).toThrow(`--lineage must be a number in [0, 0.99] (e.g. 0.9), got '${bad}'`);
   });
 

@@ -50,7 +50,8 @@ describe('mocon track --scene', () => {
     const out = join(dir, 'bad-name.npz');
     const r = track(out, 'staircase');
     expect(r.status).toBe(1);
-    expect(r.stderr).toBe("mocon: error: --scene must be one of stairs, box, slope or a .obj/.glb/.gltf file, got 'staircase'\n");
+    // after the lines that say how the motion was read, the error as the last line
+    expect(r.stderr).toMatch(/\nmocon: error: --scene must be one of stairs, box, slope or a \.obj\/\.glb\/\.gltf file, got 'staircase'\n$/);
     expect(existsSync(out)).toBe(false);
   });
 

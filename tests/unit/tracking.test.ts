@@ -236,7 +236,8 @@ describe('mocon track (CLI)', () => {
     const failed = await run('node', [cli, 'track', boxing, '--out', join(dir, 'fell.npz'), '--samples', '20', '--saved', '2', '--frames', '0:60', '--workers', '2', '--quiet', '--no-prior', '--mode', 'paper', '--floor', 'lowest'])
       .then(() => null, (e: { code: number; stderr: string }) => e);
     expect(failed?.code).toBe(3);
-    expect(failed?.stderr).toMatch(/^failed at frame \d+: the pelvis fell over 0.35 m below the input's: 61 frames \| frames given up: [\d, …]+ \(fell at \d+\) \|/m);
+    // off track before it fell: the success rule's first failing frame, then the frames the tracker gave up and where it fell
+    expect(failed?.stderr).toMatch(/^failed at frame \d+: off track: .*: 61 frames \| frames given up: [\d, …]+ \(fell at \d+\) \|/m);
     // a paper-mode run that fell is pointed to the robust mode
     expect(failed?.stderr).toMatch(/^hint: the robust mode \(400 saved states, .*without a fall in 10 of 10 seeds: --mode robust$/m);
     // the raw file is grounded by its last frames, where the boxer lies on
