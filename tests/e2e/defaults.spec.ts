@@ -104,3 +104,18 @@ test('a version-1 link reproduces its old run (paper mode, ρ 0, lowest floor); 
     await expect(fresh.locator('#track-floor')).toHaveValue('lowest');
   });
 });
+
+test('the floor select moves the ghost: the reference is read again on the rule picked', async ({ page }) => {
+  const problems = watchProblems(page);
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await expect(page.locator('#reference-hash')).toHaveText(/^[0-9a-f]{64}$/);
+  const contact = (await page.locator('#reference-hash').textContent())!;
+  await page.selectOption('#track-floor', 'lowest');
+  await expect(page.locator('#reference-hash')).not.toHaveText(contact, { timeout: 20_000 });
+  await expect(page.locator('#reference-hash')).toHaveText(/^[0-9a-f]{64}$/);
+  expect(linkFields(await page.locator('#share-url').inputValue())).toMatchObject({ floor: 'lowest' });
+  await page.selectOption('#track-floor', 'contact');
+  await expect(page.locator('#reference-hash')).toHaveText(contact, { timeout: 20_000 });
+  expect(problems).toEqual([]);
+});

@@ -241,6 +241,8 @@ function loadMotion(source: MotionSource, then: (() => void) | null = null): voi
   pendingSource = source;
 }
 let pendingSource: MotionSource | null = null;
+// The ghost stands where the run will put the reference: a floor rule picked reads the motion again on it.
+$('track-floor').addEventListener('change', () => loadMotion(pendingSource ?? current.source, afterLoad));
 
 // A scene is asked of the tracker worker (it parses meshes and builds the
 // scene in the core); only a built scene replaces the current one, then the
