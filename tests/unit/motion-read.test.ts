@@ -87,6 +87,17 @@ describe('plausibility at load', () => {
   });
 });
 
+describe('a rig that cannot be mapped', () => {
+  it('is an error naming the missing joints and the joints the file has', () => {
+    const torso = ['HIERARCHY', 'ROOT Hips', '{', 'OFFSET 0 0 0', 'CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation',
+      'JOINT Spine', '{', 'OFFSET 0 20 0', 'CHANNELS 3 Zrotation Xrotation Yrotation',
+      'JOINT Head', '{', 'OFFSET 0 30 0', 'CHANNELS 3 Zrotation Xrotation Yrotation', 'End Site', '{', 'OFFSET 0 10 0', '}', '}', '}', '}',
+      'MOTION', 'Frames: 2', 'Frame Time: 0.0333333', '0 90 0 0 0 0 0 0 0 0 0 0', '0 90 0 0 0 0 0 0 0 0 0 0'].join('\n');
+    expect(() => readMotion(new TextEncoder().encode(torso), 'torso.bvh')).toThrow(
+      /^torso\.bvh: joints: expected a human skeleton \(pelvis, head\/neck, left_hip, .*\(no joint found for left_hip, right_hip, left_knee, right_knee, left_ankle, right_ankle, left_shoulder, right_shoulder; the file has Hips, Spine, Head\)$/);
+  });
+});
+
 describe('read options of the CLI (track, batch, refine, convert)', () => {
   it('checked in one place', () => {
     expect(() => readOptions({ bvhUp: 'up' })).toThrow(/--bvh-up must be one of x, y, z, -x, -y, -z, got 'up'/);

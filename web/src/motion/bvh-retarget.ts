@@ -118,6 +118,24 @@ function heuristicTargets(bvh: BvhFile, targets: (Target | null)[], used: Set<nu
   if (!targets[0] && !used.has(0)) { targets[0] = { from: 0, to: -1, t: 0 }; used.add(0); }
 }
 
+/**
+ * The joints a person cannot be read without (a limb or the head left at
+ * rest would be followed as if the actor held it so): a clear error naming
+ * the ones missing and the joints the file has.
+ */
+const REQUIRED: (string | string[])[] = [
+  'pelvis', ['head', 'neck'], 'left_hip', 'right_hip', 'left_knee', 'right_knee', 'left_ankle', 'right_ankle', 'left_shoulder', 'right_shoulder',
+];
+
+function requireBody(bvh: BvhFile, targets: readonly (Target | null)[]): void {
+  const has = (n: string) => targets[SMPL_NAMES.indexOf(n)] !== null;
+  const missing = REQUIRED.filter((r) => !(Array.isArray(r) ? r.some(has) : has(r))).map((r) => (Array.isArray(r) ? r.join(' or ') : r));
+  if (!missing.length) return;
+  const names = bvh.joints.map((j) => j.name);
+  throw new MotionFormatError(bvh.file, 'joints', `a human skeleton (${REQUIRED.map((r) => (Array.isArray(r) ? r.join('/') : r)).join(', ')})`,
+    `no joint found for ${missing.join(', ')}; the file has ${names.slice(0, 40).join(', ')}${names.length > 40 ? `, … (${names.length})` : ''}`);
+}
+
 function targetPoint(tg: Target, positions: readonly Vec3[]): Vec3 {
   const a = positions[tg.from];
   if (tg.to < 0) return a;
@@ -153,6 +171,7 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
   const used = new Set(targets.flatMap((t) => (t ? [t.from] : [])));
   heuristicTargets(bvh, targets, used);
   if (bestName !== 'heuristic' && targets.filter(Boolean).length > bestCount) bestName += '+heuristic';
+  requireBody(bvh, targets);
 
   // 2. Axes. Up from the motion: the axis the head stands above the feet along
   // in most frames (bvh-axes.ts). Left from the rest pose's hips (or shoulders),
