@@ -5,9 +5,10 @@
 // rule, gives `mocon track demo --frames 0:89`'s result hash (no other
 // options: the CLI's defaults are the page's), and its metrics table shows
 // the numbers of the CLI's --json summary, formatted as the table formats
-// them. A version-1 link keeps the meaning its absent fields had (paper
-// mode, ρ 0, the floor at the lowest point) and reproduces its old run; the
-// link the page then writes is version 2 and names every setting.
+// them. A version-1 link keeps the meaning its absent fields had (the prior
+// on, this build having one, the paper mode, ρ 0, the floor at the lowest
+// point) and reproduces its old run; the link the page then writes is
+// version 2 and names every setting. Picking a floor rule moves the ghost.
 import { expect, test, type Page } from '@playwright/test';
 
 import { fmt } from '../../web/src/ui/dom';
@@ -103,6 +104,20 @@ test('a version-1 link reproduces its old run (paper mode, ρ 0, lowest floor); 
     await expect(fresh.locator('#track-mode')).toHaveValue('paper');
     await expect(fresh.locator('#track-floor')).toHaveValue('lowest');
   });
+});
+
+test('a version-1 link without prior= samples the learned prior, as it did when written (the build has one)', async ({ page }) => {
+  test.setTimeout(300_000);
+  const expected = cliDemoRun(['--samples', '48', '--saved', '6', '--seed', '11', '--frames', '0:5', '--prior', '--mode', 'paper', '--lineage', '0', '--floor', 'lowest']);
+  expect(expected.sampling).toMatch(/prior/);
+  const problems = watchProblems(page);
+  await page.goto('/#v=1&src=demo&samples=48&saved=6&seed=11&frames=0:5&run=1');
+  await expect(page.locator('#track-prior')).toBeChecked();
+  await expect(page.locator('#track-lineage')).toHaveValue('0');
+  await expect(page.locator('#track-mode')).toHaveValue('paper');
+  await expectResultHash(page, expected.resultHash);
+  expect(linkFields(await page.locator('#share-url').inputValue())).toMatchObject({ v: '2', prior: '1', lineage: '0', mode: 'paper', floor: 'lowest' });
+  expect(problems).toEqual([]);
 });
 
 test('the floor select moves the ghost: the reference is read again on the rule picked', async ({ page }) => {
