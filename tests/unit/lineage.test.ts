@@ -145,7 +145,7 @@ describe('lineage: mocon track --lineage', () => {
     expect(trackSettings({ samples: '1000', seed: '1', lineage: '0.5' }, 1).settings.lineage).toBe(0.5);
     expect(trackSettings({ samples: '1000', seed: '1' }, 1).settings.lineage).toBe(DEFAULT_LINEAGE);
     expect(trackSettings({ samples: '1000', seed: '1' }, 1, false).settings.lineage).toBe(0);
-    for (const bad of ['1', '-0.2', 'x', '', ' ']) expect(() => parseLineage(bad)).toThrow(`--lineage must be a number in [0, 0.99] (e.g. 0.9), got '${bad}'`);
+    for (const bad of ['1', '-0.2', 'x', '', ' ']) expect(() => parseLineage(bad)).toThrow(`--lineage: must be a number in [0, 0.99], got '${bad}'`);
   });
 
   it('tracks with it under Gaussian sampling and says so; beside the prior it is an error that writes nothing', async () => {

@@ -220,13 +220,13 @@ describe('pseudo-gt bad input', () => {
   const out = tmp('bad');
   it.each([
     [{ shard: '2/2' }, /--shard 2\/2: i must be in \[0, 1\]/],
-    [{ generations: '0' }, /--generations must be an integer in \[1, 10000\], got '0'/],
-    [{ population: '1' }, /--population must be an integer in \[2, 4096\]/],
-    [{ pairsPerShard: 'many' }, /--pairs-per-shard must be an integer/],
-    [{ sigma0: '0' }, /--sigma0 must be a number in \(0, 10\]/],
-    [{ noise: '-1' }, /--noise must be a number in \[0, 100\]/],
+    [{ generations: '0' }, /--generations: must be an integer in \[1, 10000\], got '0'/],
+    [{ population: '1' }, /--population: must be an integer in \[2, 4096\]/],
+    [{ pairsPerShard: 'many' }, /--pairs-per-shard: must be an integer/],
+    [{ sigma0: '0' }, /--sigma0: must be a number in \(0, 10\]/],
+    [{ noise: '-1' }, /--noise: must be a number in \[0, 100\]/],
     [{ frames: '5:3' }, /--frames: B must be greater than A/],
-    [{ workers: '0' }, /--workers must be an integer in \[1, 64\]/],
+    [{ workers: '0' }, /--workers: must be an integer in \[1, 64\]/],
   ])('rejects %o', async (extra, message) => {
     await expect(run(out, extra)).rejects.toThrow(message);
     expect(existsSync(out) ? npzFiles(out) : []).toEqual([]);

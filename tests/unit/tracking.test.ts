@@ -249,7 +249,7 @@ describe('mocon track (CLI)', () => {
     for (const [args, msg] of [
       [['--frames', '9:3'], /--frames: B must be greater than A/],
       [['--samples', '10', '--saved', '20'], /--saved \(20\) cannot exceed --samples \(10\)/],
-      [['--workers', '0'], /--workers must be an integer/],
+      [['--workers', '0'], /--workers: must be an integer/],
       [['--mode', 'fast'], /--mode: one of paper, robust expected, got 'fast'/],
       [['--mode', 'robust', '--samples', '100'], /--saved \(400\) cannot exceed --samples \(100\)/],
     ] as const) {

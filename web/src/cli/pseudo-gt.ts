@@ -22,25 +22,15 @@ import { SamplerPool } from '../tracking/pool';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { DEFAULT_WEIGHTS } from '../tracking/tracker';
 import { parseFrames } from './track';
+import { intIn, numberIn } from '../fields';
 
 export interface PseudoGtOptions {
   out: string; pairsPerShard: string; mirror?: boolean; seed: string; shard?: string; workers?: string; frames?: string;
   generations: string; population: string; sigma0: string; noise: string; quiet?: boolean;
 }
 
-function int(name: string, v: string, min: number, max: number): number {
-  const n = Number(v);
-  if (!Number.isInteger(n) || n < min || n > max) throw new Error(`--${name} must be an integer in [${min}, ${max}], got '${v}'`);
-  return n;
-}
-
-function real(name: string, v: string, min: number, max: number, open = false): number {
-  const n = Number(v);
-  if (v.trim() === '' || !Number.isFinite(n) || n > max || (open ? n <= min : n < min)) {
-    throw new Error(`--${name} must be a number in ${open ? '(' : '['}${min}, ${max}], got '${v}'`);
-  }
-  return n;
-}
+const int = (name: string, v: string, min: number, max: number): number => intIn(`--${name}`, v, min, max);
+const real = (name: string, v: string, min: number, max: number, open = false): number => numberIn(`--${name}`, v, min, max, open);
 
 /** The settings of the options, checked. */
 export function pseudoGtSettings(o: PseudoGtOptions): { settings: PseudoGtSettings; workers: number } {

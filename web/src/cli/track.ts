@@ -7,6 +7,7 @@ import { basename, resolve } from 'node:path';
 import { SingleBar } from 'cli-progress';
 import type { Command } from 'commander';
 
+import { frameRange, intIn, numberIn } from '../fields';
 import { withGracefulStop } from './interrupt';
 import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
@@ -56,30 +57,13 @@ export interface TrackOptions extends MotionCliOptions {
   lineage?: string;
 }
 
-function int(name: string, v: string, min: number, max: number): number {
-  const n = Number(v);
-  if (!Number.isInteger(n) || n < min || n > max) throw new Error(`--${name} must be an integer in [${min}, ${max}], got '${v}'`);
-  return n;
-}
-
 /** --lineage: ρ in [0, MAX_LINEAGE]; absent: `absent`. */
-export function parseLineage(v: string | undefined, absent = 0): number {
-  if (v === undefined) return absent;
-  const n = Number(v);
-  if (v.trim() === '' || !(n >= 0 && n <= MAX_LINEAGE)) throw new Error(`--lineage must be a number in [0, ${MAX_LINEAGE}] (e.g. 0.9), got '${v}'`);
-  return n;
-}
+export const parseLineage = (v: string | undefined, absent = 0): number => (v === undefined ? absent : numberIn('--lineage', v, 0, MAX_LINEAGE));
 
-/** "A:B" → [A, B] (inclusive; either side may be empty). */
-export function parseFrames(v: string | undefined): [number, number] {
-  if (v === undefined) return [0, Infinity];
-  const m = /^(\d*):(\d*)$/.exec(v);
-  if (!m) throw new Error(`--frames must look like A:B (e.g. 0:299), got '${v}'`);
-  const a = m[1] ? Number(m[1]) : 0;
-  const b = m[2] ? Number(m[2]) : Infinity;
-  if (!(b > a)) throw new Error(`--frames: B must be greater than A, got '${v}'`);
-  return [a, b];
-}
+/** --frames "A:B" → [A, B] (inclusive; either side may be empty); absent: every frame. */
+export const parseFrames = (v: string | undefined): [number, number] => (v === undefined ? [0, Infinity] : frameRange('--frames', v, { openEnds: true }));
+
+const int = (name: string, v: string, min: number, max: number): number => intIn(`--${name}`, v, min, max);
 
 /**
  * The tracker settings, control mode and worker count of track options,

@@ -10,6 +10,7 @@
 import { DEFAULT_MODE, MODES, isModeName, modeSummary, unknownMode, type ModeName } from '../tracking/modes';
 import { DEFAULT_FLOOR, FLOOR_RULES, isFloorRule, type FloorRule } from '../tracking/reference';
 import { DEFAULT_LINEAGE, MAX_LINEAGE } from '../tracking/tracker';
+import { FieldError, frameRange, intIn, numberIn } from '../fields';
 import { input, select } from './dom';
 
 export interface Settings {
@@ -53,37 +54,11 @@ export const CURRENT_ABSENT: AbsentSettings = { prior: false, mode: DEFAULT_MODE
  */
 export const legacyAbsent = (priorAvailable: boolean): AbsentSettings => ({ prior: priorAvailable, mode: 'paper', lineage: 0, floor: 'lowest' });
 
-export class SettingsError extends Error {
-  constructor(readonly field: string, message: string) {
-    super(`${field}: ${message}`);
-    this.name = 'SettingsError';
-  }
-}
+const int = intIn;
+const fraction = (field: string, v: string, max: number): number => numberIn(field, v, 0, max);
 
-function int(field: string, v: string, min: number, max: number): number {
-  const n = Number(v.trim());
-  if (v.trim() === '' || !Number.isInteger(n) || n < min || n > max) {
-    throw new SettingsError(field, `must be an integer in [${min}, ${max}], got '${v}'`);
-  }
-  return n;
-}
-
-function fraction(field: string, v: string, max: number): number {
-  const n = Number(v.trim());
-  if (v.trim() === '' || !(n >= 0 && n <= max)) throw new SettingsError(field, `must be a number in [0, ${max}], got '${v}'`);
-  return n;
-}
-
-/** "A:B", inclusive, B > A. */
-export function parseFrameRange(field: string, v: string): [number, number] {
-  const m = /^\s*(\d+)\s*:\s*(\d+)\s*$/.exec(v);
-  if (!m) throw new SettingsError(field, `must look like A:B (e.g. 0:89), got '${v}'`);
-  const a = Number(m[1]);
-  const b = Number(m[2]);
-  if (!(b > a)) throw new SettingsError(field, `B must be greater than A, got '${v}'`);
-  if (b > 10_000_000) throw new SettingsError(field, `B must be at most 10000000, got '${v}'`);
-  return [a, b];
-}
+/** "A:B", inclusive, B > A (fields.ts frameRange, with the app's example). */
+export const parseFrameRange = (field: string, v: string): [number, number] => frameRange(field, v, { example: '0:89' });
 
 /**
  * What a form or a link gives; prior and refine: '1', '0', or null; mode: a
@@ -106,21 +81,21 @@ export interface RawSettings {
 export function validateSettings(raw: RawSettings, priorAvailable: boolean, prefix = '', absent: AbsentSettings = CURRENT_ABSENT): Settings {
   const samples = int(`${prefix}samples`, raw.samples, 1, 1_000_000);
   const saved = int(`${prefix}saved`, raw.saved, 1, 4096);
-  if (saved > samples) throw new SettingsError(`${prefix}saved`, `(${saved}) cannot exceed samples (${samples})`);
+  if (saved > samples) throw new FieldError(`${prefix}saved`, `(${saved}) cannot exceed samples (${samples})`);
   const seed = int(`${prefix}seed`, raw.seed, 0, 2 ** 31 - 1);
   const [first, last] = parseFrameRange(`${prefix}frames`, raw.frames);
-  if (raw.prior !== null && raw.prior !== '0' && raw.prior !== '1') throw new SettingsError(`${prefix}prior`, `0 or 1 expected, got '${raw.prior}'`);
+  if (raw.prior !== null && raw.prior !== '0' && raw.prior !== '1') throw new FieldError(`${prefix}prior`, `0 or 1 expected, got '${raw.prior}'`);
   const prior = raw.prior === null ? absent.prior : raw.prior === '1';
   if (prior && !priorAvailable) {
-    throw new SettingsError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
+    throw new FieldError(`${prefix}prior`, 'the learned prior is asked for, but this build has none (models/prior.onnx); its run cannot be reproduced here');
   }
-  if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new SettingsError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
-  if (raw.mode !== null && !isModeName(raw.mode)) throw new SettingsError(`${prefix}mode`, unknownMode(raw.mode));
+  if (raw.refine !== null && raw.refine !== '0' && raw.refine !== '1') throw new FieldError(`${prefix}refine`, `0 or 1 expected, got '${raw.refine}'`);
+  if (raw.mode !== null && !isModeName(raw.mode)) throw new FieldError(`${prefix}mode`, unknownMode(raw.mode));
   const lineage = raw.lineage === null ? (prior ? 0 : absent.lineage) : fraction(`${prefix}lineage`, raw.lineage, MAX_LINEAGE);
   if (lineage > 0 && prior) {
-    throw new SettingsError(`${prefix}lineage`, 'applies to Gaussian sampling: switch the prior off (it was trained on offsets drawn afresh each frame), or set 0');
+    throw new FieldError(`${prefix}lineage`, 'applies to Gaussian sampling: switch the prior off (it was trained on offsets drawn afresh each frame), or set 0');
   }
-  if (raw.floor !== null && !isFloorRule(raw.floor)) throw new SettingsError(`${prefix}floor`, `one of ${FLOOR_RULES.join(', ')} expected, got '${raw.floor}'`);
+  if (raw.floor !== null && !isFloorRule(raw.floor)) throw new FieldError(`${prefix}floor`, `one of ${FLOOR_RULES.join(', ')} expected, got '${raw.floor}'`);
   return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? absent.mode, lineage, floor: raw.floor ?? absent.floor };
 }
 
@@ -167,7 +142,7 @@ export class SettingsForm {
     if (isModeName(mode)) this.fields.mode.title = modeSummary(mode, MODES[mode].saved);
   }
 
-  /** The validated settings; throws SettingsError naming the field. */
+  /** The validated settings; throws FieldError naming the field. */
   read(): Settings {
     const f = this.fields;
     return validateSettings({
