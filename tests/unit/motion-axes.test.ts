@@ -51,6 +51,22 @@ describe('up axis from the motion', () => {
     expect(maxAbsDiff(canonical(m), upright)).toBeLessThan(1e-5);
   });
 
+  it('a rig named as common public datasets name theirs (Hips, LeftUpLeg, LeftToe, …), rest along +x, cm: y-up, cm, every body joint mapped', () => {
+    const names: Record<string, string> = {
+      pelvis: 'Hips', spine1: 'Spine', spine2: 'Spine1', spine3: 'Spine2', neck: 'Neck', head: 'Head',
+      ...Object.fromEntries((['left', 'right'] as const).flatMap((side) => {
+        const S = side === 'left' ? 'Left' : 'Right';
+        return [['hip', 'UpLeg'], ['knee', 'Leg'], ['ankle', 'Foot'], ['foot', 'Toe'], ['collar', 'Shoulder'], ['shoulder', 'Arm'],
+          ['elbow', 'ForeArm'], ['wrist', 'Hand'], ['hand', 'HandEnd']].map(([a, b]) => [`${side}_${a}`, `${S}${b}`]);
+      })),
+    };
+    const text = rigBvh(motion, restTo('x')).replace(/(ROOT|JOINT) (\w+)/g, (_, kw, n) => `${kw} ${names[n]}`);
+    const m = readBvh(text, 'dataset.bvh');
+    expect(m.meta.retarget).toMatchObject({ upAxis: 'y', units: 'cm' });
+    expect(m.meta.retarget!.unmapped).toEqual([]);
+    expect(maxAbsDiff(canonical(m), upright)).toBeLessThan(1e-5);
+  });
+
   it('a given up axis is taken as given', () => {
     const m = readBvh(rigBvh(motion, restTo('x')), 'x.bvh', { upAxis: 'y', units: 'cm' });
     expect(m.meta.retarget).toMatchObject({ upAxis: 'y', upReason: 'given', units: 'cm', unitsReason: 'given' });
