@@ -217,7 +217,11 @@ void body_xml(const BuildInput& in, int j, int depth, std::string* out) {
   const double mass = j == kPelvis ? in.pelvis_mass : link->mass;
   *out += pad + "  <inertial pos=\"" + vec(sh.centre()) + "\" mass=\"" + num(mass) + "\" diaginertia=\"" +
           num(kLinkInertia) + " " + num(kLinkInertia) + " " + num(kLinkInertia) + "\"/>\n";
-  *out += pad + "  " + shape_xml(sh) + "\n";
+  std::string geom = shape_xml(sh);
+  // contype 0: no contact with another geom of contype 0 (the body's), still
+  // with the world's (contype 1 against our conaffinity 1)
+  if (!in.opt.self_contacts) geom.insert(std::string("<geom ").size(), "contype=\"0\" ");
+  *out += pad + "  " + geom + "\n";
   for (int c = 0; c < kSmplJoints; c++) {
     if (kSmplParents[c] != j) continue;
     if (is_body(c)) {
@@ -239,8 +243,13 @@ std::string make_mjcf(const BuildInput& in, double root_height) {
   // PGS, as PyBullet's sequential-impulse solver is, with Table 2's 10
   // iterations: 1.65-1.95x the sampler's throughput of Newton, tracking within the
   // spread between seeds (docs/character.md).
-  x += "  <option timestep=\"" + num(1.0 / (240.0 * o.substeps)) +
-       "\" gravity=\"0 0 -9.81\" iterations=\"10\" solver=\"PGS\" integrator=\"Euler\"/>\n";
+  // the tolerance is written only when it is not MuJoCo's default, so the
+  // default character's MJCF (and the run keys made from it) stay as they were
+  const CharacterOptions defaults;
+  const std::string tolerance =
+      o.solver_tolerance == defaults.solver_tolerance ? "" : " tolerance=\"" + num(o.solver_tolerance) + "\"";
+  x += "  <option timestep=\"" + num(1.0 / (240.0 * o.substeps)) + "\" gravity=\"0 0 -9.81\" iterations=\"" +
+       std::to_string(o.solver_iterations) + "\"" + tolerance + " solver=\"PGS\" integrator=\"Euler\"/>\n";
   x += "  <default><geom condim=\"" + std::string(rolling ? "6" : "3") + "\" friction=\"" + num(o.friction) +
        " 0.005 " + num(rolling ? o.rolling_friction : 0.0001) + "\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.6 0.4 1\"/></default>\n";
   if (o.scene) x += scene_assets_xml(*o.scene);
@@ -370,9 +379,10 @@ std::unique_ptr<Character> build_character(const Skeleton& skeleton, const Chara
     return nullptr;
   }
   if (!(options.total_mass > 0) || !(options.friction >= 0) || !(options.rolling_friction >= 0) ||
-      options.substeps < 1 || options.substeps > 16 || !(options.gain_scale > 0 && options.gain_scale <= 10)) {
+      options.substeps < 1 || options.substeps > 16 || !(options.gain_scale > 0 && options.gain_scale <= 10) ||
+      options.solver_iterations < 1 || options.solver_iterations > 1000 || !(options.solver_tolerance >= 0)) {
     *error = "character options: total_mass > 0, friction >= 0, rolling_friction >= 0, substeps 1..16, "
-             "gain_scale in (0, 10] expected";
+             "gain_scale in (0, 10], solver_iterations 1..1000, solver_tolerance >= 0 expected";
     return nullptr;
   }
   auto ch = std::make_unique<Character>();

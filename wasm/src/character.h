@@ -30,6 +30,9 @@ struct CharacterOptions {
   bool implicit_damping = true;   // Kd as joint damping, integrated implicitly
   double gain_scale = 1.0;        // multiplies Table 1's Kp and Kd (not the force limits)
   bool target_velocity = true;    // sampler: Kd acts on the velocity error against the reference's
+  int solver_iterations = 10;     // PGS iterations per MuJoCo step (Table 2 NumSolverIterations)
+  double solver_tolerance = 1e-8; // PGS stops early below this improvement (MuJoCo's default)
+  bool self_contacts = true;      // false: the body's geoms touch only the world's (floor, scene)
   std::shared_ptr<const Scene> scene;  // world geoms; none: the flat ground plane at z = 0
 };
 

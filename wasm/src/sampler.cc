@@ -1,7 +1,9 @@
 #include "sampler.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "cmaes.h"
@@ -54,6 +56,10 @@ void geoms_of_body(const mjModel* m, const char* body, std::vector<int>* out) {
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
+mjtNum seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 }  // namespace
 
 Sampler::Sampler(const Character& ch, int max_starts, int max_keep)
@@ -74,6 +80,8 @@ Sampler::Sampler(const Character& ch, int max_starts, int max_keep)
   targets_.assign(4 * kMovableJoints, 0.0);
   torques_.assign(3 * kMovableJoints, 0.0);
   terms_.assign(5, 0.0);
+  slots_.assign((size_t)max_keep * record_size(), 0.0);
+  order_.assign(max_keep, 0);
   ref_.qpos.assign(m_->nq, 0.0);
   ref_.qvel.assign(m_->nv, 0.0);
   geoms_of_body(m_, kSmplNames[kLeftAnkle], &left_foot_geoms_);
@@ -134,6 +142,34 @@ bool Sampler::SetStarts(int k, const double* states, const double* mean, const d
   return true;
 }
 
+void Sampler::SetProfile(SamplerProfile* p) {
+  profile_ = p;
+  if (p) p->self_pairs.assign((size_t)m_->nbody * m_->nbody, 0);
+  mjcb_time = p ? seconds_now : nullptr;
+  std::memset(d_->timer, 0, sizeof(d_->timer));
+  lap_ = p ? seconds_now() : 0;
+}
+
+void Sampler::Lap(double SamplerProfile::*field) {
+  if (!profile_) return;
+  const double now = seconds_now();
+  profile_->*field += now - lap_;
+  lap_ = now;
+}
+
+void Sampler::CountContacts() {
+  for (int c = 0; c < d_->ncon; c++) {
+    int b1 = m_->geom_bodyid[d_->contact[c].geom1], b2 = m_->geom_bodyid[d_->contact[c].geom2];
+    if (b1 == 0 || b2 == 0) {
+      profile_->world_contacts++;
+      continue;
+    }
+    profile_->self_contacts++;
+    profile_->self_pairs[(size_t)std::min(b1, b2) * m_->nbody + std::max(b1, b2)]++;
+  }
+  lap_ = seconds_now();  // not a phase of the sampler
+}
+
 double Sampler::Rollout(uint64_t seed, int frame, int sample, double* offset) {
   const int start = sample % starts_;
   const int dof = 3 * kMovableJoints;
@@ -150,19 +186,28 @@ double Sampler::Simulate(int start, const double* offset) {
   // offset rotation of each joint, composed on the right of the reference
   double off_quat[4 * kMovableJoints];
   pd_targets_from_axis_angle(offset, off_quat);
+  Lap(&SamplerProfile::draw);
 
   state_to_data(m_, start_states_.data() + (size_t)start * state_size_, d_);
   const int unstable_before = instability_count(d_);
+  Lap(&SamplerProfile::load);
+  // pd_control_step, with the PD and the stepping timed apart
   for (int step = 0; step < kControlStepsPerFrame; step++) {
     const double* ref = step_quats_.data() + (size_t)step * kMovableJoints * 4;
     for (int j = 0; j < kMovableJoints; j++) mju_mulQuat(targets_.data() + 4 * j, ref + 4 * j, off_quat + 4 * j);
-    pd_control_step(m_, d_, pd_.data(), targets_.data(), implicit_damping_, substeps_, torques_.data(),
-                    target_velocity_ ? ref_.qvel.data() : nullptr);
+    pd_apply(m_, d_, pd_.data(), targets_.data(), implicit_damping_, torques_.data(),
+             target_velocity_ ? ref_.qvel.data() : nullptr);
+    Lap(&SamplerProfile::pd);
+    for (int s = 0; s < substeps_; s++) mj_step(m_, d_);
+    Lap(&SamplerProfile::step);
   }
-  if (instability_count(d_) != unstable_before || !all_finite(d_->qpos, m_->nq)) {
-    return std::numeric_limits<double>::infinity();
+  double cost = std::numeric_limits<double>::infinity();
+  if (instability_count(d_) == unstable_before && all_finite(d_->qpos, m_->nq)) {
+    cost = cost_.Score(m_, d_, ref_, weights, terms_.data());
   }
-  return cost_.Score(m_, d_, ref_, weights, terms_.data());
+  Lap(&SamplerProfile::cost);
+  if (profile_) CountContacts();
+  return cost;
 }
 
 void Sampler::WriteRecord(int sample, int start, double cost, const double* offset, double* rec) {
@@ -189,23 +234,38 @@ void Sampler::WriteRecord(int sample, int start, double cost, const double* offs
 
 int Sampler::Run(uint64_t seed, int frame, int first, int count, int keep, double* costs, double* records) {
   keep = std::min(std::max(keep, 0), max_keep_);
-  const int rs = record_size();
+  const size_t rs = record_size();
+  // The best `keep` so far: records in slots, their order by cost in
+  // order_[0 .. kept). Inserting moves slot numbers, not records (K = 400
+  // records of 2.4 kB each would be shifted otherwise).
   int kept = 0;
+  Lap(&SamplerProfile::keep);
   for (int i = 0; i < count; i++) {
     const int sample = first + i;
     const double cost = Rollout(seed, frame, sample, offset_.data());
     costs[i] = cost;
-    if (keep == 0 || !std::isfinite(cost)) continue;
-    // insertion into the sorted best-`keep` list; ties keep the lower id
-    int pos = kept;
-    while (pos > 0 && records[(size_t)(pos - 1) * rs + 2] > cost) pos--;
-    if (pos >= keep) continue;
-    const int last = std::min(kept, keep - 1);
-    for (int r = last; r > pos; r--) {
-      std::copy(records + (size_t)(r - 1) * rs, records + (size_t)r * rs, records + (size_t)r * rs);
+    if (keep > 0 && std::isfinite(cost)) {
+      // ties keep the lower id
+      int pos = kept;
+      while (pos > 0 && slots_[order_[pos - 1] * rs + 2] > cost) pos--;
+      if (pos < keep) {
+        // a new slot while there is room, else the worst one's
+        const size_t slot = kept < keep ? (size_t)kept : order_[keep - 1];
+        for (int r = std::min(kept, keep - 1); r > pos; r--) order_[r] = order_[r - 1];
+        order_[pos] = slot;
+        WriteRecord(sample, sample % starts_, cost, offset_.data(), slots_.data() + slot * rs);
+        kept = std::min(kept + 1, keep);
+      }
     }
-    WriteRecord(sample, sample % starts_, cost, offset_.data(), records + (size_t)pos * rs);
-    kept = std::min(kept + 1, keep);
+    Lap(&SamplerProfile::keep);
+  }
+  for (int r = 0; r < kept; r++) {
+    const double* rec = slots_.data() + order_[r] * rs;
+    std::copy(rec, rec + rs, records + r * rs);
+  }
+  if (profile_) {
+    profile_->samples += count;
+    for (int t = 0; t < mjNTIMER; t++) profile_->mujoco[t] = d_->timer[t].duration;
   }
   return kept;
 }

@@ -31,6 +31,25 @@ constexpr int kControlStepsPerFrame = 8;  // 240 Hz control / 30 Hz frames
 //   [113 ..)      end state (mc_sim state layout)
 constexpr int kRecordHeader = 113;
 
+// Where the time of Run goes, summed over its samples while a profile is set
+// (the benchmark's profile; none by default, and then each phase boundary
+// costs one test of a null pointer). Seconds.
+struct SamplerProfile {
+  long samples = 0;
+  double draw = 0;  // offsets: counter-based normals, clamping, axis-angle to quaternions
+  double load = 0;  // the start state into mjData
+  double pd = 0;    // PD targets and torques of the control steps
+  double step = 0;  // mj_step
+  double cost = 0;  // instability check and tracking cost
+  double keep = 0;  // records and the sorted best-`keep` list
+  // MuJoCo's own phase timers (mjTIMER_*) over the same steps, through mjcb_time
+  double mujoco[mjNTIMER] = {};
+  // contacts at the end of each sample, with the world's geoms and between
+  // the character's bodies; self_pairs[b1 * nbody + b2] (b1 < b2) by body pair
+  long world_contacts = 0, self_contacts = 0;
+  std::vector<long> self_pairs;
+};
+
 class Sampler {
  public:
   // max_starts / max_keep bound the buffers allocated here.
@@ -72,7 +91,15 @@ class Sampler {
 
   CostWeights weights;
 
+  // Starts adding Run's phase times into *p (MuJoCo's timers too: this sets
+  // the process-wide mjcb_time); nullptr stops. Benchmarks only.
+  void SetProfile(SamplerProfile* p);
+
  private:
+  // Adds the time since the previous lap to a field of the profile, if any.
+  void Lap(double SamplerProfile::*field);
+  void CountContacts();
+
   double Rollout(uint64_t seed, int frame, int sample, double* offset);
   // Simulates one frame from start state `start` with a given (in-bounds) offset.
   double Simulate(int start, const double* offset);
@@ -97,7 +124,12 @@ class Sampler {
   // per sample scratch
   std::vector<double> offset_, targets_, torques_, terms_;
   std::vector<int> left_foot_geoms_, right_foot_geoms_;
+  // Run's best-`keep` list: max_keep records, and their order by cost
+  std::vector<double> slots_;
+  std::vector<size_t> order_;
   std::vector<double> lower_, upper_;  // Table 3 bounds, 51 each
+  SamplerProfile* profile_ = nullptr;
+  double lap_ = 0;
 };
 
 // Copies a flat state (mc_sim layout) into d / out of d.

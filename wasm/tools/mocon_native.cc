@@ -16,12 +16,18 @@
 //   mocon_native sdf-bench MESH.bin RES MARGIN
 //                                           scene SDF build time and memory (MESH.bin as
 //                                           written by scripts/bench-sdf.ts)
+//   mocon_native sampler-profile FRAME.bin [--substeps N] [--iterations N] [--tolerance X]
+//                                [--no-self-contacts] [--rounds N]
+//                                           samples/s and where a sample's time goes on one
+//                                           frame of real tracking (FRAME.bin as written by
+//                                           scripts/bench.ts --profile), character options varied
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -29,6 +35,7 @@
 
 #include "mocon.h"
 #include "../src/cmaes.h"
+#include "../src/sampler.h"
 
 namespace {
 
@@ -49,17 +56,24 @@ bool read_file(const char* path, std::string* out) {
   return true;
 }
 
+// CPU time of this process, s: on a machine shared with other work the wall
+// clock counts the time others had the core, this does not
+double cpu_seconds() { return (double)std::clock() / CLOCKS_PER_SEC; }
+
 int bench(mc_sim* sim, int steps) {
   mc_sim_step(sim, 100);  // warm caches and the solver's warm start
   mc_sim_reset(sim);
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
   int resets = 0;
   for (int done = 0; done < steps; done += 1000) {
     if (mc_sim_step(sim, 1000) != 0) resets++;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("{\"steps\":%d,\"seconds\":%.6f,\"steps_per_second\":%.1f,\"unstable\":%d}\n",
-              steps, s, steps / s, resets);
+  const double cpu = cpu_seconds() - c0;
+  std::printf("{\"steps\":%d,\"seconds\":%.6f,\"steps_per_second\":%.1f,\"cpu_seconds\":%.6f,"
+              "\"steps_per_cpu_second\":%.1f,\"unstable\":%d}\n",
+              steps, s, steps / s, cpu, steps / cpu, resets);
   return 0;
 }
 
@@ -274,7 +288,114 @@ int sdf_bench(const char* path, int resolution, double margin) {
   return 0;
 }
 
+// One frame of real tracking (scripts/bench.ts writes it): float64 values
+//   K, count, seed, frame, gain_scale, substeps, weights[5], nq, nv, state size,
+//   qpos_prev[nq], qpos[nq], qvel[nv], step_quats[8 x 17 x 4], states[K x S], mean[K x 51], std[K x 51]
+struct ProfileFrame {
+  int k = 0, count = 0, seed = 0, frame = 0, nq = 0, nv = 0, state = 0;
+  mocon::CharacterOptions options;
+  mocon::CostWeights weights;
+  std::vector<double> qpos_prev, qpos, qvel, quats, states, mean, sd;
+};
+
+bool read_profile_frame(const char* path, ProfileFrame* f) {
+  std::string bytes;
+  if (!read_file(path, &bytes) || bytes.size() % 8 != 0 || bytes.size() < 15 * 8) return false;
+  std::vector<double> v(bytes.size() / 8);
+  std::memcpy(v.data(), bytes.data(), bytes.size());
+  f->k = (int)v[0], f->count = (int)v[1], f->seed = (int)v[2], f->frame = (int)v[3];
+  f->options.gain_scale = v[4];
+  f->options.substeps = (int)v[5];
+  f->weights = mocon::CostWeights{v[6], v[7], v[8], v[9], v[10]};
+  f->nq = (int)v[11], f->nv = (int)v[12], f->state = (int)v[13];
+  size_t at = 14;
+  auto take = [&](std::vector<double>* out, size_t n) {
+    if (at + n > v.size()) return false;
+    out->assign(v.begin() + at, v.begin() + at + n);
+    at += n;
+    return true;
+  };
+  const size_t k = f->k, dof = 3 * mocon::kMovableJoints;
+  return take(&f->qpos_prev, f->nq) && take(&f->qpos, f->nq) && take(&f->qvel, f->nv) &&
+         take(&f->quats, mocon::kControlStepsPerFrame * mocon::kMovableJoints * 4) && take(&f->states, k * f->state) &&
+         take(&f->mean, k * dof) && take(&f->sd, k * dof) && at == v.size();
+}
+
+// Samples/s of the frame's samples (best of `rounds` runs without the
+// profile), then one run with it: the phases and the contacts.
+int sampler_profile(int argc, char** argv) {
+  ProfileFrame f;
+  if (!read_profile_frame(argv[2], &f)) return std::fprintf(stderr, "%s: not a profile frame\n", argv[2]), 1;
+  int rounds = 3;
+  for (int i = 3; i < argc; i++) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--substeps" && has_value) f.options.substeps = std::atoi(argv[++i]);
+    else if (a == "--iterations" && has_value) f.options.solver_iterations = std::atoi(argv[++i]);
+    else if (a == "--tolerance" && has_value) f.options.solver_tolerance = std::atof(argv[++i]);
+    else if (a == "--rounds" && has_value) rounds = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--no-self-contacts") f.options.self_contacts = false;
+    else return std::fprintf(stderr, "sampler-profile: unknown argument %s\n", argv[i]), 2;
+  }
+  std::string error;
+  auto ch = mocon::build_character(mocon::neutral_skeleton(), f.options, &error);
+  if (!ch) return std::fprintf(stderr, "%s\n", error.c_str()), 1;
+  mocon::Sampler s(*ch, f.k, f.k);
+  s.weights = f.weights;
+  if (s.state_size() != f.state || !s.SetReference(f.qpos_prev.data(), f.qpos.data(), f.qvel.data(), f.quats.data(), &error) ||
+      !s.SetStarts(f.k, f.states.data(), f.mean.data(), f.sd.data(), &error)) {
+    return std::fprintf(stderr, "sampler-profile: %s\n", error.empty() ? "state size differs" : error.c_str()), 1;
+  }
+  std::vector<double> costs(f.count), records((size_t)f.k * s.record_size());
+  double best = 0, best_cpu = 0;
+  for (int r = 0; r < rounds; r++) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    s.Run((uint64_t)(uint32_t)f.seed, f.frame, 0, f.count, f.k, costs.data(), records.data());
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::max(best, f.count / sec);
+    best_cpu = std::max(best_cpu, f.count / (cpu_seconds() - c0));
+  }
+  double cost_sum = 0;
+  int finite = 0;
+  for (double c : costs) {
+    if (std::isfinite(c)) cost_sum += c, finite++;
+  }
+  mocon::SamplerProfile p;
+  s.SetProfile(&p);
+  const auto t0 = std::chrono::steady_clock::now();
+  s.Run((uint64_t)(uint32_t)f.seed, f.frame, 0, f.count, f.k, costs.data(), records.data());
+  const double profiled = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.SetProfile(nullptr);
+  const double* t = p.mujoco;
+  std::printf("{\"samples_per_second\":%.1f,\"samples_per_cpu_second\":%.1f,\"profiled_seconds\":%.6f,\"samples\":%ld,"
+              "\"mean_cost\":%.9g,\"finite\":%d,",
+              best, best_cpu, profiled, p.samples, cost_sum / std::max(finite, 1), finite);
+  std::printf("\"phases\":{\"draw\":%.6f,\"load\":%.6f,\"pd\":%.6f,\"step\":%.6f,\"cost\":%.6f,\"keep\":%.6f},", p.draw,
+              p.load, p.pd, p.step, p.cost, p.keep);
+  std::printf("\"mujoco\":{\"step\":%.6f,\"forward\":%.6f,\"kinematics\":%.6f,\"inertia\":%.6f,\"collision\":%.6f,"
+              "\"make_constraint\":%.6f,\"project_constraint\":%.6f,\"velocity\":%.6f,\"actuation\":%.6f,"
+              "\"acceleration\":%.6f,\"solve\":%.6f},",
+              t[mjTIMER_STEP], t[mjTIMER_FORWARD], t[mjTIMER_POS_KINEMATICS], t[mjTIMER_POS_INERTIA],
+              t[mjTIMER_POS_COLLISION], t[mjTIMER_POS_MAKE], t[mjTIMER_POS_PROJECT], t[mjTIMER_VELOCITY],
+              t[mjTIMER_ACTUATION], t[mjTIMER_ACCELERATION], t[mjTIMER_CONSTRAINT]);
+  const mjModel* m = s.model();
+  std::printf("\"contacts\":{\"world\":%ld,\"self\":%ld,\"self_pairs\":{", p.world_contacts, p.self_contacts);
+  bool first = true;
+  for (int b1 = 1; b1 < m->nbody; b1++) {
+    for (int b2 = b1 + 1; b2 < m->nbody; b2++) {
+      const long n = p.self_pairs[(size_t)b1 * m->nbody + b2];
+      if (n == 0) continue;
+      std::printf("%s\"%s-%s\":%ld", first ? "" : ",", mj_id2name(m, mjOBJ_BODY, b1), mj_id2name(m, mjOBJ_BODY, b2), n);
+      first = false;
+    }
+  }
+  std::printf("}}}\n");
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 3 && std::strcmp(argv[1], "sampler-profile") == 0) return sampler_profile(argc, argv);
   if (argc == 5 && std::strcmp(argv[1], "sdf-bench") == 0) return sdf_bench(argv[2], std::atoi(argv[3]), std::atof(argv[4]));
   if ((argc == 6 || argc == 7) && std::strcmp(argv[1], "cmaes") == 0) {
     return cmaes_run(argv[2], std::atoi(argv[3]), std::atoi(argv[4]), std::atof(argv[5]), argc == 7 ? std::atoi(argv[6]) : 0);
