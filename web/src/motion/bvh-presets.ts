@@ -27,7 +27,9 @@ function sided(
 const cap = (s: 'left' | 'right') => (s === 'left' ? 'Left' : 'Right');
 const letter = (s: 'left' | 'right') => (s === 'left' ? 'L' : 'R');
 
-export const BVH_PRESETS: readonly BvhPreset[] = [
+// Built by calls: marked pure so a bundle that imports this module without
+// reading the presets (the page's, through the export code) leaves them out.
+export const BVH_PRESETS: readonly BvhPreset[] = /* @__PURE__ */ (() => [
   sided('smpl', 'SMPL joint names (our own BVH export)',
     Object.fromEntries(['pelvis', 'spine1', 'spine2', 'spine3', 'neck', 'head'].map((n) => [n, n])),
     (s) => Object.fromEntries(['hip', 'knee', 'ankle', 'foot', 'collar', 'shoulder', 'elbow', 'wrist', 'hand'].map((n) => [n, `${s}_${n}`]))),
@@ -78,7 +80,7 @@ export const BVH_PRESETS: readonly BvhPreset[] = [
       collar: `shoulder.${letter(s)}`, shoulder: `upper_arm.${letter(s)}`, elbow: `forearm.${letter(s)}`,
       wrist: `hand.${letter(s)}`, hand: [`f_middle.01.${letter(s)}`, `palm.02.${letter(s)}`],
     })),
-];
+])();
 
 /** Name normalisation for matching: case-insensitive, namespace prefixes
  *  ("mixamorig:", "Armature|") and separators (. _ - space) dropped. */

@@ -8,11 +8,12 @@ import { smplIndex } from './skeleton';
 import type { ReferenceMotion } from './types';
 
 const J = (n: string) => smplIndex(n);
-const ARMS = [
+// marked pure: a bundle that imports this module without using it leaves them out
+const ARMS = /* @__PURE__ */ (() => [
   [J('left_shoulder'), J('left_elbow'), J('left_wrist'), 1],
   [J('right_shoulder'), J('right_elbow'), J('right_wrist'), -1],
-] as const;
-const LEGS = [[J('left_hip'), J('left_ankle')], [J('right_hip'), J('right_ankle')]] as const;
+] as const)();
+const LEGS = /* @__PURE__ */ (() => [[J('left_hip'), J('left_ankle')], [J('right_hip'), J('right_ankle')]] as const)();
 /** Arm bones within this angle of level … */
 const ARM_LEVEL_DEG = 20;
 /** … and of pointing straight out sideways; legs within this angle of straight down. */

@@ -64,14 +64,16 @@ function rotateWorld(m: ReferenceMotion, q: Quat, about: Vec3): { poses: Float64
   return { poses, trans };
 }
 
-const UP_TO_Z: Record<Axis, Quat> = {
+// Module-level values built by calls are marked pure: bundles that import this
+// module for one function (the page's) leave the rest out.
+const UP_TO_Z: Record<Axis, Quat> = /* @__PURE__ */ (() => ({
   z: [1, 0, 0, 0],
   '-z': quatFromAxisAngleParts([1, 0, 0], Math.PI),
   y: quatFromAxisAngleParts([1, 0, 0], Math.PI / 2),
   '-y': quatFromAxisAngleParts([1, 0, 0], -Math.PI / 2),
   x: quatFromAxisAngleParts([0, 1, 0], -Math.PI / 2),
   '-x': quatFromAxisAngleParts([0, 1, 0], Math.PI / 2),
-};
+}))();
 
 /** Converts a motion whose world up axis is `from` (e.g. a y-up estimator output) to z-up. */
 export function convertUpAxis(m: ReferenceMotion, from: Axis): ReferenceMotion {
@@ -79,7 +81,7 @@ export function convertUpAxis(m: ReferenceMotion, from: Axis): ReferenceMotion {
   return withStep(m, rotateWorld(m, q, [0, 0, 0]), { op: 'up-axis', from, quat: q });
 }
 
-const FOOT_JOINTS = ['left_ankle', 'right_ankle', 'left_foot', 'right_foot'].map(smplIndex);
+const FOOT_JOINTS = /* @__PURE__ */ ['left_ankle', 'right_ankle', 'left_foot', 'right_foot'].map(smplIndex);
 
 /** Shifts the motion so the lowest foot joint over the whole clip is at z = clearance (default 0). */
 export function alignGround(m: ReferenceMotion, clearance = 0): ReferenceMotion {
