@@ -9,7 +9,7 @@ import { describe, expect, it } from 'vitest';
 import { perturbArgs, perturbFile } from '../../web/src/cli/perturb';
 import { readMotion, writeMotion } from '../../web/src/motion/index';
 import {
-  LEVEL_SCALE, NOISE_MODEL, PERTURB_LEVELS, perturbationStats, perturbMotion, type PerturbLevel,
+  APP_NOISE_SEED, LEVEL_SCALE, NOISE_MODEL, PERTURB_LEVELS, perturbationStats, perturbMotion, type PerturbLevel,
 } from '../../web/src/motion/perturb';
 import { randomMotion, repo } from './motion-fixtures';
 
@@ -108,6 +108,13 @@ describe('perturbMotion determinism', () => {
     expect(readFileSync(outs[0]).equals(readFileSync(outs[1]))).toBe(true);
     expect(bvh.frames).toBe(90);
     expect(readMotion(readFileSync(outs[2]), 'c.bvh').frames).toBe(90);
+  });
+
+  it("'demo' is the app's demo motion, which the app's noise control perturbs with seed 1", () => {
+    const r = perturbFile('demo', join(dir, 'demo.json'), { level: '2', seed: String(APP_NOISE_SEED) });
+    expect(r.frames).toBe(450);
+    expect(r.stats.jointRmsDeg).toBeGreaterThan(4.5);
+    expect(r.stats.jointRmsDeg).toBeLessThan(5.5);
   });
 });
 

@@ -5,10 +5,11 @@
 // Everything heavy (parsing, posing, tracking, metrics, writing files,
 // drawing the 3D view) runs in Workers; this thread only wires the panels
 // (web/src/ui) and tells the render worker what to show (web/src/view).
+import type { PerturbLevel } from './motion/perturb';
 import { isSmplModelFile } from './motion/smpl-model';
 import type { MotionFormat } from './motion/types';
 import { BodyPanel } from './ui/body-model';
-import { $, button, errorText, fmt, input, MessageList } from './ui/dom';
+import { $, button, errorText, fmt, input, MessageList, select } from './ui/dom';
 import { CostLegend } from './ui/cost-legend';
 import { ExportPanel } from './ui/export-panel';
 import { renderMetrics } from './ui/metrics-summary';
@@ -520,7 +521,15 @@ const readPanel = new ReadPanel(() => {
 });
 installMotionInput(null, body.picker, (f) => loadBodyModel(f.name, f.bytes), (msg) => messages.show(msg), ['.npz']);
 installMotionInput(null, scenePanel.picker, loadSceneFile, (msg) => messages.show(msg), SCENE_MESH_EXTENSIONS);
-button('load-demo').addEventListener('click', () => loadMotion({ kind: 'demo' }));
+// "test with noise": the demo with perturb's estimator-like noise of the chosen level; a change reloads the demo when it is shown
+function demoSource(): MotionSource {
+  const level = Number(select('demo-noise').value);
+  return level ? { kind: 'demo', noise: level as PerturbLevel } : { kind: 'demo' };
+}
+button('load-demo').addEventListener('click', () => loadMotion(demoSource()));
+$('demo-noise').addEventListener('change', () => {
+  if (current.source.kind === 'demo') loadMotion(demoSource());
+});
 
 // ---- shareable link ----
 
@@ -569,10 +578,11 @@ function openFromLink(): void {
     messages.show(`${errorText(e)}. Opened the demo with default settings instead.`);
   }
   if (state === null) {
-    loadMotion({ kind: 'demo' });
+    loadMotion(demoSource());
     return;
   }
   settingsForm.set(state.settings);
+  if (state.source.kind === 'demo') select('demo-noise').value = String(state.source.noise ?? 0);
   if (state.source.kind === 'clip') readPanel.set(state.read);
   const source: MotionSource = state.source.kind === 'demo' ? state.source : { kind: 'file', name: state.source.name, bytes: state.source.bytes, read: linkReadOptions(state.read) };
   const after = state.run ? startTracking : null;

@@ -6,9 +6,11 @@ import { basename } from 'node:path';
 
 import type { Command } from 'commander';
 
+import { demoMotion } from '../motion/demo';
 import { formatOf, writeMotion } from '../motion/index';
 import { PERTURB_LEVELS, perturbationStats, perturbMotion, type PerturbLevel, type PerturbationStats } from '../motion/perturb';
 import { motionOptions, readInput, readReport, type MotionCliOptions } from './motion-options';
+import { DEMO, demoBvhPath } from './track';
 
 interface PerturbCliOptions extends MotionCliOptions {
   level: string;
@@ -45,13 +47,15 @@ export interface PerturbResult {
 export function perturbFile(input: string, output: string, o: PerturbCliOptions): PerturbResult {
   const outFormat = formatOf(output);
   const { level, seed } = perturbArgs(o);
-  let bytes: Uint8Array;
+  let bytes = new Uint8Array(0);
+  // 'demo': the app's demo, which its "test with noise" control perturbs as this does (seed APP_NOISE_SEED)
+  const demo = input === DEMO ? () => demoMotion(readFileSync(demoBvhPath(), 'utf8')) : null;
   try {
-    bytes = readFileSync(input);
+    if (!demo) bytes = readFileSync(input);
   } catch (e) {
     throw new Error(`cannot read ${input}: ${(e as Error).message}`);
   }
-  const clean = readInput(bytes, basename(input), o);
+  const clean = readInput(bytes, basename(input), o, demo);
   const p = perturbMotion(clean, { level, seed });
   const stats = perturbationStats(clean, p.motion, p.spikeFrames);
   writeFileSync(output, writeMotion(p.motion, outFormat));
@@ -75,7 +79,7 @@ export function registerPerturb(program: Command): void {
   motionOptions(program
     .command('perturb')
     .description('add synthetic estimator-like noise to a motion (ours, not a real estimator\'s; docs/metrics.md "Perturbed inputs"); prints the figures it measured')
-    .argument('<in>', 'input motion (.npz, .json, .bvh)')
+    .argument('<in>', "input motion (.npz, .json, .bvh), or 'demo' for the app's demo motion")
     .argument('<out>', 'output motion (.npz, .json, .bvh)')
     .requiredOption('--level <n>', `noise level: ${PERTURB_LEVELS.join(', ')} (2: about 2 cm root jitter and 5° per joint; 1 half, 3 double)`)
     .option('--seed <n>', 'noise seed (an integer; the same seed gives the same file)', '1')

@@ -48,6 +48,9 @@ export const NOISE_MODEL = {
   spikeFactor: 5,
 } as const;
 
+/** The seed the app's "test with noise" control perturbs the demo with (one seed, so a link's run is the same everywhere). */
+export const APP_NOISE_SEED = 1;
+
 export interface PerturbOptions {
   level: PerturbLevel;
   /** integer in [0, 2³²) */

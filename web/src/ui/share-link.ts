@@ -15,10 +15,13 @@
 // the rule links were made with before, the rest pose), `calibration=trim`
 // or `keep` its leading T-pose frames (absent: kept, as before), `contacts=1`
 // its foot contacts kept (absent: rotations copied, as before).
+// `noise=1|2|3` runs the demo with that level of synthetic estimator noise
+// (the app's "test with noise", motion/perturb.ts); absent or 0: clean.
 import { deflateSync, inflateSync } from 'fflate';
 
 import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
 import { AXIS_NAMES } from '../motion/bvh-axes';
+import { PERTURB_LEVELS, type PerturbLevel } from '../motion/perturb';
 import { UNIT_METRES, type Axis, type LengthUnit } from '../motion/types';
 import { CURRENT_ABSENT, legacyAbsent, validateSettings, type Settings } from './settings';
 
@@ -30,7 +33,8 @@ export const MAX_CLIP_CHARS = 16 * 1024;
 /** Largest clip accepted from a link once inflated (bytes). */
 const MAX_CLIP_BYTES = 16 * 1024 * 1024;
 
-export type ShareSource = { kind: 'demo' } | { kind: 'clip'; name: string; bytes: Uint8Array };
+/** noise: the demo perturbed at that level (absent: clean) */
+export type ShareSource = { kind: 'demo'; noise?: PerturbLevel } | { kind: 'clip'; name: string; bytes: Uint8Array };
 
 /** How a clip is read (BVH): each field absent in links made before these keys. */
 export interface ShareRead { up?: Axis; units?: LengthUnit; calibration?: 'trim' | 'keep'; contacts?: boolean }
@@ -76,8 +80,10 @@ export function encodeClip(bytes: Uint8Array): string | null {
 export function encodeShare(state: ShareState): string {
   const p = new URLSearchParams();
   p.set('v', String(SHARE_VERSION));
-  if (state.source.kind === 'demo') p.set('src', 'demo');
-  else {
+  if (state.source.kind === 'demo') {
+    p.set('src', 'demo');
+    if (state.source.noise) p.set('noise', String(state.source.noise));
+  } else {
     const clip = encodeClip(state.source.bytes);
     if (clip === null) {
       throw new ShareLinkError('clip', `${state.source.name} is too large to put in a link (more than ${MAX_CLIP_CHARS / 1024} KB compressed); share the file and the settings instead`);
@@ -106,7 +112,7 @@ export function encodeShare(state: ShareState): string {
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'scene', 'up', 'units', 'calibration', 'contacts', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'scene', 'up', 'units', 'calibration', 'contacts', 'noise', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -179,6 +185,13 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
     if (contacts === '1') read.contacts = true;
   }
   if (Object.keys(read).length && source.kind !== 'clip') throw new ShareLinkError(Object.keys(read)[0], 'applies to a clip (src=clip), not to the demo');
+  const noise = p.get('noise');
+  if (noise !== null) {
+    const levels = ['0', ...PERTURB_LEVELS.map(String)];
+    if (!levels.includes(noise)) throw new ShareLinkError('noise', `one of ${levels.join(', ')} expected, got '${noise}'`);
+    if (source.kind !== 'demo') throw new ShareLinkError('noise', 'applies to the demo (src=demo), not to a clip');
+    if (noise !== '0') source = { kind: 'demo', noise: Number(noise) as PerturbLevel };
+  }
   const run = p.get('run');
   if (run !== null && run !== '0' && run !== '1') throw new ShareLinkError('run', `0 or 1 expected, got '${run}'`);
   // no scene field: the flat ground (the state then has none either, as encodeShare was given)

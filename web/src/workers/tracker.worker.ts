@@ -19,6 +19,7 @@ import { globalMpjpePerFrame, type RunOutcome, type TrackingReport } from '../me
 import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
 import { readMotion, type MotionFormat, type ReadOptions, type ReferenceMotion } from '../motion/index';
+import { APP_NOISE_SEED, perturbMotion, type PerturbLevel } from '../motion/perturb';
 import { motionNotes, plausibilityWarnings, readChoice } from '../motion/plausibility';
 import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
 import { evaluateTracking, inputBalance, firstFall, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
@@ -35,8 +36,14 @@ import { floatsHash, resultHash, type PhysicalMotion, type TrackSettings } from 
 import { costHistogram } from '../view/cost-scale';
 import type { BodyMeshData } from '../view/skinned-body';
 
-/** read: how a file is read (BVH up axis, units, calibration frames); absent: the defaults */
-export type MotionSource = { kind: 'demo' } | { kind: 'file'; name: string; bytes: Uint8Array; read?: ReadOptions };
+/**
+ * read: how a file is read (BVH up axis, units, calibration frames); absent: the defaults.
+ * noise: the demo with perturb's estimator-like noise of that level (motion/perturb.ts, seed APP_NOISE_SEED); absent: clean.
+ */
+export type MotionSource = { kind: 'demo'; noise?: PerturbLevel } | { kind: 'file'; name: string; bytes: Uint8Array; read?: ReadOptions };
+
+/** What the app calls a source: the file's name, 'demo' or 'demo (noise 2)'. */
+const sourceName = (s: MotionSource): string => (s.kind === 'file' ? s.name : s.noise ? `demo (noise ${s.noise})` : 'demo');
 
 /** joints: 72 SMPL T-pose joints of a shape-specific character; null or absent for the default one */
 export type TrackerRequest =
@@ -143,7 +150,8 @@ async function loadSource(source: MotionSource): Promise<ReferenceMotion> {
   if (source.kind === 'file') return readMotion(source.bytes, source.name, source.read);
   const res = await fetch(demoBvhUrl);
   if (!res.ok) throw new Error(`cannot fetch the demo motion: HTTP ${res.status}`);
-  return demoMotion(await res.text());
+  const demo = demoMotion(await res.text());
+  return source.noise ? perturbMotion(demo, { level: source.noise, seed: APP_NOISE_SEED }).motion : demo;
 }
 
 /** Body poses (frames × nbody × 7) of a qpos sequence. */
@@ -171,7 +179,7 @@ async function load(id: number, source: MotionSource, joints: number[] | null | 
       const ref = sceneReference(c, motion, character, sim, scene, floor);
       const poses = posesOf(sim, ref.qpos, ref.nq, ref.frames);
       post({
-        type: 'loaded', id, name: source.kind === 'demo' ? 'demo' : source.name,
+        type: 'loaded', id, name: sourceName(source),
         sourceFps: motion.meta.sourceFps, sourceFrames: motion.meta.sourceFrames,
         frames: ref.frames, nbody: sim.dims.nbody, description: character.description, poses,
         referenceHash: await floatsHash(ref.qpos), notes: motionNotes(motion), warnings: plausibilityWarnings(motion),
@@ -244,7 +252,8 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
     const balance = inputBalance(result, reference, sim);
     let report: TrackingReport | null = null;
     if (result.frames >= 3) report = evaluateTracking(result, reference, sim, lowest, balance);
-    last = { result, reference, name: msg.source.kind === 'demo' ? 'demo' : msg.source.name.replace(/\.[^.]+$/, ''), scene: msg.scene ?? null };
+    // (the export's file name: demo, demo-noise2, or the file's name without its extension)
+    last = { result, reference, name: msg.source.kind === 'demo' ? (msg.source.noise ? `demo-noise${msg.source.noise}` : 'demo') : msg.source.name.replace(/\.[^.]+$/, ''), scene: msg.scene ?? null };
     const s = result.stats;
     const mm = (a: Float64Array): Float64Array => a.map((x) => x * 1000);
     const series: ResultSeries = {
