@@ -108,6 +108,10 @@ describe('perturbMotion determinism', () => {
     expect(readFileSync(outs[0]).equals(readFileSync(outs[1]))).toBe(true);
     expect(bvh.frames).toBe(90);
     expect(readMotion(readFileSync(outs[2]), 'c.bvh').frames).toBe(90);
+    // a .bvh in, an .npz out, and that .npz in again
+    const npz = join(dir, 'd.npz');
+    expect(perturbFile(outs[2], npz, { level: '1', seed: '2' }).frames).toBe(90);
+    expect(perturbFile(npz, join(dir, 'e.json'), { level: '1', seed: '2' }).frames).toBe(90);
   });
 
   it("'demo' is the app's demo motion, which the app's noise control perturbs with seed 1", () => {

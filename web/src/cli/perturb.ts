@@ -6,7 +6,9 @@ import { basename } from 'node:path';
 
 import type { Command } from 'commander';
 
+import { jitter } from '../metrics/plausibility';
 import { demoMotion } from '../motion/demo';
+import { fkAll } from '../motion/fk';
 import { formatOf, writeMotion } from '../motion/index';
 import { PERTURB_LEVELS, perturbationStats, perturbMotion, type PerturbLevel, type PerturbationStats } from '../motion/perturb';
 import { motionOptions, readInput, readReport, type MotionCliOptions } from './motion-options';
@@ -39,6 +41,8 @@ export interface PerturbResult {
   spikes: number[];
   spikeFrames: number[];
   stats: PerturbationStats;
+  /** joint jitter (metrics jitter, mm/frame² at the motion's own rate) of the input and of the output; null under 3 frames */
+  jitter: { input: number; output: number } | null;
   /** how the input was read and what looks wrong in it (CLI read notes) */
   read: string;
 }
@@ -58,8 +62,10 @@ export function perturbFile(input: string, output: string, o: PerturbCliOptions)
   const clean = readInput(bytes, basename(input), o, demo);
   const p = perturbMotion(clean, { level, seed });
   const stats = perturbationStats(clean, p.motion, p.spikeFrames);
+  const jitterOf = (m: typeof clean): number => jitter({ fps: m.fps, frames: m.frames, joints: fkAll(m) });
+  const jit = clean.frames >= 3 ? { input: jitterOf(clean), output: jitterOf(p.motion) } : null;
   writeFileSync(output, writeMotion(p.motion, outFormat));
-  return { input, output, level, seed, frames: clean.frames, fps: clean.fps, spikes: p.spikes, spikeFrames: p.spikeFrames, stats, read: readReport(clean) };
+  return { input, output, level, seed, frames: clean.frames, fps: clean.fps, spikes: p.spikes, spikeFrames: p.spikeFrames, stats, jitter: jit, read: readReport(clean) };
 }
 
 const f = (x: number, d = 2): string => x.toFixed(d);
@@ -71,6 +77,7 @@ export function perturbText(r: PerturbResult): string {
     `  joint rotation error ${f(s.jointRmsDeg)}° RMS (spike frames excluded); autocorrelation ${f(s.correlation.lag01)} at 0.1 s, ${f(s.correlation.lag05)} at 0.5 s`,
     `  root jitter σ ${s.rootJitter.map((v) => f(100 * v)).join(' / ')} cm (x / y / z); height offset ${s.heightOffset >= 0 ? '+' : ''}${f(100 * s.heightOffset)} cm`,
     `  spikes: ${r.spikes.length} (${f((r.spikes.length * r.fps) / r.frames)}/s) over ${r.spikeFrames.length} frame(s)${s.spikeJointRmsDeg === null ? '' : `, joint error ${f(s.spikeJointRmsDeg, 1)}° RMS there`}; they begin at frames ${r.spikes.join(' ') || '(none)'}`,
+    ...(r.jitter ? [`  joint jitter ${f(r.jitter.input)} → ${f(r.jitter.output)} mm/frame² (at ${+r.fps.toFixed(3)} Hz)`] : []),
     ...(r.read ? [r.read] : []),
   ].join('\n');
 }
