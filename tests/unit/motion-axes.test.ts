@@ -4,7 +4,8 @@
 // not; a motion with no clear up says which option to pass.
 import { describe, expect, it } from 'vitest';
 
-import { readBvh } from '../../web/src/motion/bvh-retarget';
+import { parseBvh } from '../../web/src/motion/bvh';
+import { readBvh, retargetBvh } from '../../web/src/motion/bvh-retarget';
 import { demoMotion } from '../../web/src/motion/demo';
 import { MotionFormatError } from '../../web/src/motion/errors';
 import { fkAll } from '../../web/src/motion/fk';
@@ -80,6 +81,18 @@ describe('up axis from the motion', () => {
     expect((err as Error).message).toMatch(/^tilted\.bvh: up axis: expected .*--bvh-up x\|y\|z\|-x\|-y\|-z/);
     // told the axis, it reads
     expect(readBvh(tilted, 'tilted.bvh', { upAxis: 'y' }).frames).toBe(motion.frames);
+  });
+
+  it('a clip spent lying on the floor (Boxing_Toes 24.5-27.5 s): the floor decides the line, the rest pose the side', () => {
+    const bvh = parseBvh(cachedBvh('Boxing_Toes.bvh'), 'lying.bvh');
+    const cpf = bvh.channelsPerFrame;
+    const lying = { ...bvh, frames: 300, data: bvh.data.slice(2450 * cpf, 2750 * cpf) };
+    const r = retargetBvh(lying).meta.retarget!;
+    console.log(`lying: up ${r.upAxis}: ${r.upReason}`);
+    expect(r.upAxis).toBe('y');
+    expect(r.upReason).toMatch(/^the head and feet do not tell; the lowest point stays on a floor along the y line .*the side from the rest pose/);
+    // with the rest-pose rule it reads the same; the lying clip and the standing one agree
+    expect(retargetBvh(lying, { upRule: 'rest' }).meta.retarget!.upAxis).toBe('y');
   });
 
   it('the three real rigs keep their up axis and units', () => {

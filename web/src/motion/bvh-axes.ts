@@ -23,7 +23,62 @@ const MIN_SHARE = 0.5;
 /** … and this much more often than along any other axis. */
 const MIN_LEAD = 0.25;
 
+const pct = (share: number): string => `${Math.floor(share * 100)} %`;
+
 export interface UpDetection { up: Axis; reason: string }
+
+/** The floor fallback: the lowest point's spread over the frames (10th to 90th percentile) … */
+const FLOOR_SPREAD = 0.15;   // … at most this share of the body's length along the winning line,
+const FLOOR_LEAD = 0.5;      // … and at most this share of the next line's (or of the other side's, for the sign)
+
+/**
+ * The lowest point of every frame along each signed axis (AXIS_NAMES order;
+ * any units, the file's axes): along the real up axis it stays on the floor
+ * wherever the body goes, while along the others it follows the body.
+ */
+export function lowestPoints(frames: readonly (readonly Vec3[])[]): Float64Array[] {
+  const lows = AXIS_NAMES.map(() => new Float64Array(frames.length));
+  frames.forEach((pts, f) => {
+    AXIS_NAMES.forEach((a, k) => {
+      let lo = Infinity;
+      for (const p of pts) lo = Math.min(lo, dot(AXIS_VECTORS[a], p));
+      lows[k][f] = lo;
+    });
+  });
+  return lows;
+}
+
+function spread(values: Float64Array): number {
+  const s = Float64Array.from(values).sort();
+  return s.length ? s[Math.floor(0.9 * (s.length - 1))] - s[Math.floor(0.1 * (s.length - 1))] : Infinity;
+}
+
+/**
+ * When the head and feet do not tell (a clip spent lying or crawling): the
+ * line along which the lowest point stays put (the floor), its side from the
+ * lowest point too, or from the rest pose when both sides stay put alike.
+ */
+function upFromFloor(lows: readonly Float64Array[], size: number, restUp: Axis | null): UpDetection | null {
+  const spreads = lows.map(spread);
+  const lines = [0, 1, 2].map((i) => ({ i, s: Math.min(spreads[i], spreads[i + 3]) })).sort((a, b) => a.s - b.s);
+  const [best, next] = lines;
+  if (!(best.s <= FLOOR_SPREAD * size && best.s <= FLOOR_LEAD * next.s)) return null;
+  const plus = spreads[best.i], minus = spreads[best.i + 3];
+  let up: Axis;
+  let how: string;
+  if (plus <= FLOOR_LEAD * minus || minus <= FLOOR_LEAD * plus) {
+    up = AXIS_NAMES[plus <= minus ? best.i : best.i + 3];
+    how = 'the side it lies on';
+  } else if (restUp && restUp.replace('-', '') === AXIS_NAMES[best.i]) {
+    up = restUp;
+    how = 'the side from the rest pose (pelvis → head)';
+  } else return null;
+  return {
+    up,
+    reason: `the head and feet do not tell; the lowest point stays on a floor along the ${AXIS_NAMES[best.i]} line ` +
+      `(it moves ${pct(best.s / size)} of the body's length over the frames, ${pct(next.s / size)} along the next line), ${how}`,
+  };
+}
 
 /** The signed axis nearest to v (ignoring the line of `exclude`). */
 export function snapAxis(v: Vec3, exclude?: Axis): Axis {
@@ -37,14 +92,15 @@ export function snapAxis(v: Vec3, exclude?: Axis): Axis {
   return best;
 }
 
-const pct = (share: number): string => `${Math.floor(share * 100)} %`;
-
 /**
  * The up axis of a motion from its head and feet positions per frame (any
- * units, the file's axes). Throws a MotionFormatError naming `--bvh-up` when
- * no axis stands out.
+ * units, the file's axes); when they do not tell, from where its lowest
+ * points lie (`lows`, lowestPoints) and the rest pose's up axis. Throws a
+ * MotionFormatError naming `--bvh-up` when no axis stands out.
  */
-export function upFromMotion(file: string, head: readonly Vec3[], feet: readonly Vec3[]): UpDetection {
+export function upFromMotion(
+  file: string, head: readonly Vec3[], feet: readonly Vec3[], lows: (() => Float64Array[]) | null = null, restUp: Axis | null = null,
+): UpDetection {
   const cosAbove = Math.cos((ABOVE_DEG * Math.PI) / 180);
   const counts = new Map<Axis, number>(AXIS_NAMES.map((a) => [a, 0]));
   let frames = 0;
@@ -58,6 +114,9 @@ export function upFromMotion(file: string, head: readonly Vec3[], feet: readonly
   const ranked = AXIS_NAMES.map((a) => ({ a, share: frames ? counts.get(a)! / frames : 0 })).sort((x, y) => y.share - x.share);
   const [best, second] = ranked;
   if (best.share < MIN_SHARE || best.share - second.share < MIN_LEAD) {
+    const lengths = head.map((h, f) => norm(sub(h, feet[f]))).sort((a, b) => a - b);
+    const floor = lows ? upFromFloor(lows(), lengths[lengths.length >> 1] ?? 0, restUp) : null;
+    if (floor) return floor;
     const seen = ranked.filter((r) => r.share > 0).map((r) => `${r.a} ${pct(r.share)}`).join(', ') || 'no frame';
     throw new MotionFormatError(file, 'up axis', 'a motion whose head stands above its feet along one axis in most frames',
       `head above the feet: ${seen}; pass the up axis: --bvh-up ${AXIS_NAMES.join('|')} (the app: the BVH up axis field)`);

@@ -7,7 +7,7 @@
 // first, so a BVH at its rest pose gives the SMPL pose with the same bone
 // directions (a BVH T-pose gives the SMPL T-pose). Root translation follows
 // the BVH pelvis target, scaled to SMPL size.
-import { AXIS_VECTORS, snapAxis, upFromMotion, upFromRest, type UpRule } from './bvh-axes';
+import { AXIS_VECTORS, lowestPoints, snapAxis, upFromMotion, upFromRest, type UpRule } from './bvh-axes';
 import { bvhWorld, parseBvh, type BvhFile } from './bvh';
 import { BVH_PRESETS, HEURISTIC_KEYWORDS, normalizeJointName, type TargetSpec } from './bvh-presets';
 import { contactOffsets, contactSliding, jointContacts } from './contacts';
@@ -190,14 +190,15 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
   const rule: UpRule = options.upRule ?? 'motion';
   let detected = restUp;
   if (!options.upAxis && rule === 'motion' && topTarget && feetTargets.length) {
-    const head: Vec3[] = [], feet: Vec3[] = [];
+    const head: Vec3[] = [], feet: Vec3[] = [], joints: Vec3[][] = [];
     for (let f = 0; f < bvh.frames; f++) {
       const pos = bvhWorld(bvh, f).positions;
       head.push(targetPoint(topTarget, pos));
       const pts = feetTargets.map((t) => targetPoint(t, pos));
       feet.push([0, 1, 2].map((i) => pts.reduce((s, p) => s + p[i], 0) / pts.length) as Vec3);
+      joints.push(pos);
     }
-    detected = upFromMotion(bvh.file, head, feet);
+    detected = upFromMotion(bvh.file, head, feet, () => lowestPoints(joints), restUp.up);
   } else if (!options.upAxis && rule === 'motion') {
     detected = { up: restUp.up, reason: `no head and feet mapped to follow over the frames: ${restUp.reason}` };
   }
