@@ -5,8 +5,8 @@
 // Four parts, each scaled by the level (1: ×0.5, 2: ×1, 3: ×2):
 //   - joint noise: every joint's local rotation (root orientation included)
 //     times exp(n(t)), n white Gaussian per axis filtered over time by a
-//     Gaussian kernel (σ 0.1 s): a pose error that drifts, as an estimator's
-//     does, rather than flickering frame to frame;
+//     near-Gaussian kernel (σ 0.1 s): a pose error that drifts, as an
+//     estimator's does, rather than flickering frame to frame;
 //   - root jitter: white Gaussian noise on the root translation, per axis;
 //   - a constant height offset: the whole clip floats or sinks (sign from the
 //     seed), as an estimator's ground height is off;
@@ -14,10 +14,11 @@
 //     failed detection): every joint turned by a fixed large angle about a
 //     random axis and the root moved by a fixed distance in a random direction.
 // Random numbers are counter-based (prior/state.ts: keyed by seed, stream,
-// joint, frame): the same (motion, level, seed) gives the same bits
-// everywhere, and levels differ only by scale, so level 3 is level 2's noise
+// joint, frame) and the arithmetic is + − × ÷ √ and detmath.ts: the same
+// (motion, level, seed) gives the same bits in every engine, and levels differ only by scale, so level 3 is level 2's noise
 // doubled, with level 2's spikes among its own.
 import { hashWords, normal } from '../prior/state';
+import { dhypot } from './detmath';
 import { MotionFormatError, requireFinite } from './errors';
 import { axisAngleFromQuat, quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, type Quat } from './rotation';
 import { POSE_WIDTH, SMPL_JOINTS, type ReferenceMotion } from './types';
@@ -34,7 +35,7 @@ const DEG = Math.PI / 180;
 export const NOISE_MODEL = {
   /** RMS angle of each joint's rotation error, degrees (outside spike frames) */
   jointRmsDeg: 5,
-  /** σ of the Gaussian kernel the joint noise is filtered with, seconds (FWHM 2.35 σ) */
+  /** σ of the (binomial, near-Gaussian) kernel the joint noise is filtered with, seconds (FWHM 2.35 σ) */
   correlationSeconds: 0.1,
   /** σ per axis of the root translation jitter, m (white, per frame) */
   rootJitter: 0.02,
@@ -97,22 +98,38 @@ function checkMotion(m: ReferenceMotion): void {
   requireFinite(file, 'trans', m.trans);
 }
 
-/** Unit-variance low-pass noise: white deviates of `key` filtered by a normalised Gaussian kernel of σ `sigma` frames. */
-function lowPassNoise(key: readonly number[], frames: number, sigma: number): Float64Array {
-  const r = Math.ceil(3 * sigma);
-  const w = new Float64Array(2 * r + 1);
-  let sq = 0;
-  for (let k = -r; k <= r; k++) {
-    w[k + r] = sigma > 0 ? Math.exp(-(k * k) / (2 * sigma * sigma)) : 1;
-    sq += w[k + r] * w[k + r];
+/**
+ * Smoothing weights of variance ≈ σ² (frames): the binomial kernel
+ * C(2n, n + k), n = round(2σ²), which is close to a Gaussian of σ² = n / 2
+ * and, unlike exp(), is made of × and ÷ only, so every engine computes the
+ * same bits (detmath.ts). Cut where it falls under 1e-3 of its centre (beyond ±3.7 σ).
+ */
+function smoothingKernel(sigma: number): Float64Array {
+  const n = Math.round(2 * sigma * sigma);
+  const half: number[] = [1];
+  for (let k = 1; k <= n; k++) {
+    const w = (half[k - 1] * (n - k + 1)) / (n + k);
+    if (w < 1e-3) break;
+    half.push(w);
   }
-  const white = new Float64Array(frames + 2 * r);
+  const r = half.length - 1;
+  const w = new Float64Array(2 * r + 1);
+  for (let k = 0; k <= r; k++) w[r + k] = w[r - k] = half[k];
+  return w;
+}
+
+/** Unit-variance low-pass noise: white deviates of `key` filtered by `kernel` (normalised to unit variance). */
+function lowPassNoise(key: readonly number[], frames: number, kernel: Float64Array): Float64Array {
+  let sq = 0;
+  for (const x of kernel) sq += x * x;
+  const width = kernel.length;
+  const white = new Float64Array(frames + width - 1);
   for (let i = 0; i < white.length; i++) white[i] = normal(key, i);
   const out = new Float64Array(frames);
   const norm = 1 / Math.sqrt(sq);
   for (let t = 0; t < frames; t++) {
     let s = 0;
-    for (let k = 0; k <= 2 * r; k++) s += w[k] * white[t + k];
+    for (let k = 0; k < width; k++) s += kernel[k] * white[t + k];
     out[t] = s * norm;
   }
   return out;
@@ -121,7 +138,7 @@ function lowPassNoise(key: readonly number[], frames: number, sigma: number): Fl
 /** A random unit vector of `key` (deviates `dim`, `dim`+1, `dim`+2). */
 function direction(key: readonly number[], dim: number): [number, number, number] {
   const v: [number, number, number] = [normal(key, dim), normal(key, dim + 1), normal(key, dim + 2)];
-  const n = Math.hypot(v[0], v[1], v[2]);
+  const n = dhypot(v[0], v[1], v[2]);
   return n > 0 ? [v[0] / n, v[1] / n, v[2] / n] : [0, 0, 1];
 }
 
@@ -149,7 +166,7 @@ export function perturbMotion(m: ReferenceMotion, o: PerturbOptions): Perturbati
   const seed = o.seed >>> 0;
   const T = m.frames;
   const axisSigma = (scale * NOISE_MODEL.jointRmsDeg * DEG) / Math.sqrt(3); // |n| has RMS √3 σ
-  const kernel = NOISE_MODEL.correlationSeconds * m.fps;
+  const kernel = smoothingKernel(NOISE_MODEL.correlationSeconds * m.fps);
   const spikeAngle = NOISE_MODEL.spikeFactor * scale * NOISE_MODEL.jointRmsDeg * DEG;
   const spikeJump = NOISE_MODEL.spikeFactor * scale * NOISE_MODEL.rootJitter;
   const spike = spikesOf(seed, T, m.fps, scale);
