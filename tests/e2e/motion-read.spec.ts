@@ -45,6 +45,20 @@ test('read upside down: a visible warning naming the option; read from the motio
   expect(await page.locator('#share-url').inputValue()).toMatch(/&up=y&units=cm&calibration=keep/);
 });
 
+test('a take starting in a T-pose: trimmed with a note, kept on request; the link says which', async ({ page }) => {
+  await page.goto('/');
+  await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
+  await dropFile(page, 'cmu.bvh', bvhHead(readFileSync(resolve('.cache/motion/01_01.bvh'), 'utf8'), 12));
+  await expect(page.locator('#motion-name')).toHaveText('cmu.bvh', { timeout: 20_000 });
+  await page.locator('#motion-notes-summary').click();
+  await expect(page.locator('#motion-notes-list')).toContainText('calibration: 1 frame of a T-pose held at the start trimmed');
+  expect(await page.locator('#share-url').inputValue()).toMatch(/&calibration=trim/);
+  await page.locator('#read-keep-calibration').check();
+  await expect(page.locator('#motion-notes-list')).toContainText('calibration: 1 frame of a T-pose held at the start, kept', { timeout: 20_000 });
+  expect(await page.locator('#share-url').inputValue()).toMatch(/&calibration=keep/);
+  await expect(page.locator('#motion-warning')).toBeHidden();
+});
+
 test('a motion far from the origin is framed', async ({ page }, testInfo) => {
   await page.goto('/');
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
