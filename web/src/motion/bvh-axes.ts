@@ -125,7 +125,7 @@ export function upFromMotion(
 }
 
 /** The up axis of the rest pose alone (pelvis → head), the rule before motion-based detection. */
-export function upFromRest(pelvis: Vec3, top: Vec3 | null): UpDetection {
-  if (!top || !(norm(sub(top, pelvis)) > 0)) return { up: 'y', reason: 'no head in the rest pose: y assumed' };
+export function upFromRest(pelvis: Vec3, top: Vec3): UpDetection {
+  if (!(norm(sub(top, pelvis)) > 0)) return { up: 'y', reason: 'the rest pose has its head on its pelvis: y assumed' };
   return { up: snapAxis(sub(top, pelvis)), reason: 'the rest pose points from the pelvis to the head along it' };
 }

@@ -174,22 +174,21 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
   requireBody(bvh, targets);
 
   // 2. Axes. Up from the motion: the axis the head stands above the feet along
-  // in most frames (bvh-axes.ts). Left from the rest pose's hips (or shoulders),
-  // the frames' when the rest pose has them along the up axis.
+  // in most frames, else the floor (bvh-axes.ts). Left from the rest pose's hips
+  // (or shoulders), frame 0's when the rest pose has them along the up axis.
   const rest = bvhWorld(bvh, 0, true).positions;
   const restTarget = (name: string): Vec3 | null => {
     const t = targets[SMPL_NAMES.indexOf(name)];
     return t ? targetPoint(t, rest) : null;
   };
-  const firstOf = (names: string[]) => names.map((n) => targets[SMPL_NAMES.indexOf(n)]).find(Boolean) ?? null;
-  const topTarget = firstOf(['head', 'neck', 'spine3', 'spine2']);
-  const feetTargets = [firstOf(['left_ankle', 'left_foot', 'left_knee']), firstOf(['right_ankle', 'right_foot', 'right_knee'])]
-    .filter((t): t is Target => t !== null);
-  const pel = restTarget('pelvis')!;
-  const restUp = upFromRest(pel, topTarget ? targetPoint(topTarget, rest) : null);
+  // (requireBody: the pelvis, head or neck and both ankles are mapped)
+  const at = (name: string) => targets[SMPL_NAMES.indexOf(name)]!;
+  const topTarget = targets[SMPL_NAMES.indexOf('head')] ?? at('neck');
+  const feetTargets = [at('left_ankle'), at('right_ankle')];
+  const restUp = upFromRest(restTarget('pelvis')!, targetPoint(topTarget, rest));
   const rule: UpRule = options.upRule ?? 'motion';
   let detected = restUp;
-  if (!options.upAxis && rule === 'motion' && topTarget && feetTargets.length) {
+  if (!options.upAxis && rule === 'motion') {
     const head: Vec3[] = [], feet: Vec3[] = [], joints: Vec3[][] = [];
     for (let f = 0; f < bvh.frames; f++) {
       const pos = bvhWorld(bvh, f).positions;
@@ -199,8 +198,6 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
       joints.push(pos);
     }
     detected = upFromMotion(bvh.file, head, feet, () => lowestPoints(joints), restUp.up);
-  } else if (!options.upAxis && rule === 'motion') {
-    detected = { up: restUp.up, reason: `no head and feet mapped to follow over the frames: ${restUp.reason}` };
   }
   const upAxis: Axis = options.upAxis ?? detected.up;
   const upReason = options.upAxis ? 'given' : detected.reason;
