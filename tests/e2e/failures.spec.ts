@@ -37,7 +37,7 @@ test('frames that fail are listed and marked on the timeline, the result still s
   await expect(page.locator('#track-prior')).not.toBeChecked();
   await page.click('#track-start');
   // the verdict, then the frames given up and where the character fell (or that it failed on its cost and did not fall)
-  const line = /^failed at frame (\d+): (.+) \(frames given up: ([\d, ]+) \((fell at \d+|cost above the bound; it did not fall)\)\): \d+ frames in/;
+  const line = /^failed at frame (\d+): (.+) \(frames given up: ([\d, ]+) \((fell at \d+|it did not fall: given up on its cost bound or off track)\)\): \d+ frames in/;
   await expect(page.locator('#track-status')).toHaveText(line, { timeout: 150_000 });
   const status = (await page.locator('#track-status').textContent())!;
   const [, firstFailed, reason, givenUp] = line.exec(status)!;

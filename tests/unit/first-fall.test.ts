@@ -41,7 +41,7 @@ describe('the summary of a failed run (mocon track, the app)', () => {
   const ref = reference([0.9, 0.9, 0.9]);
   it('says where it fell, or that it failed on its cost and did not fall', () => {
     expect(fallNote(firstFall(output([0.9, 0.5, 0.3]), ref))).toBe(' (fell at 1)');
-    expect(fallNote(firstFall(output([0.9, 0.8, 0.8]), ref))).toBe(' (cost above the bound; it did not fall)');
+    expect(fallNote(firstFall(output([0.9, 0.8, 0.8]), ref))).toBe(' (it did not fall: given up on its cost bound or off track)');
   });
 });
 

@@ -156,5 +156,5 @@ export function firstFall(result: PhysicalMotion, ref: TrackingReference, drop =
 
 /** What a failed run's summary adds after its failed frames (CLI and app): where it fell, or that it did not. */
 export function fallNote(fellAt: number | null): string {
-  return fellAt === null ? ' (cost above the bound; it did not fall)' : ` (fell at ${fellAt})`;
+  return fellAt === null ? ' (it did not fall: given up on its cost bound or off track)' : ` (fell at ${fellAt})`;
 }
