@@ -95,7 +95,7 @@ TEST(Character, StructureOfThePaper) {
   for (int b = 1; b < m->nbody; b++) mass += m->body_mass[b];
   EXPECT_NEAR(mass, 53.5, 1e-9);
   EXPECT_NEAR(m->opt.timestep * sim->substeps, 1.0 / 240, 1e-15);  // control at 240 Hz
-  EXPECT_EQ(sim->substeps, 2);                                       // Table 2: NumSubSteps
+  EXPECT_EQ(sim->substeps, 1);                                       // Table 2's 2 halved (docs/character.md)
   EXPECT_EQ(m->opt.iterations, 10);                                  // Table 2: NumSolverIterations
   EXPECT_EQ(m->opt.solver, mjSOL_PGS);                               // PyBullet's solver is PGS
   for (int j = 0; j < m->njnt; j++) {

@@ -108,7 +108,7 @@ enum {
   MC_OPT_TOTAL_MASS = 0,     // kg, default 53.5 (Table 2)
   MC_OPT_FRICTION,           // sliding friction, default 0.9 (Table 2)
   MC_OPT_ROLLING_FRICTION,   // metres; > 0 uses condim 6 contacts; default 0 (see docs/character.md)
-  MC_OPT_SUBSTEPS,           // MuJoCo steps per 1/240 s control step, default 2 (Table 2)
+  MC_OPT_SUBSTEPS,           // MuJoCo steps per 1/240 s control step, default 1 (Table 2 has 2; see docs/character.md)
   MC_OPT_IMPLICIT_DAMPING,   // 1: Kd as implicit joint damping (default), 0: fully explicit PD
   MC_OPT_GAIN_SCALE,         // multiplies every Kp and Kd of Table 1, default 1 (see docs/character.md)
   MC_OPT_TARGET_VELOCITY,    // 1: when tracking, Kd damps the velocity error against the reference's (default), 0: the velocity

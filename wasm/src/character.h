@@ -26,7 +26,7 @@ struct CharacterOptions {
   double total_mass = 53.5;       // Table 2, the same for every shape
   double friction = 0.9;          // Table 2, lateral (sliding) friction
   double rolling_friction = 0.0;  // metres; > 0 switches contacts to condim 6
-  int substeps = 2;               // MuJoCo steps per 1/240 s control step (Table 2 NumSubSteps)
+  int substeps = 1;               // MuJoCo steps per 1/240 s control step (Table 2's NumSubSteps is 2; docs/character.md)
   bool implicit_damping = true;   // Kd as joint damping, integrated implicitly
   double gain_scale = 1.0;        // multiplies Table 1's Kp and Kd (not the force limits)
   bool target_velocity = true;    // sampler: Kd acts on the velocity error against the reference's

@@ -54,7 +54,7 @@ export interface CharacterOptions {
   friction?: number;
   /** metres; > 0 switches contacts to condim 6; default 0 */
   rollingFriction?: number;
-  /** MuJoCo steps per 1/240 s control step, default 2 (Table 2 NumSubSteps) */
+  /** MuJoCo steps per 1/240 s control step, default 1 (Table 2's NumSubSteps is 2; docs/character.md) */
   substeps?: number;
   /** Kd as implicit joint damping (default true) or fully explicit PD */
   implicitDamping?: boolean;
