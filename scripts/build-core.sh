@@ -3,7 +3,7 @@
 # changed):  scripts/build-core.sh [wasm] [native]   (default: both)
 #   wasm   -> .cache/build/wasm/mocon_core.{js,wasm}   (emscripten)
 #   native -> .cache/build/native/{mocon_native,mocon_native_tests}   (g++)
-# and web/src/engine/contract.ts from the C header (scripts/gen-contract.mjs).
+# and web/src/engine/{mc,contract}.ts from the C header (scripts/gen-contract.mjs).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 targets=("$@")

@@ -1,10 +1,13 @@
 // Reads the C ABI (wasm/include/mocon.h) and writes what the other side of
 // it needs, so that the header is the one place the contract is written:
-//   node scripts/gen-contract.mjs ts [--stdout]   web/src/engine/contract.ts: the enum
-//                                                 constants and the exported functions' types
-//   node scripts/gen-contract.mjs exports         the wasm module's export list, comma-separated
-//   node scripts/gen-contract.mjs c OUT           the C++ source of mc_contract(): the same
-//                                                 constants as the compiler evaluates them
+//   node scripts/gen-contract.mjs ts [--dir DIR] [--check]
+//       web/src/engine/mc.ts (the enum constants, one export each, so that a
+//       bundle keeps only those it uses) and web/src/engine/contract.ts (the
+//       exported functions' types, the contract's hash); --check writes
+//       nothing and fails naming a file that is not what the header makes
+//   node scripts/gen-contract.mjs exports    the wasm module's export list, comma-separated
+//   node scripts/gen-contract.mjs c OUT      the C++ source of mc_contract() and
+//       mc_contract_hash(): the same constants as the compiler evaluates them
 // --header PATH reads another header (the tests feed it broken ones).
 // scripts/build-core.sh runs `ts`; wasm/CMakeLists.txt runs `exports` and `c`
 // at configure time. Plain Node, no dependencies: CMake runs it before npm
@@ -16,7 +19,7 @@ import { fileURLToPath } from 'node:url';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const DEFAULT_HEADER = resolve(root, 'wasm/include/mocon.h');
-const DEFAULT_TS = resolve(root, 'web/src/engine/contract.ts');
+const DEFAULT_TS_DIR = resolve(root, 'web/src/engine');
 
 class ContractError extends Error {}
 
@@ -169,35 +172,52 @@ export function parseHeader(text, file = 'mocon.h') {
 /** The names the wasm module exports for the header's functions. */
 export const exportNames = (contract) => contract.functions.map((f) => `_${f.name}`);
 
+/** mc_contract()'s text: the constants as JSON, in header order. */
+const contractJson = (contract) => `{${contract.constants.map((c) => `"${c.name}":${c.value}`).join(',')}}`;
+
+/** FNV-1a, 32 bits, of an ASCII text; the C side (renderC) computes the same. */
+function fnv1a(text) {
+  let h = 0x811c9dc5;
+  for (let i = 0; i < text.length; i++) h = Math.imul(h ^ text.charCodeAt(i), 0x01000193) >>> 0;
+  return h;
+}
+
+/** The TypeScript files, by name: mc.ts and contract.ts. */
 export function renderTs(contract, headerPath) {
-  const src = relative(root, headerPath);
-  const lines = [
-    `// Generated from ${src} by scripts/gen-contract.mjs (scripts/build-core.sh runs it); do not edit.`,
-    '// tests/unit/contract.test.ts fails when this file and the header or the built core disagree.',
+  const from = `// Generated from ${relative(root, headerPath)} by scripts/gen-contract.mjs (scripts/build-core.sh runs it); do not edit.`;
+  const checked = '// tests/unit/contract.test.ts fails when it and the header or the built core disagree.';
+  for (const c of contract.constants) {
+    if (!/^[A-Za-z_]\w*$/.test(c.name.slice(3))) throw new ContractError(`line ${c.line}: ${c.name} without its MC_ prefix is not a TypeScript name`);
+  }
+  const mc = [
+    from,
+    checked,
+    '// The enum constants of mocon.h, named without their MC_ prefix: import * as MC.',
     '',
-    '/** The enum constants of mocon.h, named without their MC_ prefix. */',
-    'export const MC = {',
-    ...contract.constants.map((c) => `  ${c.name.slice(3)}: ${c.value},`),
-    '} as const;',
+    ...contract.constants.map((c) => `export const ${c.name.slice(3)} = ${c.value};`),
+    '',
+  ];
+  const ts = [
+    from,
+    checked,
     '',
     '/** The functions of mocon.h as the wasm module exports them: pointers and numbers are numbers. */',
     'export interface CoreExports {',
     ...contract.functions.map((f) => `  _${f.name}(${f.params.map((p) => `${camel(p)}: number`).join(', ')}): ${f.returns};`),
     '}',
     '',
-    '/** The export names of those functions, in header order. */',
-    'export const CORE_FUNCTIONS = [',
-    ...exportNames(contract).map((n) => `  '${n}',`),
-    '] as const;',
+    "/** FNV-1a of mc_contract()'s text for these constants: what mc_contract_hash() of a core built from the same header returns. */",
+    `export const CONTRACT_HASH = 0x${fnv1a(contractJson(contract)).toString(16).padStart(8, '0')};`,
     '',
   ];
-  return lines.join('\n');
+  return { 'mc.ts': mc.join('\n'), 'contract.ts': ts.join('\n') };
 }
 
 export function renderC(contract, headerPath) {
   return [
     `// Generated from ${relative(root, headerPath)} by scripts/gen-contract.mjs at configure time; do not edit.`,
     '// mc_contract(): the header\'s enum constants as this compiler evaluates them.',
+    '#include <cstdint>',
     '#include <string>',
     '',
     '#include "mocon.h"',
@@ -224,6 +244,13 @@ export function renderC(contract, headerPath) {
     '  return json.c_str();',
     '}',
     '',
+    '// FNV-1a, 32 bits, as scripts/gen-contract.mjs computes it for contract.ts',
+    'int mc_contract_hash(void) {',
+    '  uint32_t h = 2166136261u;',
+    '  for (const char* s = mc_contract(); *s; s++) h = (h ^ (unsigned char)*s) * 16777619u;',
+    '  return (int)h;',
+    '}',
+    '',
   ].join('\n');
 }
 
@@ -243,22 +270,28 @@ function main(argv) {
     return v;
   };
   const headerPath = resolve(opt('--header') ?? DEFAULT_HEADER);
-  const toStdout = args.includes('--stdout');
-  const [what, out, ...extra] = args.filter((a) => a !== '--stdout');
+  const dir = resolve(opt('--dir') ?? DEFAULT_TS_DIR);
+  const check = args.includes('--check');
+  const [what, out, ...extra] = args.filter((a) => a !== '--check');
   if (extra.length) throw new ContractError(`unexpected arguments: ${extra.join(' ')}`);
   if (!existsSync(headerPath)) throw new ContractError(`${headerPath}: no such header`);
   const contract = parseHeader(readFileSync(headerPath, 'utf8'), relative(process.cwd(), headerPath) || headerPath);
   if (what === 'ts') {
-    const text = renderTs(contract, headerPath);
-    if (toStdout) process.stdout.write(text);
-    else writeIfChanged(resolve(out ?? DEFAULT_TS), text);
+    if (out) throw new ContractError(`ts: unexpected argument ${out} (--dir DIR)`);
+    for (const [name, text] of Object.entries(renderTs(contract, headerPath))) {
+      const path = resolve(dir, name);
+      if (!check) writeIfChanged(path, text);
+      else if (!existsSync(path) || readFileSync(path, 'utf8') !== text) {
+        throw new ContractError(`${relative(process.cwd(), path)} is not what ${relative(process.cwd(), headerPath)} makes: run scripts/build-core.sh (or node scripts/gen-contract.mjs ts) and commit it`);
+      }
+    }
   } else if (what === 'exports') {
     process.stdout.write(exportNames(contract).join(','));
   } else if (what === 'c') {
     if (!out) throw new ContractError('c: give the output file');
     writeIfChanged(resolve(out), renderC(contract, headerPath));
   } else {
-    throw new ContractError(`usage: gen-contract.mjs ts [OUT|--stdout] | exports | c OUT  [--header PATH]`);
+    throw new ContractError(`usage: gen-contract.mjs ts [--dir DIR] [--check] | exports | c OUT  [--header PATH]`);
   }
 }
 

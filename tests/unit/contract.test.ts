@@ -1,28 +1,41 @@
 // The C/TypeScript contract: wasm/include/mocon.h is its one source. These
-// tests fail when the generated web/src/engine/contract.ts, the built core and
-// the layouts TypeScript reads records with disagree.
+// tests fail when the generated web/src/engine/mc.ts and contract.ts, the
+// built core and the layouts TypeScript reads records with disagree.
 import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 
-import { CORE_FUNCTIONS } from '../../web/src/engine/contract';
-import { contractMismatches, createCore, EngineError, MC, RECORD, TARGET_DOF, type Character, type Core, type CoreModule } from '../../web/src/engine/core';
+import { CONTRACT_HASH } from '../../web/src/engine/contract';
+import { createCore, EngineError, MC, RECORD, TARGET_DOF, type Character, type Core, type CoreModule } from '../../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
 
 const gen = resolve(repoRoot, 'scripts/gen-contract.mjs');
+const exportsOfHeader = (): string[] => execFileSync('node', [gen, 'exports'], { encoding: 'utf8' }).split(',');
 
-describe('contract.ts and mocon.h', () => {
-  it('contract.ts is what scripts/gen-contract.mjs makes of mocon.h (else run scripts/build-core.sh and commit it)', () => {
-    const made = execFileSync('node', [gen, 'ts', '--stdout'], { encoding: 'utf8' });
-    expect(readFileSync(resolve(repoRoot, 'web/src/engine/contract.ts'), 'utf8')).toBe(made);
+describe('mc.ts, contract.ts and mocon.h', () => {
+  it('mc.ts and contract.ts are what scripts/gen-contract.mjs makes of mocon.h (else run scripts/build-core.sh and commit them)', () => {
+    const r = spawnSync('node', [gen, 'ts', '--check'], { encoding: 'utf8' });
+    expect(r.stderr).toBe('');
+    expect(r.status).toBe(0);
   });
 
-  it('exports every function mocon.h declares, as CORE_FUNCTIONS lists them', () => {
-    const names = execFileSync('node', [gen, 'exports'], { encoding: 'utf8' }).split(',');
-    expect(names).toEqual([...CORE_FUNCTIONS]);
+  it('--check names a generated file that is not what the header makes', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'mocon-contract-'));
+    execFileSync('node', [gen, 'ts', '--dir', dir]);
+    expect(spawnSync('node', [gen, 'ts', '--check', '--dir', dir]).status).toBe(0);
+    writeFileSync(join(dir, 'mc.ts'), readFileSync(join(dir, 'mc.ts'), 'utf8').replace('RECORD_STATE = ', 'RECORD_STATE = 1 + '));
+    const r = spawnSync('node', [gen, 'ts', '--check', '--dir', dir], { encoding: 'utf8' });
+    expect(r.status).toBe(1);
+    expect(r.stderr).toMatch(/mc\.ts is not what .*mocon\.h makes: run scripts\/build-core\.sh/);
+  });
+
+  it('the export list holds every function the header declares, the contract ones among them', () => {
+    const names = exportsOfHeader();
     expect(names).toContain('_mc_contract');
+    expect(names).toContain('_mc_contract_hash');
+    expect(new Set(names).size).toBe(names.length);
   });
 
   describe('a header the reader cannot take is refused, naming the line', () => {
@@ -53,40 +66,42 @@ describe('contract.ts and mocon.h', () => {
       const file = join(dir, 'good.h');
       writeFileSync(file, `${ok}enum { MC_A = 2, MC_B, MC_C = (MC_B + 1) * 4 - MC_A };\ntypedef struct mc_x mc_x;\nvoid mc_x_free(mc_x* x);\n`);
       expect(execFileSync('node', [gen, 'exports', '--header', file], { encoding: 'utf8' })).toBe('_mc_version,_mc_x_free');
-      const ts = execFileSync('node', [gen, 'ts', '--stdout', '--header', file], { encoding: 'utf8' });
-      expect(ts).toMatch(/ {2}A: 2,\n {2}B: 3,\n {2}C: 14,\n/);
-      expect(ts).toContain('_mc_x_free(x: number): void;');
+      const out = mkdtempSync(join(tmpdir(), 'mocon-contract-'));
+      execFileSync('node', [gen, 'ts', '--dir', out, '--header', file]);
+      expect(readFileSync(join(out, 'mc.ts'), 'utf8')).toMatch(/export const A = 2;\nexport const B = 3;\nexport const C = 14;\n/);
+      expect(readFileSync(join(out, 'contract.ts'), 'utf8')).toContain('_mc_x_free(x: number): void;');
     });
   });
 });
 
-describe('the built core and contract.ts', () => {
+describe('the built core and mc.ts', () => {
   let core: Core;
   beforeAll(async () => {
     core = await loadCoreNode();
   });
+  const reported = (): Record<string, number> => JSON.parse(core.mod.UTF8ToString(core.mod._mc_contract())) as Record<string, number>;
 
-  it('the core reports every constant of contract.ts with the same value, and no other', () => {
-    const reported = JSON.parse(core.mod.UTF8ToString(core.mod._mc_contract())) as Record<string, number>;
-    expect(Object.keys(reported)).toEqual(Object.keys(MC).map((k) => `MC_${k}`));
-    expect(contractMismatches(core.mod)).toEqual([]);
+  it('the core reports every constant of mc.ts with the same value, in the same order, and no other', () => {
+    const ours = Object.fromEntries(Object.entries(MC).map(([k, v]) => [`MC_${k}`, v]));
+    expect(Object.keys(reported()).sort()).toEqual(Object.keys(ours).sort());
+    expect(reported()).toEqual(ours);
+  });
+
+  it('its hash of them is the one contract.ts expects', () => {
+    expect(core.mod._mc_contract_hash() >>> 0).toBe(CONTRACT_HASH);
   });
 
   it('the module exports exactly the functions of mocon.h (besides the allocator)', () => {
     const mod = core.mod as unknown as Record<string, unknown>;
-    for (const name of CORE_FUNCTIONS) expect(typeof mod[name], name).toBe('function');
-    const exported = Object.keys(mod).filter((k) => k.startsWith('_mc_'));
-    expect(exported.sort()).toEqual([...CORE_FUNCTIONS].sort());
+    const names = exportsOfHeader();
+    for (const name of names) expect(typeof mod[name], name).toBe('function');
+    expect(Object.keys(mod).filter((k) => k.startsWith('_mc_')).sort()).toEqual([...names].sort());
   });
 
-  it('createCore refuses a module built from another header, naming the constant', async () => {
-    const reported = JSON.parse(core.mod.UTF8ToString(core.mod._mc_contract())) as Record<string, number>;
-    const other = JSON.stringify({ ...reported, MC_RECORD_STATE: reported.MC_RECORD_STATE + 1, MC_EXTRA: 1 });
-    const stale = Object.create(core.mod, { UTF8ToString: { value: () => other } }) as CoreModule;
-    const bad = contractMismatches(stale);
-    expect(bad).toEqual([`MC_RECORD_STATE: core ${MC.RECORD_STATE + 1}, contract.ts ${MC.RECORD_STATE}`, 'MC_EXTRA: core 1, contract.ts none']);
+  it('createCore refuses a module built from another header', async () => {
+    const stale = Object.create(core.mod, { _mc_contract_hash: { value: () => (CONTRACT_HASH ^ 1) | 0 } }) as CoreModule;
     await expect(createCore(async () => stale, new Uint8Array())).rejects.toThrow(EngineError);
-    await expect(createCore(async () => stale, new Uint8Array())).rejects.toThrow(/MC_RECORD_STATE: core \d+, contract.ts \d+.*rebuild/);
+    await expect(createCore(async () => stale, new Uint8Array())).rejects.toThrow(/another mocon\.h than mc\.ts \(contract hash 0x[0-9a-f]{8}, expected 0x[0-9a-f]{8}\): rebuild/);
   });
 });
 

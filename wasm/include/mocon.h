@@ -6,8 +6,8 @@
 // enum constant here, never a bare number on either side.
 // scripts/gen-contract.mjs reads this file: wasm/CMakeLists.txt takes the
 // export list and mc_contract() from it, scripts/build-core.sh writes
-// web/src/engine/contract.ts (MC.*, the exports' types) from it. So keep to
-// what that reader knows: enum constants named MC_* whose values are integer
+// web/src/engine/mc.ts (MC.*) and contract.ts (the exports' types) from it.
+// So keep to what that reader knows: enum constants named MC_* whose values are integer
 // expressions of earlier ones, typedef'd structs, and function declarations
 // whose types are int / double / char / void, mc_ structs, or pointers.
 // tests/unit/contract.test.ts fails when the two sides disagree.
@@ -38,9 +38,11 @@ const char* mc_mujoco_version(void);
 const char* mc_last_error(void);
 
 // Every enum constant of this header as the compiler evaluated it, a JSON
-// object {"MC_NAME": value, ...} (generated from this file at build time):
-// what the TypeScript side checks its own copy against at load.
+// object {"MC_NAME": value, ...} in header order (generated from this file at
+// build time), and the 32-bit FNV-1a hash of that text: the TypeScript side
+// compares the hash with its own at load, the tests compare the constants.
 const char* mc_contract(void);
+int mc_contract_hash(void);
 
 // ---- simulation: one mjModel + one mjData -------------------------------------
 

@@ -3,11 +3,12 @@
 // wasm bytes (see load-node.ts and the worker), everything else is shared.
 
 // The contract's constants and function types are generated from mocon.h
-// (contract.ts) rather than read from the core at load: TypeScript needs
-// them where no core is loaded (the prior's spec, the viewer, layouts at
-// module level) and as literal types. The core still reports its own values
-// (mc_contract), and createCore refuses a module that disagrees.
-import { MC, type CoreExports } from './contract';
+// (mc.ts, contract.ts) rather than read from the core at load: TypeScript
+// needs them where no core is loaded (the prior's spec, the viewer, layouts
+// at module level) and as literal types. The core still reports its own
+// (mc_contract), and createCore refuses a module whose hash of them differs.
+import { CONTRACT_HASH, type CoreExports } from './contract';
+import * as MC from './mc';
 
 export { MC };
 
@@ -358,26 +359,16 @@ export class Sim {
 }
 
 /**
- * The constants on which the module and contract.ts disagree, as
- * "MC_NAME: core 6, contract.ts 7"; a name only one side has counts too.
- */
-export function contractMismatches(mod: CoreModule): string[] {
-  const core = JSON.parse(mod.UTF8ToString(mod._mc_contract())) as Record<string, number>;
-  const ours: Record<string, number> = Object.fromEntries(Object.entries(MC).map(([k, v]) => [`MC_${k}`, v]));
-  const names = new Set([...Object.keys(core), ...Object.keys(ours)]);
-  return [...names].filter((n) => core[n] !== ours[n]).map((n) => `${n}: core ${core[n] ?? 'none'}, contract.ts ${ours[n] ?? 'none'}`);
-}
-
-/**
  * Instantiates the module from its factory and bytes. Throws EngineError if
- * it was built from another mocon.h than web/src/engine/contract.ts (a stale
- * build or a stale generated file): every buffer size would be wrong.
+ * it was built from another mocon.h than web/src/engine/mc.ts (a stale build
+ * or a stale generated file): every buffer size could be wrong.
  */
 export async function createCore(factory: CoreFactory, wasmBinary: ArrayBuffer | Uint8Array): Promise<Core> {
   const mod = await factory({ wasmBinary });
-  const bad = contractMismatches(mod);
-  if (bad.length > 0) {
-    throw new EngineError(`the wasm core and web/src/engine/contract.ts come from different wasm/include/mocon.h (${bad.slice(0, 3).join('; ')}${bad.length > 3 ? `; ${bad.length - 3} more` : ''}): rebuild with scripts/build-core.sh`);
+  const hash = mod._mc_contract_hash() >>> 0;
+  if (hash !== CONTRACT_HASH) {
+    const hex = (h: number) => `0x${h.toString(16).padStart(8, '0')}`;
+    throw new EngineError(`wasm core built from another mocon.h than mc.ts (contract hash ${hex(hash)}, expected ${hex(CONTRACT_HASH)}): rebuild with scripts/build-core.sh`);
   }
   return new Core(mod);
 }
