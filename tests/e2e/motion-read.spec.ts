@@ -34,8 +34,8 @@ test('read upside down: a visible warning naming the option; read from the motio
   const warning = page.locator('#motion-warning');
   await expect(warning).toBeVisible();
   await expect(warning).toContainText('the head is below the pelvis in 100 % of frames');
-  await expect(warning).toContainText('--bvh-up');
-  await expect(warning).toContainText('(the app: BVH up axis)');
+  // the fix names the axis the motion itself shows
+  await expect(warning).toContainText('pass --bvh-up y (the app: BVH up axis y; in the motion the head is above the feet in');
   expect(await page.locator('#share-url').inputValue()).toMatch(/&up=-y&units=cm&calibration=keep/);
   // choosing the detected axis reads the file again: no warning, the reason said
   await page.selectOption('#read-up', 'auto');

@@ -9,6 +9,7 @@ import { readBvh, retargetBvh } from '../../web/src/motion/bvh-retarget';
 import { demoMotion } from '../../web/src/motion/demo';
 import { MotionFormatError } from '../../web/src/motion/errors';
 import { fkAll } from '../../web/src/motion/fk';
+import { plausibilityWarnings } from '../../web/src/motion/plausibility';
 import { alignGround, normalizeFacing, trim } from '../../web/src/motion/process';
 import { quatBetween, quatFromAxisAngleParts, type Quat, type Vec3 } from '../../web/src/motion/rotation';
 import type { Axis } from '../../web/src/motion/types';
@@ -40,8 +41,16 @@ describe('up axis from the motion', () => {
       expect(r.upReason).toMatch(/^the head is above the feet in (9\d|100) % of frames$/);
       expect(r.units).toBe('cm');
       expect(maxAbsDiff(canonical(m), upright)).toBeLessThan(1e-5);
-      // The rest-pose rule (what links without an up axis were read with) takes the rest's direction.
-      expect(readBvh(rigBvh(motion, restTo(along)), 'r.bvh', { upRule: 'rest' }).meta.retarget!.upAxis).toBe(along);
+      // The rest-pose rule (what links without an up axis were read with) takes the rest's direction;
+      // the plausibility check at load then names the fix.
+      const old = readBvh(rigBvh(motion, restTo(along)), 'r.bvh', { upRule: 'rest' });
+      expect(old.meta.retarget!.upAxis).toBe(along);
+      const warnings = plausibilityWarnings(old);
+      if (along !== 'y') {
+        console.log(`rest along ${along}, read by the rest-pose rule: ${warnings.join(' | ')}`);
+        expect(warnings.join('\n')).toMatch(/--bvh-up/);
+      } else expect(warnings).toEqual([]);
+      expect(plausibilityWarnings(m)).toEqual([]);
     });
   }
 

@@ -71,7 +71,7 @@ describe('plausibility at load', () => {
 
   it('read upside down, lying or at the wrong size: a warning naming the option that fixes it', () => {
     const down = plausibilityWarnings(readMotion(bytes('Boxing_Toes.bvh'), 'b.bvh', { bvh: { upAxis: '-y' } }));
-    expect(down.join('\n')).toMatch(/head is below the pelvis in 100 % of frames.*--bvh-up/);
+    expect(down.join('\n')).toMatch(/head is below the pelvis in 100 % of frames.*pass --bvh-up y \(the app: BVH up axis y; in the motion the head is above the feet in 9\d % of frames\)/);
     const lying = plausibilityWarnings(readMotion(bytes('01_03.bvh'), 'c.bvh', { bvh: { upAxis: 'x' } }));
     expect(lying.join('\n')).toMatch(/lies within 30° of level.*--bvh-up/);
     const huge = plausibilityWarnings(readMotion(bytes('01_01.bvh'), 'd.bvh', { bvh: { units: 'm' } }));

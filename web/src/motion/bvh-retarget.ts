@@ -7,7 +7,7 @@
 // first, so a BVH at its rest pose gives the SMPL pose with the same bone
 // directions (a BVH T-pose gives the SMPL T-pose). Root translation follows
 // the BVH pelvis target, scaled to SMPL size.
-import { AXIS_VECTORS, lowestPoints, snapAxis, upFromMotion, upFromRest, type UpRule } from './bvh-axes';
+import { AXIS_VECTORS, lowestPoints, snapAxis, upFromMotion, upFromRest, type UpDetection, type UpRule } from './bvh-axes';
 import { bvhWorld, parseBvh, type BvhFile } from './bvh';
 import { BVH_PRESETS, HEURISTIC_KEYWORDS, normalizeJointName, type TargetSpec } from './bvh-presets';
 import { contactOffsets, contactSliding, jointContacts } from './contacts';
@@ -148,7 +148,20 @@ function describe(bvh: BvhFile, tg: Target): string {
   return tg.to < 0 ? a : `${a}→${bvh.joints[tg.to].name}@${tg.t}`;
 }
 
-/** Decides mapping, axes, units and scale for a BVH skeleton (from its rest pose). */
+/** The up axis the frames show: the head (`top`) against the mean of `feet`, else the floor (bvh-axes.ts); throws when they do not tell. */
+function upOfMotion(bvh: BvhFile, top: Target, feetTargets: readonly Target[], restUp: Axis): UpDetection {
+  const head: Vec3[] = [], feet: Vec3[] = [], joints: Vec3[][] = [];
+  for (let f = 0; f < bvh.frames; f++) {
+    const pos = bvhWorld(bvh, f).positions;
+    head.push(targetPoint(top, pos));
+    const pts = feetTargets.map((t) => targetPoint(t, pos));
+    feet.push([0, 1, 2].map((i) => pts.reduce((s, p) => s + p[i], 0) / pts.length) as Vec3);
+    joints.push(pos);
+  }
+  return upFromMotion(bvh.file, head, feet, () => lowestPoints(joints), restUp);
+}
+
+/** Decides mapping, axes, units and scale for a BVH skeleton (its rest pose, and its frames for the up axis). */
 export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): RetargetPlan {
   const index = new Map<string, number>();
   bvh.joints.forEach((j, i) => { if (!index.has(normalizeJointName(j.name))) index.set(normalizeJointName(j.name), i); });
@@ -187,18 +200,15 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
   const feetTargets = [at('left_ankle'), at('right_ankle')];
   const restUp = upFromRest(restTarget('pelvis')!, targetPoint(topTarget, rest));
   const rule: UpRule = options.upRule ?? 'motion';
-  let detected = restUp;
-  if (!options.upAxis && rule === 'motion') {
-    const head: Vec3[] = [], feet: Vec3[] = [], joints: Vec3[][] = [];
-    for (let f = 0; f < bvh.frames; f++) {
-      const pos = bvhWorld(bvh, f).positions;
-      head.push(targetPoint(topTarget, pos));
-      const pts = feetTargets.map((t) => targetPoint(t, pos));
-      feet.push([0, 1, 2].map((i) => pts.reduce((s, p) => s + p[i], 0) / pts.length) as Vec3);
-      joints.push(pos);
-    }
-    detected = upFromMotion(bvh.file, head, feet, () => lowestPoints(joints), restUp.up);
+  // the motion's own answer, also when an axis is given or the rest-pose rule
+  // applies: a warning can then name the axis to pass
+  let fromMotion: UpDetection | null = null;
+  try {
+    fromMotion = upOfMotion(bvh, topTarget, feetTargets, restUp.up);
+  } catch (e) {
+    if (!options.upAxis && rule === 'motion') throw e;
   }
+  const detected = rule === 'motion' && fromMotion ? fromMotion : restUp;
   const upAxis: Axis = options.upAxis ?? detected.up;
   const upReason = options.upAxis ? 'given' : detected.reason;
   const pairs: [string, string][] = [['left_hip', 'right_hip'], ['left_shoulder', 'right_shoulder'], ['left_knee', 'right_knee']];
@@ -303,6 +313,7 @@ export function planRetarget(bvh: BvhFile, options: BvhReadOptions = {}): Retarg
     upAxis,
     upReason,
     unitsReason,
+    motionUp: fromMotion,
   };
   return { targets, axes, unitMetres, bodyScale, fitChildren, restAlign, report };
 }

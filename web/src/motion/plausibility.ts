@@ -65,7 +65,10 @@ export function readChoice(m: ReferenceMotion): { up: Axis; units: LengthUnit; c
 /** The checks a misread motion fails, each with its likely fix; empty when it looks like a person. */
 export function plausibilityWarnings(m: ReferenceMotion): string[] {
   const bvh = m.meta.format === 'bvh';
-  const axisFix = bvh ? FIX.up : FIX.world;
+  // read against what the motion itself shows: name that axis
+  const own = m.meta.retarget?.motionUp;
+  const axisFix = !bvh ? FIX.world
+    : own && own.up !== m.meta.retarget!.upAxis ? `--bvh-up ${own.up} (the app: BVH up axis ${own.up}; in the motion ${own.reason})` : FIX.up;
   const out: string[] = [];
   const pos = fkAll(m);
   const pelvis = smplIndex('pelvis'), head = smplIndex('head');

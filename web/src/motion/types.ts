@@ -30,6 +30,8 @@ export interface RetargetReport {
   upAxis: Axis;                                // source up axis (detected or overridden)
   upReason: string;                            // why that axis ('given' when overridden)
   unitsReason: string;                         // why those units ('given' when overridden)
+  /** the up axis the motion itself shows (bvh-axes.ts), whatever was read; null when it does not tell */
+  motionUp?: { up: Axis; reason: string } | null;
   /** when the contacts were kept (BvhReadOptions.contacts): frames with a planted foot, and the sliding (mm/s) on them */
   contacts?: { frames: number; slidingSourceMmPerS: number | null; slidingCopiedMmPerS: number | null; slidingKeptMmPerS: number | null };
 }
