@@ -105,7 +105,7 @@ const camel = (s) => s.replace(/_([a-z0-9])/g, (_, c) => c.toUpperCase());
  * The contract in a header's text: enum constants { name, value, line } in
  * header order, functions { name, returns: 'void' | 'number', params, line }.
  */
-export function parseHeader(text, file = 'mocon.h') {
+function parseHeader(text, file = 'mocon.h') {
   const lineOf = (offset) => text.slice(0, offset).split('\n').length;
   const body = stripPreprocessor(stripComments(text), (i) => `${file}:${i + 1}`);
   const constants = [];
@@ -170,7 +170,7 @@ export function parseHeader(text, file = 'mocon.h') {
 }
 
 /** The names the wasm module exports for the header's functions. */
-export const exportNames = (contract) => contract.functions.map((f) => `_${f.name}`);
+const exportNames = (contract) => contract.functions.map((f) => `_${f.name}`);
 
 /** mc_contract()'s text: the constants as JSON, in header order. */
 const contractJson = (contract) => `{${contract.constants.map((c) => `"${c.name}":${c.value}`).join(',')}}`;
@@ -183,7 +183,7 @@ function fnv1a(text) {
 }
 
 /** The TypeScript files, by name: mc.ts and contract.ts. */
-export function renderTs(contract, headerPath) {
+function renderTs(contract, headerPath) {
   const from = `// Generated from ${relative(root, headerPath)} by scripts/gen-contract.mjs (scripts/build-core.sh runs it); do not edit.`;
   const checked = '// tests/unit/contract.test.ts fails when it and the header or the built core disagree.';
   for (const c of contract.constants) {
@@ -213,7 +213,7 @@ export function renderTs(contract, headerPath) {
   return { 'mc.ts': mc.join('\n'), 'contract.ts': ts.join('\n') };
 }
 
-export function renderC(contract, headerPath) {
+function renderC(contract, headerPath) {
   return [
     `// Generated from ${relative(root, headerPath)} by scripts/gen-contract.mjs at configure time; do not edit.`,
     '// mc_contract(): the header\'s enum constants as this compiler evaluates them.',
