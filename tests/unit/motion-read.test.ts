@@ -13,7 +13,7 @@ import { calibrationFrames, calibrationNote, handleCalibration } from '../../web
 import { demoMotion } from '../../web/src/motion/demo';
 import { readMotion, type ReferenceMotion } from '../../web/src/motion/index';
 import { motionNotes, plausibilityWarnings } from '../../web/src/motion/plausibility';
-import { trim } from '../../web/src/motion/process';
+import { convertUpAxis, trim } from '../../web/src/motion/process';
 import { cachedBvh, maxAbsDiff, motionCache, repo } from './motion-fixtures';
 
 const bytes = (f: string) => new TextEncoder().encode(cachedBvh(f));
@@ -83,7 +83,13 @@ describe('plausibility at load', () => {
     const trans = m.trans.slice();
     for (let f = 0; f < m.frames; f++) trans[3 * f + 2] += (5 * f) / (m.frames - 1);
     const w = plausibilityWarnings({ ...m, trans, meta: { ...m.meta, format: 'json', retarget: undefined } });
-    expect(w.join('\n')).toMatch(/pelvis height spans 5\.\d m.*mocon convert IN OUT --up y/);
+    expect(w.join('\n')).toMatch(/pelvis height spans 5\.\d m.*mocon convert IN OUT --up AXIS/);
+  });
+
+  it('a y-up SMPL file read as z-up is told the axis its frames show', () => {
+    const yUp = convertUpAxis(trim(demo, 0, 60), '-y'); // the demo's world turned so that +y is up
+    const w = plausibilityWarnings({ ...yUp, meta: { ...yUp.meta, format: 'npz', retarget: undefined } });
+    expect(w.join('\n')).toMatch(/lies within 30° of level in 100 % of frames.*mocon convert IN OUT --up y \(in the motion the head is above the feet in 100 % of frames\)/);
   });
 });
 

@@ -4,8 +4,10 @@
 // reference read with the wrong up axis or units stands on its head, floats
 // metres above the floor or spans a stadium; the user must hear about it,
 // not find the ghost off-screen.
+import { upFromMotion, type UpDetection } from './bvh-axes';
 import { calibrationNote } from './calibration';
 import { fkAll } from './fk';
+import type { Vec3 } from './rotation';
 import { smplIndex } from './skeleton';
 import type { Axis, LengthUnit, ReferenceMotion } from './types';
 
@@ -30,7 +32,7 @@ export const PLAUSIBLE = {
 export const FIX = {
   up: '--bvh-up x|y|z|-x|-y|-z (the app: BVH up axis)',
   units: '--units m|cm|mm|inch|cmu (the app: BVH units)',
-  world: 'a file that is not z-up: mocon convert IN OUT --up y',
+  world: 'a file that is not z-up: mocon convert IN OUT --up AXIS',
 } as const;
 
 const pct = (share: number): string => `${Math.round(share * 100)} %`;
@@ -62,15 +64,33 @@ export function readChoice(m: ReferenceMotion): { up: Axis; units: LengthUnit; c
   };
 }
 
+/** The up axis SMPL joint positions (z-up by convention) show, as a BVH's are found (bvh-axes.ts); null when they do not tell. */
+function worldUp(pos: Float64Array, frames: number): UpDetection | null {
+  const at = (f: number, j: number): Vec3 => [pos[72 * f + 3 * j], pos[72 * f + 3 * j + 1], pos[72 * f + 3 * j + 2]];
+  const head: Vec3[] = [], feet: Vec3[] = [];
+  const [h, l, r] = ['head', 'left_ankle', 'right_ankle'].map(smplIndex);
+  for (let f = 0; f < frames; f++) {
+    head.push(at(f, h));
+    const a = at(f, l), b = at(f, r);
+    feet.push([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2]);
+  }
+  try {
+    return upFromMotion('', head, feet);
+  } catch {
+    return null;
+  }
+}
+
 /** The checks a misread motion fails, each with its likely fix; empty when it looks like a person. */
 export function plausibilityWarnings(m: ReferenceMotion): string[] {
   const bvh = m.meta.format === 'bvh';
+  const pos = fkAll(m);
   // read against what the motion itself shows: name that axis
-  const own = m.meta.retarget?.motionUp;
-  const axisFix = !bvh ? FIX.world
+  const own = bvh ? m.meta.retarget?.motionUp : worldUp(pos, m.frames);
+  const axisFix = !bvh
+    ? (own && own.up !== 'z' ? `a file that is not z-up: mocon convert IN OUT --up ${own.up} (in the motion ${own.reason})` : FIX.world)
     : own && own.up !== m.meta.retarget!.upAxis ? `--bvh-up ${own.up} (the app: BVH up axis ${own.up}; in the motion ${own.reason})` : FIX.up;
   const out: string[] = [];
-  const pos = fkAll(m);
   const pelvis = smplIndex('pelvis'), head = smplIndex('head');
   const feet = ['left_ankle', 'right_ankle', 'left_foot', 'right_foot'].map(smplIndex);
   const level = Math.sin((PLAUSIBLE.levelDeg * Math.PI) / 180);
