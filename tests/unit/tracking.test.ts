@@ -13,7 +13,7 @@ import { demoMotion } from '../../web/src/motion/demo';
 import { readMotion } from '../../web/src/motion/index';
 import { SamplerPool, type WorkerPort } from '../../web/src/tracking/pool';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
-import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
+import { makeReference, STEP_QUATS, type TrackingReference } from '../../web/src/tracking/reference';
 import { trackMotion, type SessionHooks } from '../../web/src/tracking/session';
 import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
 import { trackSettings } from '../../web/src/cli/track';
@@ -69,7 +69,7 @@ describe('tracker determinism', () => {
     const state = sim.getState();
     sim.free();
     const s = ch.sampler(1, 0);
-    const quats = new Float64Array(8 * 17 * 4);
+    const quats = new Float64Array(STEP_QUATS);
     for (let q = 0; q < quats.length; q += 4) quats[q] = 1;
     const qpos = state.subarray(1, 1 + ref.nq);
     s.setReference(qpos, qpos, new Float64Array(ref.nv), quats);
@@ -93,7 +93,7 @@ describe('tracker inputs and failures', () => {
     try {
       const base = {
         seed: 1, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
-        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: new Float64Array(8 * 17 * 4).fill(0.5),
+        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: new Float64Array(STEP_QUATS).fill(0.5),
         starts: 1, mean: new Float64Array(51), std: new Float64Array(51).fill(0.05), first: 0, count: 4, keep: 2,
       };
       await expect(pool.run({ ...base, states: new Float64Array(pool.stateSize).fill(Number.NaN) })).rejects.toThrow(/not finite/);

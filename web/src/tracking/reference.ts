@@ -7,6 +7,7 @@
 // quaternion is the global orientation, each ball joint's quaternion its
 // local rotation, and the pelvis sits at trans + J_pelvis.
 import type { Character, CharacterDescription, SceneSdf, Sim } from '../engine/core';
+import * as MC from '../engine/mc';
 import { resample } from '../motion/process';
 import {
   quatConj, quatFromAxisAngleAt, quatMul, quatSlerp, axisAngleFromQuat, type Quat,
@@ -21,7 +22,8 @@ export const FRAME_RATE = 30;
 export function at30Hz(motion: ReferenceMotion): ReferenceMotion {
   return Math.abs(motion.fps - FRAME_RATE) < 1e-9 ? motion : resample(motion, FRAME_RATE);
 }
-export const CONTROL_STEPS = 8; // 240 Hz / 30 Hz
+/** 240 Hz / 30 Hz control steps per frame, and the PD targets of a frame's steps (CONTROL_STEPS × 17 quaternions), as mocon.h has them */
+export const { CONTROL_STEPS, STEP_QUATS } = MC;
 
 export interface TrackingReference {
   frames: number;
@@ -217,7 +219,7 @@ export function makeReference(motion: ReferenceMotion, character: Character, sim
 }
 
 /** PD reference of the 8 control steps from frame t to t+1: 8 × 17 quaternions, slerped. */
-export function controlStepTargets(ref: TrackingReference, t: number, out = new Float64Array(CONTROL_STEPS * 17 * 4)): Float64Array {
+export function controlStepTargets(ref: TrackingReference, t: number, out = new Float64Array(STEP_QUATS)): Float64Array {
   const { nq } = ref;
   const joints = ref.description.joints;
   for (let k = 1; k <= CONTROL_STEPS; k++) {

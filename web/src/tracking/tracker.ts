@@ -12,7 +12,7 @@ import { SMPL_JOINTS } from '../motion/types';
 import { judgeRun } from './evaluate';
 import type { SamplerPool } from './pool';
 import type { RunMessage } from './protocol';
-import { CONTROL_STEPS, controlStepTargets, DEFAULT_FLOOR, initialState, type FloorRule, type TrackingReference } from './reference';
+import { STEP_QUATS, controlStepTargets, DEFAULT_FLOOR, initialState, type FloorRule, type TrackingReference } from './reference';
 
 /** Default sampling spread per joint (radians, std of the axis-angle offset, axes x y z); see docs/tracking.md. */
 export const DEFAULT_STD: Record<string, [number, number, number]> = {
@@ -297,7 +297,7 @@ function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSett
     failed: new Set(),
     retry: { total: 0, attempt: 0, failureFrame: -1, windowRetries: 0, quietUntil: -1 },
     evaluated: 0,
-    stepQuats: new Float64Array(CONTROL_STEPS * 17 * 4),
+    stepQuats: new Float64Array(STEP_QUATS),
   };
 }
 
