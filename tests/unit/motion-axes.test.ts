@@ -14,7 +14,7 @@ import { alignGround, normalizeFacing, trim } from '../../web/src/motion/process
 import { quatBetween, quatFromAxisAngleParts, type Quat, type Vec3 } from '../../web/src/motion/rotation';
 import type { Axis } from '../../web/src/motion/types';
 import { cachedBvh, maxAbsDiff } from './motion-fixtures';
-import { rigBvh } from './motion-rigs';
+import { rigBvh, rotateRest } from './motion-rigs';
 
 const motion = trim(demoMotion(cachedBvh('Boxing_Toes.bvh')), 0, 90);
 const REST_ALONG: Record<Axis, Vec3> = {
@@ -103,6 +103,21 @@ describe('up axis from the motion', () => {
     // with the rest-pose rule it reads the same; the lying clip and the standing one agree
     expect(retargetBvh(lying, { upRule: 'rest' }).meta.retarget!.upAxis).toBe('y');
   });
+
+  for (const f of ['01_01.bvh', 'Boxing_Toes.bvh']) {
+    it(`${f} with its rest pose turned to lie along each axis (same world motion, first 400 frames): read the same`, () => {
+      const bvh = parseBvh(cachedBvh(f), f);
+      const same = canonical(retargetBvh(rotateRest(bvh, [1, 0, 0, 0], 400)));
+      for (const along of Object.keys(REST_ALONG) as Axis[]) {
+        const turned = rotateRest(bvh, restTo(along), 400);
+        const m = retargetBvh(turned);
+        expect(m.meta.retarget!.upAxis).toBe('y');
+        expect(retargetBvh(turned, { upRule: 'rest' }).meta.retarget!.upAxis).toBe(along); // the rule before: misread
+        expect(m.meta.retarget!.units).toBe(f.startsWith('01') ? 'cmu' : 'cm');
+        expect(maxAbsDiff(canonical(m), same)).toBeLessThan(1e-6);
+      }
+    });
+  }
 
   it('the three real rigs keep their up axis and units', () => {
     for (const [f, units] of [['01_01.bvh', 'cmu'], ['01_03.bvh', 'cmu'], ['Boxing_Toes.bvh', 'cm']] as const) {

@@ -3,6 +3,7 @@
 // frame, in centimetres, playing a given SMPL motion. The joint rotations are
 // conjugated so that every frame's world joint positions are those of the
 // motion (rotated by `world`): only the rest offsets and the file's axes change.
+import { bvhLocalRotation, type BvhFile } from '../../web/src/motion/bvh';
 import { Y_UP_TO_Z_UP } from '../../web/src/motion/bvh-retarget';
 import { eulerFromQuat, quatConj, quatFromAxisAngleAt, quatMul, quatRotate, type Quat, type Vec3 } from '../../web/src/motion/rotation';
 import { SMPL_CHILDREN, SMPL_NAMES, SMPL_REST, smplRestOffset } from '../../web/src/motion/skeleton';
@@ -50,4 +51,35 @@ export function rigBvh(motion: ReferenceMotion, rest: Quat, world: Quat = [1, 0,
     rows.push(values.join(' '));
   }
   return rows.join('\n') + '\n';
+}
+
+/**
+ * A parsed BVH with its rest pose turned by `rest` and its first `frames`
+ * frames re-expressed so that every joint's world position stays as it was:
+ * offsets (and end sites) turned, each joint's rotation conjugated
+ * (Q·L·Q⁻¹; the root's L·Q⁻¹), written back in its own channel order.
+ * Joints need three rotation channels and no position channels but the root's.
+ */
+export function rotateRest(bvh: BvhFile, rest: Quat, frames = bvh.frames): BvhFile {
+  const inv = quatConj(rest);
+  const cpf = bvh.channelsPerFrame;
+  const data = bvh.data.slice(0, frames * cpf);
+  const joints = bvh.joints.map((j) => {
+    if (j.rotationOrder.length !== 3 || (j.parent >= 0 && j.positionSlots.some((s) => s >= 0))) {
+      throw new Error(`rotateRest: joint ${j.name} needs three rotation channels and no position channels`);
+    }
+    return {
+      ...j,
+      offset: j.parent < 0 ? j.offset : quatRotate(rest, j.offset),
+      ...(j.endSite ? { endSite: quatRotate(rest, j.endSite) } : {}),
+    };
+  });
+  for (let f = 0; f < frames; f++) {
+    bvh.joints.forEach((j, k) => {
+      const q = bvhLocalRotation(bvh, k, f);
+      const turned = j.parent < 0 ? quatMul(q, inv) : quatMul(quatMul(rest, q), inv);
+      eulerFromQuat(turned, j.rotationOrder).forEach((a, i) => { data[f * cpf + j.rotationSlots[i]] = a * DEG; });
+    });
+  }
+  return { ...bvh, joints, frames, data };
 }
