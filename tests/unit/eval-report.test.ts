@@ -196,10 +196,10 @@ describe('eval options', () => {
 
   it('--gain-scale and --weights set the tracking character and the cost; the paper mode\'s are Table 1 and DEFAULT_WEIGHTS', () => {
     const d = parseOptions(['--mode', 'paper']);
-    expect(d.character).toEqual({});
+    expect(d.character).toEqual({ substeps: 2 });
     expect(d.weights).toEqual(DEFAULT_WEIGHTS);
     const o = parseOptions(['--lift-leg', '--mode', 'paper', '--gain-scale', '2', '--weights', 'root=5, com=200,balance=5000']);
-    expect(o.character).toEqual({ gainScale: 2 });
+    expect(o.character).toEqual({ substeps: 2, gainScale: 2 });
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
     expect(o.command).toBe('npm run eval -- --lift-leg --mode paper --gain-scale 2 --weights root=5, com=200,balance=5000');
     expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2 });
@@ -228,7 +228,7 @@ describe('eval options', () => {
     expect(o).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 }, costBound: Infinity, saved: 400 });
     const over = parseOptions(['--mode', 'robust', '--methods', 'gaussian', '--saved', '100', '--gain-scale', '1.5', '--weights', 'com=100', '--cost-bound', '60']);
     expect(over).toMatchObject({ character: { gainScale: 1.5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 100, balance: 5000 }, costBound: 60, saved: 100 });
-    expect(parseOptions(['--mode', 'paper']).character).toEqual({});
+    expect(parseOptions(['--mode', 'paper']).character).toEqual({ substeps: 2 });
     expect(parseOptions(['--mode', 'paper'])).toMatchObject({ mode: 'paper', weights: DEFAULT_WEIGHTS, costBound: DEFAULT_SETTINGS.costBound, saved: DEFAULT_SETTINGS.saved });
     expect(parseOptions([])).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, saved: 400 });
     expect(() => parseOptions(['--mode', 'fast'])).toThrow("--mode: one of paper, robust expected, got 'fast'");

@@ -268,7 +268,7 @@ describe('mocon track (CLI)', () => {
     const paper = trackSettings({ samples: '1000', seed: '1', mode: 'paper' }, 1);
     expect(paper.mode).toBe('paper');
     expect(paper.settings).toMatchObject({ saved: 20, costBound: 25 });
-    expect(paper.control).toEqual({ options: {}, weights: DEFAULT_WEIGHTS });
+    expect(paper.control).toEqual({ options: { substeps: 2 }, weights: DEFAULT_WEIGHTS });
   });
 
   it('tracks under the mode it is given and names it in the summary', async () => {
@@ -276,8 +276,8 @@ describe('mocon track (CLI)', () => {
     const hash = (stderr: string): string => /result hash ([0-9a-f]{64})/.exec(stderr)![1];
     const paper = (await run('node', args('paper'))).stderr;
     const robust = (await run('node', args('robust'))).stderr;
-    expect(paper).toMatch(/^mode: paper \(Table 1 gains × 1, 4 saved states, cost weights pose 2 root 30 effector 20 balance 50 CoM 20, a frame fails at a fall or above cost 25\)$/m);
-    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200, only a fall fails a frame\)$/m);
+    expect(paper).toMatch(/^mode: paper \(Table 1 gains × 1, 2 MuJoCo steps per control step, 4 saved states, cost weights pose 2 root 30 effector 20 balance 50 CoM 20, a frame fails at a fall or above cost 25\)$/m);
+    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, 1 MuJoCo step per control step, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200, only a fall fails a frame\)$/m);
     expect(hash(robust)).not.toBe(hash(paper));
   });
 

@@ -3,14 +3,16 @@
 // measured together (docs/tracking.md, "Control modes").
 //
 // "paper" is the setting of Neural MoCon (Huang et al., CVPR 2022,
-// supplementary): Table 1's gains and 20 saved states (Sec. 1),
-// with our default cost. Gaussian sampling fails within the demo's first 3 s
+// supplementary): Table 1's gains and 20 saved states (Sec. 1), Table 2's
+// two simulator substeps per control step, with our default cost. Gaussian sampling fails within the demo's first 3 s
 // in 9 of 10 seeds under it.
 // "robust" is the one setting measured to track the demo's first 10 s in 10
 // of 10 seeds: 400 saved states (lineages that track a little worse now and
 // stay balanced later survive the selection), Table 1's gains × 2 (one-leg
 // stance), and a cost that weighs the centre of mass and balance over the
-// root's orientation. It departs from Table 1 and from the paper's 20 saved
+// root's orientation, with one MuJoCo step per 1/240 s control step (the
+// engine's default: half the work of a sample, the same successes measured,
+// docs/experiments/2026-12-20-cheaper-steps.md). It departs from Table 1, Table 2 and the paper's 20 saved
 // states, which the paper allows for (Sec. 2: more samples and saved samples
 // improve the success rate); every run says which mode made it.
 import type { CharacterOptions, CostWeights } from '../engine/core';
@@ -31,7 +33,8 @@ export interface ControlMode {
 }
 
 export const MODES: Readonly<Record<ModeName, ControlMode>> = {
-  paper: { saved: DEFAULT_SETTINGS.saved, costBound: DEFAULT_SETTINGS.costBound, options: {}, weights: DEFAULT_WEIGHTS },
+  // Table 2's two MuJoCo steps of 1/480 s per control step (the engine's default is one of 1/240 s)
+  paper: { saved: DEFAULT_SETTINGS.saved, costBound: DEFAULT_SETTINGS.costBound, options: { substeps: 2 }, weights: DEFAULT_WEIGHTS },
   robust: {
     saved: 400,
     // the weights put costs on a larger scale (the CoM term alone is 25 at 0.35 m), so the bound of 25 would fail
@@ -73,7 +76,8 @@ export function modeSummary(mode: ModeName, saved: number): string {
   const m = MODES[mode];
   const w = m.weights;
   const fails = Number.isFinite(m.costBound) ? `a frame fails at a fall or above cost ${m.costBound}` : 'only a fall fails a frame';
-  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${saved} saved states, ` +
+  const steps = m.options.substeps ?? 1;
+  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steps} MuJoCo step${steps === 1 ? '' : 's'} per control step, ${saved} saved states, ` +
     `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}, ${fails})`;
 }
 
