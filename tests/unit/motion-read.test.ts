@@ -109,8 +109,8 @@ describe('read options of the CLI (track, batch, refine, convert)', () => {
     expect(() => readOptions({ bvhUp: 'up' })).toThrow(/--bvh-up must be one of x, y, z, -x, -y, -z, got 'up'/);
     expect(() => readOptions({ units: 'feet' })).toThrow(/--units must be one of m, cm, mm, inch, cmu, got 'feet'/);
     expect(readOptions({ bvhUp: '-z', units: 'mm', keepCalibration: true })).toEqual({ bvh: { upAxis: '-z', units: 'mm' }, keepCalibration: true });
-    expect(readKey({})).toBeUndefined();
-    expect(readKey({ units: 'cm' })).toEqual({ bvhUp: undefined, units: 'cm', keepCalibration: undefined });
+    expect(readKey({})).toEqual({ up: 'motion', units: 'detected', calibration: 'trim' });
+    expect(readKey({ units: 'cm', keepCalibration: true, contacts: true })).toEqual({ up: 'motion', units: 'cm', calibration: 'keep', contacts: true });
     expect(() => readInput(new Uint8Array(), 'demo', { units: 'cm' }, () => demo)).toThrow(/apply to motion files/);
     expect(readInput(new Uint8Array(), 'demo', {}, () => demo)).toBe(demo);
   });

@@ -107,9 +107,8 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
   const character = core.buildCharacter(undefined, control.options);
   const sim = character.simulate();
   const key = await runKey(core, settings, character.mjcf, scene, o.refine === true, control.weights);
-  // how the inputs are read; the defaults: no key (earlier sidecars stay complete)
-  const read = readKey(o);
-  if (read) key.settings.read = read;
+  // how the inputs are read (the BVH rules changed: up axis from the motion, T-pose frames trimmed)
+  key.settings.read = readKey(o);
   const summary: BatchSummary = { shard, items: mine.length, tracked: 0, skipped: 0, failed: 0, stopped: null };
 
   const removed = removeStaleTemporaries(dir);

@@ -41,10 +41,20 @@ export function readOptions(o: MotionCliOptions): ReadOptions {
   };
 }
 
-/** The read options a result depends on, for run keys; undefined when all are the defaults. */
-export function readKey(o: MotionCliOptions): Record<string, unknown> | undefined {
-  const r = { bvhUp: o.bvhUp, units: o.units, keepCalibration: o.keepCalibration || undefined, contacts: o.contacts || undefined };
-  return Object.values(r).some((v) => v !== undefined) ? r : undefined;
+/** Whether any read option was given. */
+function readGiven(o: MotionCliOptions): boolean {
+  return o.bvhUp !== undefined || o.units !== undefined || o.keepCalibration === true || o.contacts === true;
+}
+
+/**
+ * How the inputs are read, for run keys: the rule of each choice (the up axis
+ * from the motion, units detected, calibration frames trimmed) or what was given.
+ */
+export function readKey(o: MotionCliOptions): Record<string, unknown> {
+  return {
+    up: o.bvhUp ?? 'motion', units: o.units ?? 'detected', calibration: o.keepCalibration ? 'keep' : 'trim',
+    ...(o.contacts ? { contacts: true } : {}),
+  };
 }
 
 /** What the CLI says about a motion it read: how (notes) and what looks wrong (warnings). */
@@ -59,6 +69,6 @@ export function readReport(m: ReferenceMotion): string {
 export function readInput(bytes: Uint8Array, name: string, o: MotionCliOptions, demo: (() => ReferenceMotion) | null = null): ReferenceMotion {
   const read = readOptions(o);
   if (!demo) return readMotion(bytes, name, read);
-  if (readKey(o)) throw new Error('--bvh-up, --units, --keep-calibration and --contacts apply to motion files; the demo is read as docs/motion.md describes');
+  if (readGiven(o)) throw new Error('--bvh-up, --units, --keep-calibration and --contacts apply to motion files; the demo is read as docs/motion.md describes');
   return demo();
 }
