@@ -3,6 +3,7 @@
 // numbers on this shared machine are noisy; the ratios are what we track.
 //   npm run bench                 everything but the profile (whose section is kept)
 //   npm run bench -- --profile    only the profile of real tracking (scripts/bench-profile.ts), into its section
+//   npm run bench -- --browser    only Chromium against Node on one run (scripts/bench-browser.ts), into its section
 import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { cpus } from 'node:os';
@@ -17,7 +18,8 @@ import { makeReference } from '../web/src/tracking/reference';
 import { DEFAULT_WEIGHTS, track } from '../web/src/tracking/tracker';
 import { benchPrior, priorLines } from './bench-prior';
 import { benchSdf, sdfLines } from './bench-sdf';
-import { profileLines, trackingRates, TRACK_COMMAND, type TrackRate } from './bench-profile';
+import { browserLines, browserRates } from './bench-browser';
+import { bestRate, profileLines, trackingRates, TRACK_COMMAND, type Rate, type TrackRate } from './bench-profile';
 import { benchTrackingSection, DEFAULT_EVAL_JSON, replaceSection } from './eval-report';
 
 const ROUNDS = 5; // native and wasm alternate, best round of each is kept
@@ -146,37 +148,52 @@ function trackingSection(): string {
   }
 }
 
-const PROFILE = { begin: '<!-- profile:begin', end: '<!-- profile:end -->' };
+// Sections made by an option of their own (their runs take minutes), kept
+// as they are by a run without it.
+const SECTIONS = {
+  profile: { flag: '--profile', begin: '<!-- profile:begin', end: '<!-- profile:end -->' },
+  browser: { flag: '--browser', begin: '<!-- browser:begin', end: '<!-- browser:end -->' },
+} as const;
+type SectionName = keyof typeof SECTIONS;
 
-// the profile section of the file as it is, to be kept by a run without --profile
-function keptProfile(path: string): string[] {
+function keptSection(path: string, name: SectionName): string[] {
   if (!existsSync(path)) return [];
   const md = readFileSync(path, 'utf8');
-  const a = md.indexOf(PROFILE.begin);
-  const b = md.indexOf(PROFILE.end, a);
-  return a >= 0 && b > a ? [md.slice(a, b + PROFILE.end.length), ''] : [];
+  const { begin, end } = SECTIONS[name];
+  const a = md.indexOf(begin);
+  const b = md.indexOf(end, a);
+  return a >= 0 && b > a ? [md.slice(a, b + end.length), ''] : [];
 }
 
-async function profileOnly(core: Core, path: string): Promise<void> {
-  const section = (await profileLines(core, 'npm run bench -- --profile')).join('\n');
+async function sectionLines(core: Core, name: SectionName): Promise<string[]> {
+  const command = `npm run bench -- ${SECTIONS[name].flag}`;
+  if (name === 'profile') return profileLines(core, command);
+  const body = browserLines(await browserRates(core));
+  return [`${SECTIONS.browser.begin} (scripts/bench.ts ${SECTIONS.browser.flag}) -->`, ...body.slice(0, 1), '', `Made by \`${command}\` on ${new Date().toISOString().slice(0, 10)}.`, ...body.slice(1), SECTIONS.browser.end];
+}
+
+async function sectionOnly(core: Core, path: string, name: SectionName): Promise<void> {
+  const section = (await sectionLines(core, name)).join('\n');
   const md = existsSync(path) ? readFileSync(path, 'utf8') : '# Benchmarks\n';
-  writeFileSync(path, replaceSection(md, PROFILE.begin, PROFILE.end, section));
+  writeFileSync(path, replaceSection(md, SECTIONS[name].begin, SECTIONS[name].end, section));
   console.log(section);
   console.log(`written to ${path}`);
 }
 
-const trackRow = (r: TrackRate, humanoid: number): string =>
-  `| ${r.workers} | ${fmt(r.samplesPerSecond)} | ${r.framesPerSecond.toFixed(2)} | ${(r.samplesPerSecond / humanoid).toFixed(3)} | \`${r.hash.slice(0, 12)}\` |`;
+const trackRow = (r: TrackRate, humanoid: Rate): string =>
+  `| ${r.workers} | ${fmt(r.samplesPerSecond)} | ${r.framesPerSecond.toFixed(2)} | ${(r.samplesPerSecond / humanoid.wall).toFixed(3)} | ${(r.samplesPerCpuSecond / humanoid.cpu).toFixed(3)} | \`${r.hash.slice(0, 12)}\` |`;
 
 async function main(): Promise<void> {
   const core = await loadCoreNode();
   const path = resolve(repoRoot, 'docs/benchmarks.md');
-  if (process.argv.includes('--profile')) return profileOnly(core, path);
+  for (const name of Object.keys(SECTIONS) as SectionName[]) {
+    if (process.argv.includes(SECTIONS[name].flag)) return sectionOnly(core, path, name);
+  }
   const humanoid = resolve(repoRoot, '.cache/third_party/mujoco/model/humanoid/humanoid.xml');
   const bare = await bareStepping(core, 'MuJoCo `humanoid.xml`, bare `mj_step`', humanoid);
   // character stepping and the sampler in the same rounds, so their ratios
   // compare like with like on a machine whose speed drifts
-  const character: Row = { what: 'default character, PD control step (1/240 s = 2 MuJoCo steps)', native: 0, wasm: 0 };
+  const character: Row = { what: 'default character, PD control step (1/240 s)', native: 0, wasm: 0 };
   let nativeSampler = 0;
   let wasmSampler = 0;
   let memoryBytes = 0;
@@ -204,7 +221,7 @@ async function main(): Promise<void> {
     if (b.samplesPerSecond > two.samplesPerSecond) two = b;
   }
   const real = await trackingRates(core);
-  const humanoidBest = Math.max(...real.humanoid);
+  const humanoidBest = bestRate(real.humanoid);
 
   const lines = [
     '# Benchmarks',
@@ -249,15 +266,16 @@ async function main(): Promise<void> {
     '',
     `## Real tracking (\`${TRACK_COMMAND} --workers W\`, in-process: the same session, pool and tracker)`,
     '',
-    `Against native bare \`humanoid.xml\` steps/s measured before, between and after the two runs (${real.humanoid.map(fmt).join(' / ')}; the best is the divisor).`,
+    `Against native bare \`humanoid.xml\` steps/s measured before, between and after the two runs (${real.humanoid.map((r) => fmt(r.wall)).join(' / ')}; per CPU second ${real.humanoid.map((r) => fmt(r.cpu)).join(' / ')}; the best is the divisor). Per CPU second: samples per second of the process's CPU time (main thread and workers) ÷ humanoid steps per CPU second, the ratio that holds when other work shares the machine.`,
     '',
-    '| workers | samples/s | frames/s | samples/s ÷ humanoid steps/s | result hash |',
-    '|---:|---:|---:|---:|---|',
+    '| workers | samples/s | frames/s | samples/s ÷ humanoid steps/s | per CPU second, the same ratio | result hash |',
+    '|---:|---:|---:|---:|---:|---|',
     trackRow(real.one, humanoidBest),
     trackRow(real.two, humanoidBest),
-    `| 2 workers ÷ (2 × 1 worker) | ${(real.two.samplesPerSecond / (2 * real.one.samplesPerSecond)).toFixed(2)} | | | |`,
+    `| 2 workers ÷ (2 × 1 worker) | ${(real.two.samplesPerSecond / (2 * real.one.samplesPerSecond)).toFixed(2)} | | | | |`,
     '',
-    ...keptProfile(path),
+    ...keptSection(path, 'profile'),
+    ...keptSection(path, 'browser'),
   ];
   lines.push(...sdfLines(await benchSdf(core)));
   lines.push(...priorLines(await benchPrior(core)));
