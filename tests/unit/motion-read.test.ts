@@ -32,14 +32,16 @@ function withTPose(motion: ReferenceMotion, n: number): ReferenceMotion {
 }
 
 describe('calibration frames', () => {
-  it("01_01.bvh starts with one T-pose frame: trimmed by default with a note, kept on request", () => {
-    const m = readMotion(bytes('01_01.bvh'), '01_01.bvh');
+  it("01_01.bvh starts with one T-pose frame: trimmed as the CLI and the app read it, with a note; kept on request and by the library's default", () => {
+    const m = readMotion(bytes('01_01.bvh'), '01_01.bvh', readOptions({}));
     expect(m.meta.calibration).toEqual({ frames: 1, kept: false });
     expect(m.frames).toBe(2751);
     expect(m.meta.steps.at(-1)).toMatchObject({ op: 'trim', start: 1, end: 2752 });
     expect(calibrationNote(m)).toBe('calibration: 1 frame of a T-pose held at the start trimmed (--keep-calibration keeps it)');
-    const kept = readMotion(bytes('01_01.bvh'), '01_01.bvh', { keepCalibration: true });
+    const kept = readMotion(bytes('01_01.bvh'), '01_01.bvh', readOptions({ keepCalibration: true }));
     expect(kept.meta.calibration).toEqual({ frames: 1, kept: true });
+    // scripts (eval, pseudo ground truth) call readMotion bare: the file as it was
+    expect(readMotion(bytes('01_01.bvh'), '01_01.bvh').frames).toBe(2752);
     expect(kept.frames).toBe(2752);
     expect(maxAbsDiff(kept.poses.subarray(72), m.poses)).toBe(0);
   });

@@ -37,7 +37,7 @@ export function readOptions(o: MotionCliOptions): ReadOptions {
       ...(o.bvhUp ? { upAxis: o.bvhUp as Axis } : {}),
       ...(o.contacts ? { contacts: true } : {}),
     },
-    ...(o.keepCalibration ? { keepCalibration: true } : {}),
+    keepCalibration: o.keepCalibration === true,
   };
 }
 

@@ -23,7 +23,11 @@ export function formatOf(file: string): MotionFormat {
 
 export interface ReadOptions {
   bvh?: BvhReadOptions;
-  /** BVH: keep the T-pose frames a take starts with (default: trimmed, calibration.ts) */
+  /**
+   * BVH: keep the T-pose frames a take starts with (calibration.ts). Default
+   * true, so scripts read files as they did; the CLI and the app pass false
+   * unless the user keeps them.
+   */
   keepCalibration?: boolean;
 }
 
@@ -32,7 +36,7 @@ export function readMotion(bytes: Uint8Array, file: string, options: ReadOptions
   if (bytes.length > MAX_MOTION_FILE_BYTES) throw new MotionFormatError(file, '(file size)', `at most ${MAX_MOTION_FILE_BYTES} bytes`, `got ${bytes.length}`);
   if (format === 'npz') return readNpz(bytes, file);
   const text = new TextDecoder('utf-8').decode(bytes);
-  return format === 'json' ? readMotionJson(text, file) : handleCalibration(readBvh(text, file, options.bvh), options.keepCalibration);
+  return format === 'json' ? readMotionJson(text, file) : handleCalibration(readBvh(text, file, options.bvh), options.keepCalibration ?? true);
 }
 
 export function writeMotion(motion: ReferenceMotion, format: MotionFormat, options: { npz?: NpzWriteOptions } = {}): Uint8Array {
