@@ -3,8 +3,9 @@
 // the page with 1 and 2 sampler workers while its 3D view renders, and by
 // Node on 2 workers; frames/s of each and whether the result hashes agree.
 // The page decides its worker count from navigator.hardwareConcurrency
-// (web/src/main.ts, samplerWorkers); here it is set per run so both counts
-// are measured on this machine. Debian's Chromium through playwright-core,
+// (web/src/main.ts, samplerWorkers: as many as cores up to 2, then one core
+// left to the page); here it is set per run so both counts are measured on
+// this machine. Debian's Chromium through playwright-core,
 // the production build served by `vite preview` on a port of its own.
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
 import { resolve } from 'node:path';
@@ -57,15 +58,15 @@ async function pageRun(browser: Browser, workers: number): Promise<BrowserRate> 
   const context = await browser.newContext({ viewport: { width: 1200, height: 800 } });
   try {
     const page = await context.newPage();
-    // samplerWorkers() leaves one core to the page: n cores start n − 1 workers
-    await page.addInitScript((cores) => {
-      Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: () => cores });
-      const w = window as unknown as { longTasks: { start: number; duration: number }[] };
-      w.longTasks = [];
-      new PerformanceObserver((list) => {
-        for (const e of list.getEntries()) w.longTasks.push({ start: e.startTime, duration: e.duration });
+    // samplerWorkers() starts as many workers as there are cores, up to 2
+    // as text: tsx compiles functions with name helpers the page does not have
+    await page.addInitScript(`
+      Object.defineProperty(Navigator.prototype, 'hardwareConcurrency', { get: function () { return ${workers}; } });
+      window.longTasks = [];
+      new PerformanceObserver(function (list) {
+        for (const e of list.getEntries()) window.longTasks.push({ start: e.startTime, duration: e.duration });
       }).observe({ type: 'longtask', buffered: true });
-    }, workers + 1);
+    `);
     await page.goto(`http://127.0.0.1:${PORT}/`);
     await page.locator('#motion-name').filter({ hasText: 'demo' }).waitFor({ timeout: 60_000 });
     await page.selectOption('#track-mode', 'robust');
@@ -75,18 +76,20 @@ async function pageRun(browser: Browser, workers: number): Promise<BrowserRate> 
     await page.fill('#track-frames', `${RUN.frames[0]}:${RUN.frames[1]}`);
     await page.fill('#track-lineage', String(RUN.lineage));
     if (await page.isChecked('#track-prior')) await page.uncheck('#track-prior');
-    const t0 = await page.evaluate(() => performance.now());
+    const t0 = (await page.evaluate('performance.now()')) as number;
     await page.click('#track-start');
-    await page.waitForFunction(() => /^[0-9a-f]{64}$/.test(document.querySelector('#track-hash')?.textContent ?? ''), null, { timeout: 1_800_000, polling: 500 });
+    await page.waitForFunction(`/^[0-9a-f]{64}$/.test(document.querySelector('#track-hash')?.textContent ?? '')`, null, { timeout: 1_800_000, polling: 500 });
     const status = (await page.locator('#track-status').textContent()) ?? '';
     const m = /(\d+) frames in ([\d.,]+) s/.exec(status);
     if (!m) throw new Error(`the page's status has no timing: '${status}'`);
     const frames = Number(m[1]);
     const seconds = Number(m[2].replace(/,/g, ''));
-    const { tasks, renders } = await page.evaluate((start) => ({
-      tasks: (window as unknown as { longTasks: { start: number; duration: number }[] }).longTasks.filter((t) => t.start >= start).map((t) => t.duration),
-      renders: performance.getEntriesByName('mocon:render').filter((e) => e.startTime >= start).length,
-    }), t0);
+    const { tasks, renders, cores } = (await page.evaluate(`({
+      tasks: window.longTasks.filter(function (t) { return t.start >= ${t0}; }).map(function (t) { return t.duration; }),
+      renders: performance.getEntriesByName('mocon:render').filter(function (e) { return e.startTime >= ${t0}; }).length,
+      cores: navigator.hardwareConcurrency,
+    })`)) as { tasks: number[]; renders: number; cores: number };
+    if (cores !== workers) throw new Error(`the page saw ${cores} cores, not ${workers}`);
     return {
       workers, host: 'chromium', seconds, framesPerSecond: (frames - 1) / seconds, hash: (await page.locator('#track-hash').textContent()) ?? '',
       longTasks: { count: tasks.length, maxMs: Math.max(0, ...tasks) }, renders,

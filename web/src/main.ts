@@ -433,11 +433,15 @@ function endTracking(status: string): void {
   settingsForm.setEnabled(true);
 }
 
-// One core is left to the page (its thread, and the browser's GPU process
-// that draws the view): with every core sampling, the page's thread waits
-// for the CPU and a frame can take a second to come out.
+// On 2 cores both sample: measured in Chromium on a 2-core machine while
+// the view renders (npm run bench -- --browser, docs/benchmarks.md), 2
+// workers tracked 1.09-1.26x the frames/s of 1 (two runs), the view drew
+// fewer frames (12 and 10 against 14 and 20) and the page's longest task
+// was 67 ms. With more cores one is left to the page (its thread, and the
+// GPU process that draws).
 function samplerWorkers(): number {
-  return Math.max(1, Math.min(4, (navigator.hardwareConcurrency || 2) - 1));
+  const cores = navigator.hardwareConcurrency || 2;
+  return Math.max(1, Math.min(4, cores <= 2 ? cores : cores - 1));
 }
 
 function startTracking(): void {
