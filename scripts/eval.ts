@@ -13,6 +13,7 @@
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
 //   npm run eval -- --clips demo --methods gaussian --mode robust --lineage 0.9 --substeps 1   (offsets along their lineage; MuJoCo steps per control step)
+//   npm run eval -- --clips demo --methods gaussian --solver-iterations 5 --no-self-contacts   (cheaper steps: docs/benchmarks.md, "Profile of real tracking")
 //   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --workers 1 --shard 0/2   (and 1/2 beside it: one process per core; then without --shard for the report)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --cached   (tracks nothing: reports the seeds 1 … k whose every run is in the cache)
@@ -159,6 +160,15 @@ function substepsArg(v: string | undefined, base: CharacterOptions): CharacterOp
   return { ...base, substeps: n };
 }
 
+// PGS iterations and self-contacts (docs/benchmarks.md, the profile's cheaper steps); absent: the character's defaults
+function solverArgs(iterations: string | undefined, selfContacts: boolean, base: CharacterOptions): CharacterOptions {
+  const o: CharacterOptions = selfContacts ? { ...base } : { ...base, selfContacts: false };
+  if (iterations === undefined) return o;
+  const n = Number(iterations);
+  if (!Number.isInteger(n) || n < 1 || n > 1000) throw new Error(`--solver-iterations: expected an integer in [1, 1000], got '${iterations}'`);
+  return { ...o, solverIterations: n };
+}
+
 // "off": only a fall fails a frame (for telling falls from drift, docs/tracking.md)
 function costBoundArg(v: string | undefined, base: number): number {
   if (v === undefined) return base;
@@ -186,7 +196,7 @@ function weightsArg(v: string | undefined, base: CostWeights): CostWeights {
 interface EvalArgs {
   quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
   prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string;
-  lineage?: string; floor?: string; substeps?: string; mode?: string; runs?: string; shard?: string; cached?: boolean;
+  lineage?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
   suite?: boolean; noise?: string;
 }
 
@@ -211,6 +221,8 @@ const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per
   .option('--lineage <rho>', 'offsets that follow their lineage (gaussian only)')
   .option('--floor <rule>', 'where the floor is')
   .option('--substeps <n>', 'MuJoCo steps per control step')
+  .option('--solver-iterations <n>', 'PGS iterations per MuJoCo step')
+  .option('--no-self-contacts', "the body's links collide only with the floor and the scene")
   .option('--mode <name>', 'control mode')
   .option('--runs <dir>', 'run cache: keep each finished run there and take the ones it has')
   .option('--shard <i/n>', 'track shard i of n of the runs into --runs, reporting nothing')
@@ -249,7 +261,7 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
-  const character = substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options));
+  const character = solverArgs(a.solverIterations, a.selfContacts, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
   // the suite measures the tracker at its defaults (ρ 0.9); the method comparisons name the paper's ρ 0
   const lineage = parseLineage(a.lineage, suite ? DEFAULT_LINEAGE : 0);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
@@ -447,7 +459,9 @@ function characterLine(o: Options): string {
   const names = Object.keys(o.weights) as (keyof CostWeights)[];
   const isDefault = names.every((k) => o.weights[k] === DEFAULT_WEIGHTS[k]);
   const pd = o.character.targetVelocity === false ? 'PD damping against zero velocity' : 'PD damping against the reference\'s joint velocity';
-  const steps = o.character.substeps === undefined ? '' : `; ${o.character.substeps} MuJoCo step${o.character.substeps === 1 ? '' : 's'} per control step`;
+  const steps = (o.character.substeps === undefined ? '' : `; ${o.character.substeps} MuJoCo step${o.character.substeps === 1 ? '' : 's'} per control step`) +
+    (o.character.solverIterations === undefined ? '' : `; ${o.character.solverIterations} PGS iterations`) +
+    (o.character.selfContacts === false ? '; no contacts between the body\'s own links' : '');
   const lineage = o.lineage > 0 ? `Gaussian offsets follow their lineage, ρ = ${o.lineage}` : "Gaussian offsets drawn afresh each frame, ρ = 0 (the paper's SAMCON baseline)";
   const floor = o.floor === 'contact' ? 'floor where the feet rest (median lowest point over the contact frames)' : "floor at the clip's lowest point";
   return `Mode ${o.mode}; ${floor}; ${lineage}. Character: Table 1 gains × ${o.character.gainScale ?? 1}${steps}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;

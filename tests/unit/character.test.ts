@@ -64,8 +64,30 @@ describe('character (wasm)', () => {
     expect(() => core.buildCharacter(flat().slice(0, 70))).toThrow(/expected 72 values/);
     expect(() => core.buildCharacter(undefined, { substeps: 0 })).toThrow(EngineError);
     expect(() => core.buildCharacter(undefined, { totalMass: 20 })).toThrow(/total_mass/);
+    expect(() => core.buildCharacter(undefined, { solverIterations: 0 })).toThrow(/solver_iterations 1..1000/);
     const ok = core.buildCharacter();
     expect(() => ok.simulate().setPdTargets([1, 2])).toThrow(/expected 51/);
     ok.free();
+  });
+
+  it('takes PGS iterations and self-contacts as options; the defaults leave the MJCF as it was', () => {
+    const d = core.buildCharacter();
+    const c = core.buildCharacter(undefined, { solverIterations: 5, selfContacts: false });
+    try {
+      expect(d.mjcf).toMatch(/iterations="10" solver="PGS"/);
+      expect(d.mjcf).not.toMatch(/contype/);
+      expect(c.mjcf).toMatch(/iterations="5" solver="PGS"/);
+      // every body geom, none of the world's: the feet still stand on the floor
+      const bodyGeoms = (d.mjcf.match(/<geom type="(sphere|capsule|box)"/g) ?? []).length;
+      expect(bodyGeoms).toBeGreaterThan(15);
+      expect((c.mjcf.match(/<geom contype="0" type=/g) ?? []).length).toBe(bodyGeoms);
+      const sim = c.simulate();
+      sim.controlStep(24);
+      expect(sim.ncon()).toBeGreaterThan(0);
+      sim.free();
+    } finally {
+      c.free();
+      d.free();
+    }
   });
 });

@@ -114,6 +114,8 @@ enum {
   MC_OPT_IMPLICIT_DAMPING,   // 1: Kd as implicit joint damping (default), 0: fully explicit PD
   MC_OPT_GAIN_SCALE,         // multiplies every Kp and Kd of Table 1, default 1 (see docs/character.md)
   MC_OPT_TARGET_VELOCITY,    // 1: when tracking, Kd damps the velocity error against the reference's (default), 0: the velocity
+  MC_OPT_SOLVER_ITERATIONS,  // PGS iterations per MuJoCo step, 1..1000, default 10 (Table 2)
+  MC_OPT_SELF_CONTACTS,      // 1: the body's links collide with each other too (default), 0: only with the world's geoms
   MC_OPT_COUNT
 };
 void mc_character_default_options(double* out);

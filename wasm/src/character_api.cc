@@ -21,6 +21,8 @@ mocon::CharacterOptions options_from(const double* o) {
   opt.implicit_damping = o[MC_OPT_IMPLICIT_DAMPING] != 0;
   opt.gain_scale = o[MC_OPT_GAIN_SCALE];
   opt.target_velocity = o[MC_OPT_TARGET_VELOCITY] != 0;
+  opt.solver_iterations = std::isfinite(o[MC_OPT_SOLVER_ITERATIONS]) ? (int)o[MC_OPT_SOLVER_ITERATIONS] : 0;
+  opt.self_contacts = o[MC_OPT_SELF_CONTACTS] != 0;
   return opt;
 }
 
@@ -37,6 +39,8 @@ void mc_character_default_options(double* out) {
   out[MC_OPT_IMPLICIT_DAMPING] = d.implicit_damping ? 1 : 0;
   out[MC_OPT_GAIN_SCALE] = d.gain_scale;
   out[MC_OPT_TARGET_VELOCITY] = d.target_velocity ? 1 : 0;
+  out[MC_OPT_SOLVER_ITERATIONS] = d.solver_iterations;
+  out[MC_OPT_SELF_CONTACTS] = d.self_contacts ? 1 : 0;
 }
 
 }  // extern "C"

@@ -59,4 +59,4 @@ export interface CoreExports {
 }
 
 /** FNV-1a of mc_contract()'s text for these constants: what mc_contract_hash() of a core built from the same header returns. */
-export const CONTRACT_HASH = 0x34b6c20e;
+export const CONTRACT_HASH = 0xb2cdb185;

@@ -63,6 +63,10 @@ export interface CharacterOptions {
   gainScale?: number;
   /** when tracking, Kd damps the joint velocity error against the reference's (default true) instead of the velocity */
   targetVelocity?: boolean;
+  /** PGS iterations per MuJoCo step, 1..1000, default 10 (Table 2) */
+  solverIterations?: number;
+  /** the body's links collide with each other too (default true), or only with the floor and the scene */
+  selfContacts?: boolean;
 }
 const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
   totalMass: MC.OPT_TOTAL_MASS,
@@ -72,6 +76,8 @@ const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
   implicitDamping: MC.OPT_IMPLICIT_DAMPING,
   gainScale: MC.OPT_GAIN_SCALE,
   targetVelocity: MC.OPT_TARGET_VELOCITY,
+  solverIterations: MC.OPT_SOLVER_ITERATIONS,
+  selfContacts: MC.OPT_SELF_CONTACTS,
 };
 
 /**
