@@ -26,8 +26,7 @@ import { basename, dirname, resolve } from 'node:path';
 
 import { parseShard, type Shard } from '../web/src/batch/manifest';
 import type { RunKey } from '../web/src/batch/sidecar';
-import { runKey } from '../web/src/cli/batch';
-import { parseLineage } from '../web/src/cli/track';
+import { runKey } from '../web/src/batch/run-key';
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
 import { loadCoreNode, repoRoot, wasmPath } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
@@ -44,7 +43,8 @@ import { DEFAULT_FLOOR, floorRuleNamed, type FloorRule } from '../web/src/tracki
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
-import { DEFAULT_LINEAGE, DEFAULT_SETTINGS, DEFAULT_WEIGHTS, resultHash } from '../web/src/tracking/tracker';
+import { DEFAULT_LINEAGE, DEFAULT_SETTINGS, DEFAULT_WEIGHTS, MAX_LINEAGE, resultHash } from '../web/src/tracking/tracker';
+import { frameRange, intIn, numberIn } from '../web/src/fields';
 import { parseScriptArgs, scriptCommand } from './args';
 import { cachedRun, keepRun, NOT_CACHED, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
 import { parseNoiseLevels, SUITE_NOISE, suiteClips, suiteTables, type SuiteClip } from './eval-suite';
@@ -138,35 +138,26 @@ interface Options {
   command: string;
 }
 
-function intArg(name: string, v: string): number {
-  const n = Number(v);
-  if (!Number.isInteger(n) || n < 1) throw new Error(`--${name}: expected a positive integer, got '${v}'`);
-  return n;
-}
+// counts the evaluation takes: seeds, workers, saved states
+const intArg = (name: string, v: string, max: number): number => intIn(`--${name}`, v, 1, max);
 
 function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean, base: CharacterOptions): CharacterOptions {
   const o: CharacterOptions = noTargetVelocity ? { ...base, targetVelocity: false } : { ...base };
   if (gainScale === undefined) return o;
-  const g = Number(gainScale);
-  if (!(g > 0 && g <= 10)) throw new Error(`--gain-scale: expected a number in (0, 10], got '${gainScale}'`);
-  return { ...o, gainScale: g };
+  return { ...o, gainScale: numberIn('--gain-scale', gainScale, 0, 10, true) };
 }
 
 // MuJoCo steps per 1/240 s control step (docs/character.md); absent: the character's default
 function substepsArg(v: string | undefined, base: CharacterOptions): CharacterOptions {
   if (v === undefined) return base;
-  const n = Number(v);
-  if (!Number.isInteger(n) || n < 1 || n > 16) throw new Error(`--substeps: expected an integer in [1, 16], got '${v}'`);
-  return { ...base, substeps: n };
+  return { ...base, substeps: intIn('--substeps', v, 1, 16) };
 }
 
 // PGS iterations and self-contacts (docs/benchmarks.md, the profile's cheaper steps); absent: the character's defaults
 function solverArgs(iterations: string | undefined, selfContacts: boolean, base: CharacterOptions): CharacterOptions {
   const o: CharacterOptions = selfContacts ? { ...base } : { ...base, selfContacts: false };
   if (iterations === undefined) return o;
-  const n = Number(iterations);
-  if (!Number.isInteger(n) || n < 1 || n > 1000) throw new Error(`--solver-iterations: expected an integer in [1, 1000], got '${iterations}'`);
-  return { ...o, solverIterations: n };
+  return { ...o, solverIterations: intIn('--solver-iterations', iterations, 1, 1000) };
 }
 
 // "off": only a fall fails a frame (for telling falls from drift, docs/tracking.md)
@@ -235,7 +226,7 @@ export function parseOptions(argv: string[]): Options {
   const suite = a.suite ?? false;
   if (suite && liftLeg) throw new Error('--suite and --lift-leg: give one of them (the suite has the lift leg among its windows)');
   if (a.noise !== undefined && !suite) throw new Error('--noise: applies to --suite only');
-  const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : suite ? '5' : '10'));
+  const seeds = intArg('seeds', a.seeds ?? (quick ? '1' : liftLeg ? '100' : suite ? '5' : '10'), 10_000);
   const samples = a.samples ?? (quick ? '60' : String(DEFAULT_SETTINGS.samples));
   // budgets of at least the robust mode's 400 saved states
   // the suite measures the tracker at its defaults
@@ -249,13 +240,8 @@ export function parseOptions(argv: string[]): Options {
     if (!c) throw new Error(`--clips: unknown clip '${n}' (expected ${Object.keys(CLIPS).join(', ')})`);
     return c;
   });
-  let frames: [number, number] | null = quick ? [0, 8] : null;
-  if (a.frames) {
-    const m = /^(\d+):(\d+)$/.exec(a.frames);
-    if (!m || Number(m[2]) <= Number(m[1])) throw new Error(`--frames: expected A:B with A < B, got '${a.frames}'`);
-    frames = [Number(m[1]), Number(m[2])];
-  }
-  const workers = intArg('workers', a.workers ?? String(availableParallelism()));
+  const frames: [number, number] | null = a.frames ? frameRange('--frames', a.frames) : quick ? [0, 8] : null;
+  const workers = intArg('workers', a.workers ?? String(Math.min(64, availableParallelism())), 64);
   const outBase = resolve(repoRoot, a.out ?? (quick ? '.cache/eval-quick/eval' : 'docs/eval'));
   const prior = resolve(a.prior ?? DEFAULT_PRIOR);
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
@@ -263,12 +249,12 @@ export function parseOptions(argv: string[]): Options {
   const m = MODES[mode];
   const character = solverArgs(a.solverIterations, a.selfContacts, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
   // the suite measures the tracker at its defaults (ρ 0.9); the method comparisons name the paper's ρ 0
-  const lineage = parseLineage(a.lineage, suite ? DEFAULT_LINEAGE : 0);
+  const lineage = a.lineage === undefined ? (suite ? DEFAULT_LINEAGE : 0) : numberIn('--lineage', a.lineage, 0, MAX_LINEAGE);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
   const costBound = costBoundArg(a.costBound, m.costBound);
   // the quick run's 60 samples are fewer than the robust mode's 400 saved states: it keeps 20, the paper's
-  const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved));
+  const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved), 4096);
   const floor = floorRuleNamed(a.floor ?? DEFAULT_FLOOR, '--floor');
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);

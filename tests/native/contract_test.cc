@@ -15,6 +15,9 @@
 static_assert(mocon::kMovableJoints == MC_MOVABLE_JOINTS, "movable joints");
 static_assert(mocon::kSmplJoints == MC_SMPL_JOINTS, "SMPL joints");
 static_assert(mocon::kControlStepsPerFrame == MC_CONTROL_STEPS, "control steps per frame");
+static_assert(mocon::kRecordOffset == MC_RECORD_OFFSET, "record offset");
+static_assert(mocon::kRecordTorques == MC_RECORD_TORQUES, "record torques");
+static_assert(mocon::kRecordTerms == MC_RECORD_TERMS, "record cost terms");
 static_assert(mocon::kRecordHeader == MC_RECORD_STATE, "record header");
 static_assert(sizeof(mocon::CostWeights) == MC_COST_COUNT * sizeof(double), "one weight per cost term");
 

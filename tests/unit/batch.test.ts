@@ -15,7 +15,7 @@ import { batchReport, formatReport } from '../../web/src/batch/report';
 import {
   completeness, parseSidecar, readSidecar, removeStaleTemporaries, SIDECAR_FORMAT, tmpName, writeFileAtomic, type RunKey,
 } from '../../web/src/batch/sidecar';
-import { runKey } from '../../web/src/cli/batch';
+import { runKey } from '../../web/src/batch/run-key';
 import { trackSettings } from '../../web/src/cli/track';
 import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
 import { readMotion, writeMotion } from '../../web/src/motion/index';

@@ -54,5 +54,8 @@ describe('size budget', () => {
     }
     expect(disk.gzip.wasm).toBeGreaterThan(100 * 1024); // the MuJoCo core is there
     expect(own).toBeLessThanOrEqual(OWN_JS_BUDGET_KB);
+    // the Node-only modules of web/src (cli/, batch/, *-node.ts) never reach the page: vite stubs a node: import out with a warning
+    expect(r.stderr + r.stdout).not.toMatch(/externalized for browser compatibility/);
+    for (const f of disk.own) expect(readFileSync(join(out, f.file), 'utf8'), f.file).not.toContain('__vite-browser-external');
   }, 180_000);
 });

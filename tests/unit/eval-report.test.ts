@@ -10,7 +10,7 @@ import { describe, expect, it } from 'vitest';
 
 import { BENCH_TRACKING, benchTrackingSection, groupRuns, liftLegTable, rateText, replaceSection, trackingTables, type Run } from '../../scripts/eval-report';
 import { parseOptions, progress, reportPlace, sameEngineGuard, seedsToRun } from '../../scripts/eval';
-import { runKey } from '../../web/src/cli/batch';
+import { runKey } from '../../web/src/batch/run-key';
 import { loadCoreNode, wasmDir } from '../../web/src/engine/load-node';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
 
@@ -217,7 +217,7 @@ describe('eval options', () => {
     expect(parseOptions(['--mode', 'paper']).saved).toBe(DEFAULT_SETTINGS.saved);
     expect(parseOptions([]).saved).toBe(400);
     expect(parseOptions(['--saved', '200', '--methods', 'gaussian']).saved).toBe(200);
-    expect(() => parseOptions(['--saved', '0'])).toThrow(/--saved: expected a positive integer, got '0'/);
+    expect(() => parseOptions(['--saved', '0'])).toThrow(/--saved: must be an integer in \[1, 4096\], got '0'/);
     expect(() => parseOptions(['--saved', '500'])).toThrow(/--saved: expected at most the smallest sample budget \(400\), got 500/);
     // the quick run's 60 samples keep the paper's 20
     expect(parseOptions(['--quick']).saved).toBe(20);
@@ -237,7 +237,7 @@ describe('eval options', () => {
   });
 
   it('names a bad option', () => {
-    expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: expected a number in \(0, 10\], got '0'/);
+    expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: must be a number in \(0, 10\], got '0'/);
     expect(() => parseOptions(['--gain-scale', 'x'])).toThrow(/--gain-scale/);
     expect(() => parseOptions(['--weights', 'mass=3'])).toThrow(/--weights: expected NAME=VALUE,… with NAME one of pose, root, effector, balance, com, got 'mass=3'/);
     expect(() => parseOptions(['--weights', 'com=-1'])).toThrow(/--weights: com must be a finite number >= 0/);
@@ -247,8 +247,8 @@ describe('eval options', () => {
     expect(() => parseOptions(['--cost-bound', 'Infinity'])).toThrow(/--cost-bound/);
     expect(() => parseOptions(['--clips', 'demo,nope'])).toThrow(/--clips: unknown clip 'nope' \(expected demo, 01_01\)/);
     expect(() => parseOptions(['--lift-leg', '--clips', 'demo'])).toThrow(/--clips does not apply/);
-    expect(() => parseOptions(['--frames', '10:5'])).toThrow(/--frames: expected A:B with A < B/);
-    expect(() => parseOptions(['--seeds', '0'])).toThrow(/--seeds: expected a positive integer/);
+    expect(() => parseOptions(['--frames', '10:5'])).toThrow(/--frames: B must be greater than A, got '10:5'/);
+    expect(() => parseOptions(['--seeds', '0'])).toThrow(/--seeds: must be an integer in \[1, 10000\]/);
     expect(() => parseOptions(['--methods', 'gaussian,foo'])).toThrow(/unknown method 'foo'/);
   });
 });

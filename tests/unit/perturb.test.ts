@@ -143,7 +143,7 @@ describe('perturb: bad arguments', () => {
   it('CLI strings: level and seed checked, naming the option', () => {
     expect(perturbArgs({ level: '2', seed: '0' })).toEqual({ level: 2, seed: 0 });
     for (const level of ['0', '4', '2.0', 'two', '']) expect(() => perturbArgs({ level, seed: '1' })).toThrow(/--level must be one of 1, 2, 3/);
-    for (const seed of ['-1', '1.5', 'x', '4294967296']) expect(() => perturbArgs({ level: '1', seed })).toThrow(/--seed must be an integer/);
+    for (const seed of ['-1', '1.5', 'x', '4294967296']) expect(() => perturbArgs({ level: '1', seed })).toThrow(/--seed: must be an integer in \[0, 4294967295\]/);
   });
 
   it('mocon perturb: exit 1 and nothing written on a bad level, a bad file or a bad output name', () => {

@@ -147,7 +147,9 @@ describe('mocon refine', () => {
     const out = join(mkdtempSync(join(tmpdir(), 'mocon-refine-')), 'demo.json');
     const r = mocon('refine', 'demo', '--frames', '0:59', '--scene', 'box', '--ground', '--out', out);
     expect(r.status).toBe(0);
-    expect(r.stderr).toMatch(/^refined 60 frames at 30 Hz in [\d.]+ s on box -> /);
+    // after the lines that say how the file was read (read: ...)
+    expect(r.stderr).toMatch(/^read: up y: /);
+    expect(r.stderr).toMatch(/^refined 60 frames at 30 Hz in [\d.]+ s on box -> /m);
     expect(r.stderr).toMatch(/stage 4: data .* interaction .* \(\d+ sweeps\)/);
     expect(r.stderr).toMatch(/lowest clearance above the scene: input -?0\.0 mm, refined -?\d\.\d mm/);
     const m = readMotion(readFileSync(out), 'demo.json');
@@ -158,7 +160,8 @@ describe('mocon refine', () => {
   it('fails with a clear message and exit code 1', () => {
     const r = mocon('refine', 'demo', '--scene', 'moon', '--out', join(tmpdir(), 'x.npz'));
     expect(r.status).toBe(1);
-    expect(r.stderr).toBe("mocon: error: --scene must be one of stairs, box, slope or a .obj/.glb/.gltf file, got 'moon'\n");
+    // the last line, after how the file was read
+    expect(r.stderr.split('\n').slice(-2)).toEqual(["mocon: error: --scene must be one of stairs, box, slope or a .obj/.glb/.gltf file, got 'moon'", '']);
     expect(mocon('refine', 'nope.bvh', '--out', join(tmpdir(), 'x.npz')).stderr).toMatch(/^mocon: error: cannot read nope\.bvh: ENOENT/);
   }, 60_000);
 });

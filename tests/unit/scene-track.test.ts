@@ -82,9 +82,11 @@ describe('a walk put onto the box (CMU 01_03)', () => {
       sim.setState(state);
       return sim.lowestPoint();
     };
-    // the reference walks on the ground first and ends standing on the box
+    // the reference walks on the ground first and ends standing on the box;
+    // the floor rule 'contact' puts its feet's median resting clearance at 0,
+    // so a standing frame may sit a few millimetres into the box (a soft contact's depth)
     expect(lowest(reference.qpos, 0)).toBeLessThan(0.03);
-    expect(lowest(reference.qpos, reference.frames - 1)).toBeGreaterThan(BOX.height - 0.005);
+    expect(lowest(reference.qpos, reference.frames - 1)).toBeGreaterThan(BOX.height - 0.015);
     expect(lowest(reference.qpos, reference.frames - 1)).toBeLessThan(BOX.height + 0.03);
     expect(result.failedFrames).toEqual([]);
     expect(result.success).toBe(true);

@@ -22,6 +22,10 @@ struct CostWeights {
   double com = 20.0;      // centre-of-mass position (+0.1 x velocity)
 };
 
+// one weight, and one unweighted term in a record, per cost term
+constexpr int kCostTerms = 5;
+static_assert(sizeof(CostWeights) == kCostTerms * sizeof(double), "a weight per cost term");
+
 constexpr int kEffectors = 4;  // left/right ankle, left/right wrist bodies
 
 // What a state is compared against: the reference's kinematic features.

@@ -79,7 +79,7 @@ Sampler::Sampler(const Character& ch, int max_starts, int max_keep)
   offset_.assign(3 * kMovableJoints, 0.0);
   targets_.assign(4 * kMovableJoints, 0.0);
   torques_.assign(3 * kMovableJoints, 0.0);
-  terms_.assign(5, 0.0);
+  terms_.assign(kCostTerms, 0.0);
   slots_.assign((size_t)max_keep * record_size(), 0.0);
   order_.assign(max_keep, 0);
   ref_.qpos.assign(m_->nq, 0.0);
@@ -226,9 +226,9 @@ void Sampler::WriteRecord(int sample, int start, double cost, const double* offs
   rec[3] = left;
   rec[4] = right;
   rec[5] = other;
-  std::copy(offset, offset + 3 * kMovableJoints, rec + 6);
-  std::copy(torques_.begin(), torques_.end(), rec + 57);
-  std::copy(terms_.begin(), terms_.end(), rec + 108);
+  std::copy(offset, offset + 3 * kMovableJoints, rec + kRecordOffset);
+  std::copy(torques_.begin(), torques_.end(), rec + kRecordTorques);
+  std::copy(terms_.begin(), terms_.end(), rec + kRecordTerms);
   data_to_state(m_, d_, rec + kRecordHeader);
 }
 

@@ -29,7 +29,11 @@ constexpr int kControlStepsPerFrame = 8;  // 240 Hz control / 30 Hz frames
 //   [57 .. 57+51) PD torques of the last control step
 //   [108 .. 108+5) cost terms (pose, root, effector, balance, com)
 //   [113 ..)      end state (mc_sim state layout)
-constexpr int kRecordHeader = 113;
+// mocon.h's MC_RECORD_* say the same to TypeScript (tests/native/contract_test.cc).
+constexpr int kRecordOffset = 6;
+constexpr int kRecordTorques = kRecordOffset + 3 * kMovableJoints;
+constexpr int kRecordTerms = kRecordTorques + 3 * kMovableJoints;
+constexpr int kRecordHeader = kRecordTerms + kCostTerms;
 
 // Where the time of Run goes, summed over its samples while a profile is set
 // (the benchmark's profile; none by default, and then each phase boundary

@@ -16,16 +16,16 @@ import {
   completeness, OUTPUT_SUFFIX, removeStaleTemporaries, SIDECAR_FORMAT, SIDECAR_SUFFIX, wasmSha256, writeFileAtomic,
   type ItemMetrics, type RunKey, type Sidecar,
 } from '../batch/sidecar';
-import type { Core, CostWeights, Sim } from '../engine/core';
+import type { Core, Sim } from '../engine/core';
 import type { ModeControl } from '../tracking/modes';
 import { loadCoreNode, wasmPath } from '../engine/load-node';
 import { evaluateTracking } from '../tracking/evaluate';
 import { motionFigures, verdictText } from '../tracking/summary';
-import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
+import { floatsHash, resultHash, type TrackSettings } from '../tracking/tracker';
 import { encodeResult } from '../tracking/export';
-import { TABLE4_STAGES } from '../refine/index';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import { trackerOptions, trackSettings, trackWithProgress } from './track';
+import { runKey } from '../batch/run-key';
 import { readInput, readKey, readOptions, readReport, type MotionCliOptions } from './motion-options';
 
 export interface BatchOptions extends MotionCliOptions {
@@ -58,34 +58,6 @@ function checkEngine(key: RunKey): void {
   }
 }
 
-export async function runKey(
-  core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null, refine = false, weights: CostWeights = DEFAULT_WEIGHTS,
-): Promise<RunKey> {
-  const s = { ...DEFAULT_SETTINGS, ...settings };
-  return {
-    settings: {
-      // JSON has no Infinity: null is "no limit" (the robust mode's cost bound)
-      ...s, last: Number.isFinite(s.last) ? s.last : null, costBound: Number.isFinite(s.costBound) ? s.costBound : null,
-      // only the evaluation stops at a fall; off: no key (earlier sidecars stay complete)
-      stopAtFall: s.stopAtFall || undefined,
-      // offsets drawn afresh (lineage 0): no key (earlier sidecars stay complete)
-      lineage: s.lineage || undefined,
-      // the floor at the lowest point, the rule before 'contact': no key (earlier sidecars stay complete)
-      floor: s.floor === 'lowest' ? undefined : s.floor,
-      weights, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
-      // a scene's name and the sha256 of its description; flat ground: no key (sidecars of flat runs stay complete)
-      scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,
-      // refined first: the Table 4 stages; not refined: no key (earlier sidecars stay complete)
-      refine: refine ? { stages: TABLE4_STAGES } : undefined,
-    },
-    engine: {
-      version: core.version(),
-      wasmSha256: wasmSha256(),
-      characterSha256: sha256Hex(mjcf),
-      prior: null,
-    },
-  };
-}
 
 
 const message = (e: unknown): string => (e instanceof Error ? e.message : String(e));

@@ -6,6 +6,7 @@ import { basename } from 'node:path';
 
 import type { Command } from 'commander';
 
+import { intIn } from '../fields';
 import { jitter } from '../metrics/plausibility';
 import { demoMotion } from '../motion/demo';
 import { fkAll } from '../motion/fk';
@@ -26,9 +27,7 @@ export function perturbArgs(o: { level: string; seed: string }): { level: Pertur
   if (!(PERTURB_LEVELS as readonly number[]).includes(level) || !/^\d$/.test(o.level)) {
     throw new Error(`--level must be one of ${PERTURB_LEVELS.join(', ')}, got '${o.level}'`);
   }
-  const seed = Number(o.seed);
-  if (!/^\d+$/.test(o.seed) || seed > 0xffffffff) throw new Error(`--seed must be an integer in [0, 4294967295], got '${o.seed}'`);
-  return { level: level as PerturbLevel, seed };
+  return { level: level as PerturbLevel, seed: intIn('--seed', o.seed, 0, 0xffffffff) };
 }
 
 export interface PerturbResult {

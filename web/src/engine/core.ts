@@ -164,6 +164,19 @@ export class Core {
       this.mod._free(p);
     }
   }
+
+  /** The n values a core function writes into the buffer it is given (a scratch buffer for the call): doubles, or int32s. */
+  readOut<H extends 'HEAPF64' | 'HEAP32'>(heap: H, n: number, fill: (ptr: number) => void): CoreModule[H] {
+    const size = heap === 'HEAPF64' ? 8 : 4;
+    const p = this.mod._malloc(size * Math.max(1, n));
+    try {
+      fill(p);
+      // read the heap after the call: a call that grows memory replaces the views
+      return this.mod[heap].slice(p / size, p / size + n) as CoreModule[H];
+    } finally {
+      this.mod._free(p);
+    }
+  }
 }
 
 /** A built character: its MJCF, its description, and simulations of it. */
@@ -182,10 +195,7 @@ export class Character {
     const m = core.mod;
     this.mjcf = m.UTF8ToString(m._mc_character_mjcf(ptr));
     this.description = JSON.parse(m.UTF8ToString(m._mc_character_json(ptr))) as CharacterDescription;
-    const buf = m._malloc(8 * MC.SMPL_VALUES);
-    m._mc_character_rest_joints(ptr, buf);
-    this.restJoints = m.HEAPF64.slice(buf >> 3, (buf >> 3) + MC.SMPL_VALUES);
-    m._free(buf);
+    this.restJoints = core.readOut('HEAPF64', MC.SMPL_VALUES, (buf) => m._mc_character_rest_joints(ptr, buf));
   }
 
   /** A sampler for this character (its own model copy; see Sampler). */
@@ -230,10 +240,7 @@ export class Sim {
   ) {
     this.ptr = ptr;
     const m = core.mod;
-    const d = m._malloc(4 * MC.DIMS_COUNT);
-    m._mc_sim_dims(ptr, d);
-    const dim = m.HEAP32.slice(d >> 2, (d >> 2) + MC.DIMS_COUNT);
-    m._free(d);
+    const dim = core.readOut('HEAP32', MC.DIMS_COUNT, (d) => m._mc_sim_dims(ptr, d));
     this.dims = { nq: dim[MC.DIM_NQ], nv: dim[MC.DIM_NV], na: dim[MC.DIM_NA], nu: dim[MC.DIM_NU], nbody: dim[MC.DIM_NBODY], state: dim[MC.DIM_STATE] };
     this.stateBuf = m._malloc(8 * this.dims.state);
     this.posesBuf = m._malloc(8 * MC.BODY_POSE * this.dims.nbody);
@@ -586,10 +593,7 @@ export class SceneSdf {
   ) {
     this.ptr = ptr;
     const m = core.mod;
-    const out = m._malloc(8 * MC.SDF_INFO_COUNT);
-    m._mc_sdf_info(ptr, out);
-    const i = m.HEAPF64.slice(out >> 3, (out >> 3) + MC.SDF_INFO_COUNT);
-    m._free(out);
+    const i = core.readOut('HEAPF64', MC.SDF_INFO_COUNT, (out) => m._mc_sdf_info(ptr, out));
     this.info = {
       size: [i[MC.SDF_NX], i[MC.SDF_NY], i[MC.SDF_NZ]],
       origin: [i[MC.SDF_ORIGIN_X], i[MC.SDF_ORIGIN_Y], i[MC.SDF_ORIGIN_Z]],
@@ -691,12 +695,7 @@ export class Scene {
 
   description(): Float64Array {
     const m = this.core.mod;
-    const n = m._mc_scene_description_size(this.handle);
-    const out = m._malloc(8 * Math.max(1, n));
-    m._mc_scene_description(this.handle, out);
-    const d = m.HEAPF64.slice(out >> 3, (out >> 3) + n);
-    m._free(out);
-    return d;
+    return this.core.readOut('HEAPF64', m._mc_scene_description_size(this.handle), (out) => m._mc_scene_description(this.handle, out));
   }
 
   /** The scene's triangles, the ground a square of half-size floorHalf around floorCenter (x, y). */
