@@ -1,6 +1,6 @@
 // The tables of npm run eval (scripts/eval.ts), kept apart from the runs so
 // they can be tested: runs grouped by clip × method × sample budget, success
-// rates with their Wilson intervals, the lift-leg table beside the seed's
+// rates with their Wilson intervals, the lift-leg table beside the paper's
 // Table 5, and the sections of docs/eval.md they replace.
 import { BALANCE_TOLERANCE, successRate } from '../web/src/metrics/index';
 import { METHOD_LABELS, type MethodName } from '../web/src/tracking/methods';

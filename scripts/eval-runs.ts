@@ -1,7 +1,7 @@
 // The evaluation's run cache (`npm run eval -- --runs DIR`): every finished
 // run is kept in DIR under the sha256 of everything its bits depend on, and a
 // later evaluation whose run has the same key takes it from there instead of
-// tracking it again. The seed's lift-leg protocol is 100 seeds per method,
+// tracking it again. The paper's lift-leg protocol (Table 5) is 100 seeds per method,
 // hours on a 2-core machine; with a run cache it can be stopped (Ctrl-C, a
 // reboot, the end of a working day) and continued, and a report of the first
 // k seeds is `--seeds k` over the same DIR.

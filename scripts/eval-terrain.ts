@@ -1,4 +1,4 @@
-// Terrain evaluation (issue 9): on the stairs and box presets with the
+// Terrain evaluation: on the stairs and box presets with the
 // motions made for them from CMU 01_03's walk (web/src/scene/terrain-motions.ts,
 // docs/scenes.md), floating and penetration of the input (as the tracker
 // lifts it onto the scene), the refined input (docs/scenes.md, "Refinement"),

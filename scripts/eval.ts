@@ -1,9 +1,9 @@
 // npm run eval: tracking quality per clip × method × sample budget over seeds,
 // with the shared metrics, into its sections of docs/eval.md (the rest of the
-// file is left as it is) and docs/eval.json; with --lift-leg the seed's
-// Table 5 protocol into docs/eval-lift-leg.json and its section (another
-// --mode: its own section and JSON beside the default mode's, reportPlace).
-//   npm run eval                        clips demo,01_01; gaussian=1000, cmaes=1000, prior=1000/250/100; 10 seeds
+// file is left as it is) and docs/eval-MODE.json; with --lift-leg the
+// paper's Table 5 protocol into docs/eval-lift-leg-MODE.json and its section
+// (each --mode has its own section and JSON: reportPlace).
+//   npm run eval                        the default (robust) mode: clips demo,01_01; gaussian=1000, cmaes=1000, prior=1000/400; 10 seeds
 //   npm run eval -- --quick             every method once on a few frames (npm test), into .cache/eval-quick/
 //   npm run eval -- --lift-leg          lift leg, every method at N = 1000, 100 seeds
 //   npm run eval -- --clips demo --methods gaussian,cmaes --samples 1000,250 --seeds 3 --frames 0:149 --workers 2
