@@ -41,6 +41,8 @@ export interface Run {
   accelErrorMmPerFrame2: number | null;
   /** mean angle between the output's and the input's local rotations of the joints the character moves, degrees (metrics jointAngleError) */
   jointAngleDeg: number | null;
+  /** MPJPE (mm, root-relative) against the clean motion a noisy input was made from; null for a clean input */
+  truthMpjpeMm: number | null;
   output: Plausibility;
   input: Plausibility;
 }
@@ -48,7 +50,7 @@ export interface Run {
 /** Every field of a Run, checked by the compiler: the run cache redoes a kept run that lacks one (scripts/eval-runs.ts). */
 export const RUN_FIELDS: Record<keyof Run, true> = {
   clip: true, method: true, samples: true, seed: true, success: true, failedFrames: true, fellAt: true, frames: true, seconds: true, rollouts: true,
-  samplesPerSecond: true, retries: true, hash: true, mpjpeMm: true, paMpjpeMm: true, globalMpjpeMm: true, accelErrorMmPerFrame2: true, jointAngleDeg: true, output: true, input: true,
+  samplesPerSecond: true, retries: true, hash: true, mpjpeMm: true, paMpjpeMm: true, globalMpjpeMm: true, accelErrorMmPerFrame2: true, jointAngleDeg: true, truthMpjpeMm: true, output: true, input: true,
 };
 
 export interface Unavailable {

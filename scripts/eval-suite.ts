@@ -78,6 +78,8 @@ export interface SuiteClip {
   description: string;
   frames: [number, number];
   load: (com: CentreOfMass) => ReferenceMotion;
+  /** the clean window a noisy clip was made from; null for the clean clip */
+  truth: ((com: CentreOfMass) => ReferenceMotion) | null;
   window: SuiteWindow;
   noise: number;
 }
@@ -109,6 +111,7 @@ export function suiteClips(names: readonly string[] | null, noise: readonly numb
       const clean = windowMotion(w, com);
       return level === 0 ? clean : perturbMotion(clean, { level: level as PerturbLevel, seed: w.perturbSeed }).motion;
     },
+    truth: level === 0 ? null : (com: CentreOfMass) => windowMotion(w, com),
     window: w,
     noise: level,
   })));
@@ -147,18 +150,20 @@ export function suiteTables(runs: readonly Run[], clips: readonly SuiteClip[], u
     '',
     '### Per window, method and noise level',
     '',
-    'MPJPE (root-relative) and joint-angle error against the input tracked; max penetration is the max over runs, the rest means over runs; input → output.',
+    'MPJPE (root-relative) and joint-angle error against the input tracked, and at a noise level the MPJPE against the clean window the noisy input was made from; ' +
+      'max penetration is the max over runs, the rest means over runs; input → output.',
     '',
-    '| window | kind | held out | method | samples | noise | success (95 % CI) | MPJPE mm | joint angle ° | max penetration mm | foot sliding | jitter mm/frame² |',
-    '|---|---|---|---|---:|---:|---|---:|---:|---|---|---|',
+    '| window | kind | held out | method | samples | noise | success (95 % CI) | MPJPE mm | MPJPE to clean mm | joint angle ° | max penetration mm | foot sliding | jitter mm/frame² |',
+    '|---|---|---|---|---:|---:|---|---:|---:|---:|---|---|---|',
   );
   for (const g of groupRuns(runs)) {
     const c = clipOf(g.clip);
     const rs = g.runs;
     const angles = rs.map((r) => r.jointAngleDeg).filter((x): x is number => x !== null);
+    const truth = rs.map((r) => r.truthMpjpeMm).filter((x): x is number => x !== null);
     lines.push(
       `| ${c.window.name} | ${c.window.kind} | ${c.window.heldOut ? 'yes' : 'no'} | ${g.method} | ${g.samples} | ${c.noise} | ${rateText(rs.map((r) => r.success))} | ` +
-        `${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ${angles.length ? fmt(mean(angles)) : '–'} | ${pair(rs, (p) => p.penetrationMaxMm, 1, true)} | ` +
+        `${fmt(mean(rs.map((r) => r.mpjpeMm)))} | ${truth.length ? fmt(mean(truth)) : '–'} | ${angles.length ? fmt(mean(angles)) : '–'} | ${pair(rs, (p) => p.penetrationMaxMm, 1, true)} | ` +
         `${pair(rs, (p) => p.skating, 3)} | ${pair(rs, (p) => p.jitter, 2)} |`,
     );
   }

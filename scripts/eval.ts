@@ -31,6 +31,7 @@ import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core
 import { loadCoreNode, repoRoot, wasmPath } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
+import { DEFAULT_SMOOTH, SMOOTH_MODES, smoothIf, type SmoothMode } from '../web/src/motion/smooth';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
 import { resample, trim } from '../web/src/motion/process';
 import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
@@ -39,7 +40,7 @@ import { evaluateTracking, fallNote, firstFall } from '../web/src/tracking/evalu
 import { parseMethods, METHOD_LABELS, type MethodHooks, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { DEFAULT_MODE, MODES, modeNamed, type ModeName } from '../web/src/tracking/modes';
-import { DEFAULT_FLOOR, floorRuleNamed, type FloorRule } from '../web/src/tracking/reference';
+import { DEFAULT_FLOOR, floorRuleNamed, makeReference, type FloorRule } from '../web/src/tracking/reference';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
@@ -57,6 +58,8 @@ interface ClipDef {
   frames: [number, number];
   /** `com`: the tracking character's centre of mass, for motions made to balance it */
   load: (com: CentreOfMass) => ReferenceMotion;
+  /** the motion `load`'s was made from by noise (a suite window at a noise level), which the output is also measured against; absent: none */
+  truth?: ((com: CentreOfMass) => ReferenceMotion) | null;
 }
 
 const motionFile = (name: string): string => resolve(repoRoot, '.cache/motion', name);
@@ -129,6 +132,8 @@ interface Options {
   lineage: number;
   /** where the reference stands (web/src/tracking/reference.ts) */
   floor: FloorRule;
+  /** whether each clip is cleaned before it is tracked (web/src/motion/smooth.ts; mocon track --smooth) */
+  smooth: SmoothMode;
   /** the run cache (--runs; scripts/eval-runs.ts), null: every run is tracked */
   runsDir: string | null;
   /** --shard i/n: track only seeds s with (s - 1) mod n = i into the run cache, and report nothing */
@@ -188,7 +193,7 @@ interface EvalArgs {
   quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
   prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string;
   lineage?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
-  suite?: boolean; noise?: string;
+  suite?: boolean; noise?: string; smooth?: string;
 }
 
 const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per clip × method × sample budget over seeds, into docs/eval.md and its JSON (see the header of scripts/eval.ts)')
@@ -196,6 +201,7 @@ const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per
   .option('--lift-leg', "the paper's Table 5 protocol on the lift-leg motion")
   .option('--suite', 'the suite: 10 s windows of real motion and the lift leg, clean and with perturb noise (scripts/eval-suite.ts)')
   .option('--noise <levels>', `--suite: noise levels, 0 (clean) to 3 (default ${SUITE_NOISE.join(',')})`)
+  .option('--smooth <mode>', `clean each clip before tracking: ${SMOOTH_MODES.join(', ')} (mocon track --smooth; default ${DEFAULT_SMOOTH})`)
   .option('--seeds <n>', 'seeds 1..n')
   .option('--samples <list>', 'sample budgets, e.g. 1000,250')
   .option('--methods <list>', 'methods, e.g. gaussian=1000,cmaes,prior=1000/400')
@@ -256,6 +262,8 @@ export function parseOptions(argv: string[]): Options {
   // the quick run's 60 samples are fewer than the robust mode's 400 saved states: it keeps 20, the paper's
   const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved), 4096);
   const floor = floorRuleNamed(a.floor ?? DEFAULT_FLOOR, '--floor');
+  const smooth = (a.smooth ?? DEFAULT_SMOOTH) as SmoothMode;
+  if (!SMOOTH_MODES.includes(smooth)) throw new Error(`--smooth: expected one of ${SMOOTH_MODES.join(', ')}, got '${a.smooth}'`);
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
   const runsDir = a.runs === undefined ? null : runsDirArg(a.runs);
@@ -265,7 +273,7 @@ export function parseOptions(argv: string[]): Options {
   const cachedOnly = a.cached ?? false;
   if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
   if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
-  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, lineage, floor, runsDir, shard, cachedOnly, command };
+  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, lineage, floor, smooth, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -388,7 +396,10 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
   const step = progress(o.clips.length * seedsToRun(o).length * budgets);
   try {
     for (const clip of o.clips) {
-      const motion = clip.load(centreOfMassOf(character, sim));
+      const com = centreOfMassOf(character, sim);
+      const motion = smoothIf(clip.load(com), o.smooth);
+      // a noisy suite window is also measured against the clean window it was made from
+      const truth = clip.truth ? makeReference(clip.truth(com), character, sim, null, o.floor) : null;
       const reference = referenceSha256(motion);
       const [first, last] = o.frames ?? clip.frames;
       // seeds outermost: an evaluation stopped early leaves every method with about as many seeds
@@ -423,7 +434,8 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               frames: result.frames, seconds: result.stats.seconds, rollouts: result.stats.samplesEvaluated,
               samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds, retries: result.stats.retries, hash: await resultHash(result),
               mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
-              accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, jointAngleDeg: r.accuracy.jointAngleDeg, output: plausibility(r.output), input: plausibility(r.reference),
+              accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, jointAngleDeg: r.accuracy.jointAngleDeg,
+              truthMpjpeMm: truth ? evaluateTracking(result, truth, sim).accuracy.mpjpeMm : null, output: plausibility(r.output), input: plausibility(r.reference),
             };
             sameEngine(await engineKey());
             if (o.runsDir !== null) keepRun(o.runsDir, key, run);

@@ -19,7 +19,7 @@ function run(clip: string, method: Run['method'], samples: number, seed: number,
   return {
     clip, method, samples, seed, success, failedFrames: success ? [] : [12, 13], fellAt: success || seed === 2 ? null : 14, frames: 31, seconds: 10, rollouts: 30 * samples,
     samplesPerSecond: 3 * samples, retries: success ? 0 : 2, hash: 'ab'.repeat(32), mpjpeMm: 40 + seed, paMpjpeMm: 30, globalMpjpeMm: 50,
-    accelErrorMmPerFrame2: seed === 1 ? null : 4, jointAngleDeg: 6, output: plaus, input: { ...plaus, penetrationMaxMm: 0, unbalanced: seed === 1 ? null : 0.5 },
+    accelErrorMmPerFrame2: seed === 1 ? null : 4, jointAngleDeg: 6, truthMpjpeMm: null, output: plaus, input: { ...plaus, penetrationMaxMm: 0, unbalanced: seed === 1 ? null : 0.5 },
   };
 }
 

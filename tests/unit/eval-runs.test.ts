@@ -19,7 +19,7 @@ const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, sk
 const run: Run = {
   clip: 'lift-leg', method: 'gaussian', samples: 1000, seed: 7, success: false, failedFrames: [55, 56], fellAt: 57, frames: 58, seconds: 12.5,
   rollouts: 57000, samplesPerSecond: 4560, retries: 2, hash: 'cd'.repeat(32), mpjpeMm: 61.25, paMpjpeMm: 40, globalMpjpeMm: 90,
-  accelErrorMmPerFrame2: 4.5, jointAngleDeg: 6.5, output: plaus, input: { ...plaus, penetrationMaxMm: 0 },
+  accelErrorMmPerFrame2: 4.5, jointAngleDeg: 6.5, truthMpjpeMm: null, output: plaus, input: { ...plaus, penetrationMaxMm: 0 },
 };
 function key(over: Partial<RunCacheKey> = {}, settings: Record<string, unknown> = {}): RunCacheKey {
   return {

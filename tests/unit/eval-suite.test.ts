@@ -103,6 +103,9 @@ describe('the suite windows', () => {
       expect(a.trans).toEqual(b.trans);
       expect(a.poses).toEqual(b.poses);
       expect(a.trans).not.toEqual(c.trans);
+      // measured against the clean window it was made from; the clean clip has no such other motion
+      expect(clean.truth).toBeNull();
+      expect(noisy.truth!(com).poses).toEqual(c.poses);
     });
   });
 });
@@ -112,6 +115,7 @@ describe('suite tables', () => {
   const run = (clip: string, seed: number, success: boolean, outJitter: number): Run => ({
     clip, method: 'gaussian', samples: 1000, seed, success, failedFrames: [], fellAt: null, frames: 300, seconds: 10, rollouts: 1,
     samplesPerSecond: 1, retries: 0, hash: 'ab', mpjpeMm: 40, paMpjpeMm: 30, globalMpjpeMm: 50, accelErrorMmPerFrame2: 3, jointAngleDeg: 7,
+    truthMpjpeMm: clip.includes('+noise') ? 30 + seed : null,
     output: { ...plaus, jitter: outJitter, penetrationMaxMm: 2 * seed }, input: { ...plaus, jitter: 20 },
   });
 
@@ -124,8 +128,9 @@ describe('suite tables', () => {
     const t = suiteTables(runs, clips, []).join('\n');
     expect(t).toContain('| 0 | 2 | 3/3 = 100 % (44–100 %) | 1/1 = 100 % (21–100 %) |');
     expect(t).toContain('| 2 | 2 | 1/2 = 50 % (9–91 %) | 1/1 = 100 % (21–100 %) |');
-    expect(t).toContain('| 01_01-a | jumping | no | gaussian | 1000 | 0 | 2/2 = 100 % (34–100 %) | 40.0 | 7.0 | 5.0 → 4.0 | 0.100 → 0.100 | 20.00 → 5.00 |');
-    expect(t).toContain('| 01_03-walk | walking | yes | gaussian | 1000 | 2 |');
+    expect(t).toContain('| 01_01-a | jumping | no | gaussian | 1000 | 0 | 2/2 = 100 % (34–100 %) | 40.0 | – | 7.0 | 5.0 → 4.0 | 0.100 → 0.100 | 20.00 → 5.00 |');
+    // the noisy window's error to the clean one it was made from
+    expect(t).toContain('| 01_03-walk | walking | yes | gaussian | 1000 | 2 | 1/1 = 100 % (21–100 %) | 40.0 | 31.0 | 7.0 |');
     expect(() => suiteTables([run('demo', 1, true, 1)], clips, [])).toThrow(/unknown clip 'demo'/);
   });
 });

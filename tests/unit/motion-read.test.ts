@@ -8,7 +8,9 @@ import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
-import { readInput, readKey, readOptions } from '../../web/src/cli/motion-options';
+import { readInput, readKey, readOptions, smoothMode, trackInput } from '../../web/src/cli/motion-options';
+import { perturbMotion } from '../../web/src/motion/perturb';
+import { SHAKY_JITTER } from '../../web/src/motion/smooth';
 import { calibrationFrames, calibrationNote, handleCalibration } from '../../web/src/motion/calibration';
 import { demoMotion } from '../../web/src/motion/demo';
 import { readMotion, type ReferenceMotion } from '../../web/src/motion/index';
@@ -115,6 +117,20 @@ describe('read options of the CLI (track, batch, refine, convert)', () => {
     expect(readKey({ units: 'cm', keepCalibration: true, contacts: true })).toEqual({ up: 'motion', units: 'cm', calibration: 'keep', contacts: true });
     expect(() => readInput(new Uint8Array(), 'demo', { units: 'cm' }, () => demo)).toThrow(/apply to motion files/);
     expect(readInput(new Uint8Array(), 'demo', {}, () => demo)).toBe(demo);
+  });
+
+  it('--smooth: checked, in the run key unless off, and a cleaned input says so', () => {
+    expect(() => smoothMode({ smooth: 'yes' })).toThrow(/--smooth must be one of auto, on, off, got 'yes'/);
+    expect(readKey({ smooth: 'off' })).toEqual({ up: 'motion', units: 'detected', calibration: 'trim' });
+    expect(readKey({ smooth: 'auto' })).toEqual({ up: 'motion', units: 'detected', calibration: 'trim', smooth: 'auto' });
+    const shaky = perturbMotion(demo, { level: 2, seed: 4 }).motion;
+    // the clean demo is left as it is under auto; the shaky one is cleaned, with a note
+    expect(trackInput(new Uint8Array(), 'demo', { smooth: 'auto' }, () => demo)).toBe(demo);
+    const cleaned = trackInput(new Uint8Array(), 'demo', { smooth: 'auto' }, () => shaky);
+    expect(cleaned.meta.smoothed!.jitterBefore).toBeGreaterThan(SHAKY_JITTER);
+    expect(cleaned.meta.smoothed!.jitterAfter).toBeLessThan(cleaned.meta.smoothed!.jitterBefore / 3);
+    expect(motionNotes(cleaned).join('\n')).toMatch(/cleaned before tracking: median over ±50 ms, low-pass σ 50 ms; joint jitter [\d.]+ -> [\d.]+ mm\/frame²/);
+    expect(trackInput(new Uint8Array(), 'demo', { smooth: 'off' }, () => shaky)).toBe(shaky);
   });
 
   it('mocon convert says how it read the file; --start/--end count the file\'s frames with the calibration trimmed', () => {

@@ -26,7 +26,7 @@ import { encodeResult } from '../tracking/export';
 import { PRESET_NAMES, sceneFromArg, sceneSummary, type SceneInput } from '../scene/index';
 import { trackerOptions, trackSettings, trackWithProgress } from './track';
 import { runKey } from '../batch/run-key';
-import { readInput, readKey, readOptions, readReport, type MotionCliOptions } from './motion-options';
+import { readKey, readOptions, readReport, smoothMode, trackInput, type MotionCliOptions } from './motion-options';
 
 export interface BatchOptions extends MotionCliOptions {
   out: string; shard?: string; samples: string; saved?: string; seed: string; workers?: string; frames?: string; mode?: string;
@@ -65,7 +65,9 @@ const message = (e: unknown): string => (e instanceof Error ? e.message : String
 export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: string) => void = (s) => process.stderr.write(s + '\n')): Promise<BatchSummary> {
   const shard = parseShard(o.shard);
   const { settings, mode, control, workers } = trackSettings(o, 1);
-  readOptions(o); // a bad --bvh-up or --units stops the batch before anything is written
+  // a bad --bvh-up, --units or --smooth stops the batch before anything is written
+  readOptions(o);
+  smoothMode(o);
   const manifest = readManifest(manifestArg);
   const mine = inShard(manifest.entries, shard);
   const shardName = `${shard.index}/${shard.count}`;
@@ -184,7 +186,7 @@ async function runItem(e: ManifestEntry, dir: string, key: RunKey, c: ItemContex
 
   let session;
   try {
-    const motion = readInput(bytes, basename(e.abs), c.read);
+    const motion = trackInput(bytes, basename(e.abs), c.read);
     const readLines = readReport(motion);
     if (readLines && !c.quiet) process.stderr.write(`${basename(e.abs)}: ${readLines.replace(/\n/g, `\n${basename(e.abs)}: `)}\n`);
     session = await trackWithProgress(c.core, motion, c.settings, c.workers, { quiet: c.quiet, signal: c.signal, label: c.label, scene: c.scene, refine: c.refine, control: c.control });

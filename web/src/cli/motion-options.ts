@@ -4,6 +4,7 @@ import type { Command } from 'commander';
 
 import { AXIS_NAMES } from '../motion/bvh-axes';
 import { readMotion, type ReadOptions } from '../motion/index';
+import { DEFAULT_SMOOTH, SHAKY_JITTER, SMOOTH_DEFAULT, SMOOTH_MODES, smoothIf, type SmoothMode } from '../motion/smooth';
 import { motionNotes, plausibilityWarnings } from '../motion/plausibility';
 import { UNIT_METRES, type Axis, type LengthUnit, type ReferenceMotion } from '../motion/types';
 
@@ -16,6 +17,8 @@ export interface MotionCliOptions {
   keepCalibration?: boolean;
   /** --contacts: keep the BVH's foot contacts on the SMPL body (the root follows the planted feet) */
   contacts?: boolean;
+  /** --smooth MODE (track and batch): whether a shaky input is cleaned before tracking; absent: DEFAULT_SMOOTH */
+  smooth?: string;
 }
 
 /** Adds --bvh-up, --units and --keep-calibration to a command. */
@@ -25,6 +28,21 @@ export function motionOptions(cmd: Command): Command {
     .option('--units <unit>', `BVH length unit: ${Object.keys(UNIT_METRES).join(', ')} (default: detected from the rest pose)`)
     .option('--keep-calibration', 'BVH: keep the T-pose frames a take starts with (default: trimmed, with a note)')
     .option('--contacts', 'BVH: keep its foot contacts on the SMPL body: the root follows the planted feet, which then slide less (docs/motion.md)');
+}
+
+/** Adds --smooth to a command that tracks. */
+export function smoothOption(cmd: Command): Command {
+  const ms = (v: number): string => `${(1000 * v).toFixed(0)} ms`;
+  return cmd.option('--smooth <mode>',
+    `clean a shaky input before tracking (a running median over ±${ms(SMOOTH_DEFAULT.medianSeconds)}, then a low-pass of σ ${ms(SMOOTH_DEFAULT.sigmaSeconds)}): ` +
+    `${SMOOTH_MODES.join(', ')}; auto: when its joints jitter more than ${SHAKY_JITTER} mm/frame² at 30 Hz (docs/tracking.md, "Shaky inputs")`, DEFAULT_SMOOTH);
+}
+
+/** The --smooth mode, checked. */
+export function smoothMode(o: MotionCliOptions): SmoothMode {
+  const v = o.smooth ?? DEFAULT_SMOOTH;
+  if (!(SMOOTH_MODES as readonly string[]).includes(v)) throw new Error(`--smooth must be one of ${SMOOTH_MODES.join(', ')}, got '${v}'`);
+  return v as SmoothMode;
 }
 
 /** The read options of the CLI options, checked. */
@@ -54,6 +72,7 @@ export function readKey(o: MotionCliOptions): Record<string, unknown> {
   return {
     up: o.bvhUp ?? 'motion', units: o.units ?? 'detected', calibration: o.keepCalibration ? 'keep' : 'trim',
     ...(o.contacts ? { contacts: true } : {}),
+    ...(smoothMode(o) !== 'off' ? { smooth: smoothMode(o) } : {}),
   };
 }
 
@@ -71,4 +90,10 @@ export function readInput(bytes: Uint8Array, name: string, o: MotionCliOptions, 
   if (!demo) return readMotion(bytes, name, read);
   if (readGiven(o)) throw new Error('--bvh-up, --units, --keep-calibration and --contacts apply to motion files; the demo is read as docs/motion.md describes');
   return demo();
+}
+
+/** The motion a tracking command tracks: readInput's, cleaned as --smooth says (motion/smooth.ts). */
+export function trackInput(bytes: Uint8Array, name: string, o: MotionCliOptions, demo: (() => ReferenceMotion) | null = null): ReferenceMotion {
+  const mode = smoothMode(o);
+  return smoothIf(readInput(bytes, name, o, demo), mode);
 }

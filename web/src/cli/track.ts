@@ -12,7 +12,7 @@ import { withGracefulStop } from './interrupt';
 import { loadCoreNode, repoRoot } from '../engine/load-node';
 import { DEMO_FILE, demoMotion } from '../motion/demo';
 import { formatOf } from '../motion/index';
-import { motionOptions, readInput, readReport, type MotionCliOptions } from './motion-options';
+import { motionOptions, readReport, smoothOption, trackInput, type MotionCliOptions } from './motion-options';
 import { encodeResult } from '../tracking/export';
 import { evaluateTracking, fallNote, firstFall, inputBalance, inputBalanceNote, lowestPoints } from '../tracking/evaluate';
 import { spawnNodeWorker } from '../tracking/pool-node';
@@ -131,7 +131,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
   } catch (e) {
     throw new Error(`cannot read ${input}: ${(e as Error).message}`);
   }
-  const motion = readInput(bytes, basename(input), o, input === DEMO ? () => demoMotion(readFileSync(demoBvhPath(), 'utf8')) : null);
+  const motion = trackInput(bytes, basename(input), o, input === DEMO ? () => demoMotion(readFileSync(demoBvhPath(), 'utf8')) : null);
   const readLines = readReport(motion);
   if (readLines) log(readLines);
 
@@ -191,7 +191,7 @@ export async function runTrack(input: string, o: TrackOptions, log: (s: string) 
 
 /** The tracker options `track` and `batch` share (checked by trackSettings). */
 export function trackerOptions(cmd: Command): Command {
-  return motionOptions(cmd)
+  return smoothOption(motionOptions(cmd))
     .option('--samples <n>', 'samples per frame', String(DEFAULT_SETTINGS.samples))
     .option('--saved <k>', `saved start states per frame (default: ${MODE_NAMES.map((m) => `${MODES[m].saved} in ${m} mode`).join(', ')})`)
     .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))

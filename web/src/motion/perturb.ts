@@ -20,6 +20,7 @@
 import { hashWords, normal } from '../prior/state';
 import { dhypot } from './detmath';
 import { MotionFormatError, requireFinite } from './errors';
+import { smoothingKernel } from './smooth';
 import { axisAngleFromQuat, quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, type Quat } from './rotation';
 import { POSE_WIDTH, SMPL_JOINTS, type ReferenceMotion } from './types';
 
@@ -96,26 +97,6 @@ function checkMotion(m: ReferenceMotion): void {
   }
   requireFinite(file, 'poses', m.poses);
   requireFinite(file, 'trans', m.trans);
-}
-
-/**
- * Smoothing weights of variance ≈ σ² (frames): the binomial kernel
- * C(2n, n + k), n = round(2σ²), which is close to a Gaussian of σ² = n / 2
- * and, unlike exp(), is made of × and ÷ only, so every engine computes the
- * same bits (detmath.ts). Cut where it falls under 1e-3 of its centre (beyond ±3.7 σ).
- */
-function smoothingKernel(sigma: number): Float64Array {
-  const n = Math.round(2 * sigma * sigma);
-  const half: number[] = [1];
-  for (let k = 1; k <= n; k++) {
-    const w = (half[k - 1] * (n - k + 1)) / (n + k);
-    if (w < 1e-3) break;
-    half.push(w);
-  }
-  const r = half.length - 1;
-  const w = new Float64Array(2 * r + 1);
-  for (let k = 0; k <= r; k++) w[r + k] = w[r - k] = half[k];
-  return w;
 }
 
 /** Unit-variance low-pass noise: white deviates of `key` filtered by `kernel` (normalised to unit variance). */

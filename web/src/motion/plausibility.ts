@@ -9,6 +9,7 @@ import { calibrationNote } from './calibration';
 import { fkAll } from './fk';
 import type { Vec3 } from './rotation';
 import { smplIndex } from './skeleton';
+import { smoothNote } from './smooth';
 import type { Axis, LengthUnit, ReferenceMotion } from './types';
 
 /** Limits of the check (a person, read right, stays well inside them). */
@@ -50,6 +51,8 @@ export function motionNotes(m: ReferenceMotion): string[] {
   }
   const cal = calibrationNote(m);
   if (cal) notes.push(cal);
+  const smooth = smoothNote(m);
+  if (smooth) notes.push(smooth);
   for (const w of m.meta.warnings ?? []) notes.push(w);
   return notes;
 }

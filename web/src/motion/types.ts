@@ -49,6 +49,8 @@ export interface MotionMeta {
   warnings?: string[];           // irregularities the reader tolerated
   /** leading frames holding a T-pose (calibration.ts), and whether they were kept */
   calibration?: { frames: number; kept: boolean };
+  /** the cleaning of a shaky input (smooth.ts): its settings and the joints' jitter (mm/frame²) before and after */
+  smoothed?: { sigmaSeconds: number; medianSeconds: number; jitterBefore: number; jitterAfter: number };
 }
 
 export interface ReferenceMotion {
