@@ -41,7 +41,7 @@ test('the page\'s defaults: Track on the demo succeeds, = the CLI with no option
   // the form as it opens: nothing here is filled in
   const form: [string, string][] = [
     ['#track-mode', 'robust'], ['#track-samples', '1000'], ['#track-saved', '400'], ['#track-seed', '1'],
-    ['#track-frames', '0:89'], ['#track-lineage', '0.9'], ['#track-floor', 'contact'],
+    ['#track-frames', '0:89'], ['#track-lineage', '0.9'], ['#track-floor', 'contact'], ['#track-smooth', 'off'],
   ];
   for (const [id, value] of form) await expect(page.locator(id)).toHaveValue(value);
   await expect(page.locator('#track-prior')).not.toBeChecked();
@@ -96,7 +96,7 @@ test('a version-1 link reproduces its old run (paper mode, ρ 0, lowest floor); 
   const link = await page.locator('#share-url').inputValue();
   expect(linkFields(link)).toEqual({
     v: '2', src: 'demo', samples: '48', saved: '6', seed: '11', frames: '0:5',
-    prior: '0', refine: '0', mode: 'paper', lineage: '0', floor: 'lowest', run: '1',
+    prior: '0', refine: '0', mode: 'paper', lineage: '0', floor: 'lowest', smooth: 'off', run: '1',
   });
   expect(problems).toEqual([]);
   // the version-2 link means the same run

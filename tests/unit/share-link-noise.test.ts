@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 
 import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/share-link';
 
-const settings = { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior: false, refine: false, mode: 'robust' as const, lineage: 0.9, floor: 'contact' as const };
+const settings = { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior: false, refine: false, mode: 'robust' as const, lineage: 0.9, floor: 'contact' as const, smooth: 'off' as const };
 const V2 = '#v=2&src=demo&samples=48&saved=6&seed=7&frames=0:29&prior=0&refine=0&mode=robust&lineage=0.9&floor=contact';
 
 describe('share link noise', () => {

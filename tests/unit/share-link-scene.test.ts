@@ -8,7 +8,7 @@ import { decodeShare, encodeShare, type ShareState } from '../../web/src/ui/shar
 
 const base: ShareState = {
   source: { kind: 'demo' },
-  settings: { samples: 32, saved: 4, seed: 3, first: 0, last: 9, prior: false, refine: false, mode: 'paper', lineage: 0, floor: 'lowest' },
+  settings: { samples: 32, saved: 4, seed: 3, first: 0, last: 9, prior: false, refine: false, mode: 'paper', lineage: 0, floor: 'lowest', smooth: 'off' },
   run: false,
 };
 

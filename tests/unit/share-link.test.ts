@@ -11,7 +11,7 @@ import { defaultSettings, type Settings } from '../../web/src/ui/settings';
 
 const state = (over: Partial<Settings> = {}): ShareState => ({
   source: { kind: 'demo' },
-  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior: false, refine: false, mode: 'paper', lineage: 0, floor: 'lowest', ...over },
+  settings: { samples: 48, saved: 6, seed: 7, first: 0, last: 29, prior: false, refine: false, mode: 'paper', lineage: 0, floor: 'lowest', smooth: 'off', ...over },
   run: true,
 });
 
@@ -31,7 +31,7 @@ describe('share link', () => {
 
   it('a new link writes every setting that has a default, so it means the same whatever the defaults become', () => {
     const text = encodeShare(state({ mode: 'robust', lineage: 0.9, floor: 'contact' }));
-    for (const field of ['v=2', 'prior=0', 'refine=0', 'mode=robust', 'lineage=0.9', 'floor=contact']) expect(text).toContain(field);
+    for (const field of ['v=2', 'prior=0', 'refine=0', 'mode=robust', 'lineage=0.9', 'floor=contact', 'smooth=off']) expect(text).toContain(field);
     expect(encodeShare(state())).toContain('mode=paper');
     expect(encodeShare(state())).toContain('lineage=0');
     expect(encodeShare(state())).toContain('floor=lowest');
@@ -54,6 +54,17 @@ describe('share link', () => {
     expect(() => decodeShare(encodeShare(state({ prior: true })), false)).toThrow(/^shared link: prior: the learned prior is asked for, but this build has none/);
     expect(() => decodeShare(`${V1}&prior=yes`, true)).toThrow("shared link: prior: 0 or 1 expected, got 'yes'");
     expect(decodeShare(encodeShare(state()), false)!.settings.prior).toBe(false);
+  });
+
+  it('carries the input cleaning; a link without it (made before it existed, v1 or v2) tracks its input as it was; a bad one names the field', () => {
+    for (const smooth of ['auto', 'on', 'off'] as const) {
+      const text = encodeShare(state({ smooth }));
+      expect(text).toContain(`smooth=${smooth}`);
+      expect(decodeShare(text, false)).toEqual(state({ smooth }));
+    }
+    expect(decodeShare(V1, false)!.settings.smooth).toBe('off');
+    expect(decodeShare(V2, false)!.settings.smooth).toBe('off');
+    expect(() => decodeShare(`${V2}&smooth=yes`, false)).toThrow("shared link: smooth: one of auto, on, off expected, got 'yes'");
   });
 
   it('carries the refine switch; a malformed one names the field', () => {

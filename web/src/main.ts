@@ -237,13 +237,13 @@ function loadMotion(source: MotionSource, then: (() => void) | null = null): voi
   $('motion-status').textContent = `reading ${source.kind === 'file' ? source.name : 'the demo motion'}…`;
   // The worker gets a copy: `current` keeps the bytes for tracking and links.
   const copy: MotionSource = source.kind === 'file' ? { ...source, bytes: source.bytes.slice() } : source;
-  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null, scene: scenePanel.scene, floor: settingsForm.floor() },
+  send({ type: 'load', id: ++loadId, source: copy, joints: body.active?.joints ?? null, scene: scenePanel.scene, floor: settingsForm.floor(), smooth: settingsForm.smooth() },
     copy.kind === 'file' ? [copy.bytes.buffer] : []);
   pendingSource = source;
 }
 let pendingSource: MotionSource | null = null;
-// The ghost stands where the run will put the reference: a floor rule picked reads the motion again on it.
-$('track-floor').addEventListener('change', () => loadMotion(pendingSource ?? current.source, afterLoad));
+// The ghost stands where the run will put the reference, cleaned as the run will clean it: a floor rule or a cleaning picked reads the motion again.
+for (const id of ['track-floor', 'track-smooth']) $(id).addEventListener('change', () => loadMotion(pendingSource ?? current.source, afterLoad));
 
 // A scene is asked of the tracker worker (it parses meshes and builds the
 // scene in the core); only a built scene replaces the current one, then the
@@ -469,7 +469,7 @@ function startTracking(): void {
     ? { ...current.source, bytes: current.source.bytes.slice() }
     : current.source;
   const request = {
-    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, refine: settings.refine, mode: settings.mode, candidates: MAX_SAVED_DRAWN,
+    type: 'track' as const, source, settings: trackSettings(settings), prior: settings.prior, refine: settings.refine, mode: settings.mode, smooth: settings.smooth, candidates: MAX_SAVED_DRAWN,
     joints: body.active?.joints ?? null, workers: samplerWorkers(), scene: scenePanel.scene,
   };
   send(request, source.kind === 'file' ? [source.bytes.buffer] : []);
@@ -572,7 +572,7 @@ button('share-copy').addEventListener('click', async () => {
     $('share-status').textContent = 'select and copy the link above';
   }
 });
-for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine', 'track-mode', 'track-lineage', 'track-floor']) $(id).addEventListener('change', updateShareLink);
+for (const id of ['track-samples', 'track-saved', 'track-seed', 'track-frames', 'track-prior', 'track-refine', 'track-mode', 'track-lineage', 'track-floor', 'track-smooth']) $(id).addEventListener('change', updateShareLink);
 
 function openFromLink(): void {
   let state: ShareState | null = null;

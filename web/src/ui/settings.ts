@@ -10,6 +10,7 @@
 import { DEFAULT_MODE, MODES, isModeName, modeSummary, unknownMode, type ModeName } from '../tracking/modes';
 import { DEFAULT_FLOOR, FLOOR_RULES, isFloorRule, type FloorRule } from '../tracking/reference';
 import { DEFAULT_LINEAGE, MAX_LINEAGE } from '../tracking/tracker';
+import { DEFAULT_SMOOTH, SMOOTH_MODES, type SmoothMode } from '../motion/smooth';
 import { FieldError, frameRange, intIn, numberIn } from '../fields';
 import { input, select } from './dom';
 
@@ -30,10 +31,12 @@ export interface Settings {
   lineage: number;
   /** where the reference stands (`mocon track --floor`) */
   floor: FloorRule;
+  /** whether a shaky input is cleaned before it is tracked (motion/smooth.ts; `mocon track --smooth`) */
+  smooth: SmoothMode;
 }
 
 export const defaultSettings = (): Settings =>
-  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: false, refine: false, mode: DEFAULT_MODE, lineage: DEFAULT_LINEAGE, floor: DEFAULT_FLOOR });
+  ({ samples: 1000, saved: MODES[DEFAULT_MODE].saved, seed: 1, first: 0, last: 89, prior: false, refine: false, mode: DEFAULT_MODE, lineage: DEFAULT_LINEAGE, floor: DEFAULT_FLOOR, smooth: DEFAULT_SMOOTH });
 
 /** What a field left out of a form or a link means. */
 export interface AbsentSettings {
@@ -42,9 +45,11 @@ export interface AbsentSettings {
   /** ρ when the run samples the Gaussian (beside the prior it is 0) */
   lineage: number;
   floor: FloorRule;
+  /** links made before the cleaning existed tracked their input as it was: 'off' in every version */
+  smooth: SmoothMode;
 }
 
-export const CURRENT_ABSENT: AbsentSettings = { prior: false, mode: DEFAULT_MODE, lineage: DEFAULT_LINEAGE, floor: DEFAULT_FLOOR };
+export const CURRENT_ABSENT: AbsentSettings = { prior: false, mode: DEFAULT_MODE, lineage: DEFAULT_LINEAGE, floor: DEFAULT_FLOOR, smooth: 'off' };
 
 /**
  * What a left-out field meant in links of version 1, written before the
@@ -52,7 +57,7 @@ export const CURRENT_ABSENT: AbsentSettings = { prior: false, mode: DEFAULT_MODE
  * offsets drawn afresh, the floor at the clip's lowest point. Such a link
  * reproduces its run bit for bit.
  */
-export const legacyAbsent = (priorAvailable: boolean): AbsentSettings => ({ prior: priorAvailable, mode: 'paper', lineage: 0, floor: 'lowest' });
+export const legacyAbsent = (priorAvailable: boolean): AbsentSettings => ({ prior: priorAvailable, mode: 'paper', lineage: 0, floor: 'lowest', smooth: 'off' });
 
 const int = intIn;
 const fraction = (field: string, v: string, max: number): number => numberIn(field, v, 0, max);
@@ -62,8 +67,8 @@ export const parseFrameRange = (field: string, v: string): [number, number] => f
 
 /**
  * What a form or a link gives; prior and refine: '1', '0', or null; mode: a
- * mode's name or null; lineage: ρ or null; floor: a rule or null (null: the
- * AbsentSettings).
+ * mode's name or null; lineage: ρ or null; floor: a rule or null; smooth: a
+ * cleaning mode or null (null: the AbsentSettings).
  */
 export interface RawSettings {
   samples: string;
@@ -75,6 +80,7 @@ export interface RawSettings {
   mode: string | null;
   lineage: string | null;
   floor: string | null;
+  smooth: string | null;
 }
 
 /** Checks a full settings object (from the form or a link); `absent` says what a null field means. */
@@ -96,12 +102,14 @@ export function validateSettings(raw: RawSettings, priorAvailable: boolean, pref
     throw new FieldError(`${prefix}lineage`, 'applies to Gaussian sampling: switch the prior off (it was trained on offsets drawn afresh each frame), or set 0');
   }
   if (raw.floor !== null && !isFloorRule(raw.floor)) throw new FieldError(`${prefix}floor`, `one of ${FLOOR_RULES.join(', ')} expected, got '${raw.floor}'`);
-  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? absent.mode, lineage, floor: raw.floor ?? absent.floor };
+  if (raw.smooth !== null && !(SMOOTH_MODES as readonly string[]).includes(raw.smooth)) throw new FieldError(`${prefix}smooth`, `one of ${SMOOTH_MODES.join(', ')} expected, got '${raw.smooth}'`);
+  const smooth = (raw.smooth ?? absent.smooth) as SmoothMode;
+  return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? absent.mode, lineage, floor: raw.floor ?? absent.floor, smooth };
 }
 
-/** The settings the tracker takes (the prior, the refinement and the mode travel in the request on their own; the floor is a tracker setting). */
-export function trackSettings(s: Settings): Omit<Settings, 'prior' | 'refine' | 'mode'> {
-  const { prior: _prior, refine: _refine, mode: _mode, ...rest } = s;
+/** The settings the tracker takes (the prior, the refinement, the mode and the cleaning travel in the request on their own; the floor is a tracker setting). */
+export function trackSettings(s: Settings): Omit<Settings, 'prior' | 'refine' | 'mode' | 'smooth'> {
+  const { prior: _prior, refine: _refine, mode: _mode, smooth: _smooth, ...rest } = s;
   return rest;
 }
 
@@ -117,6 +125,7 @@ export class SettingsForm {
     mode: select('track-mode'),
     lineage: input('track-lineage'),
     floor: select('track-floor'),
+    smooth: select('track-smooth'),
   };
 
   constructor(readonly priorAvailable: boolean) {
@@ -148,6 +157,7 @@ export class SettingsForm {
     return validateSettings({
       samples: f.samples.value, saved: f.saved.value, seed: f.seed.value, frames: f.frames.value, prior: f.prior.checked ? '1' : '0',
       refine: f.refine.checked ? '1' : '0', mode: f.mode.value, lineage: f.lineage.value, floor: f.floor.value,
+      smooth: f.smooth.value,
     }, this.priorAvailable);
   }
 
@@ -155,6 +165,12 @@ export class SettingsForm {
   floor(): FloorRule {
     const v = this.fields.floor.value;
     return isFloorRule(v) ? v : DEFAULT_FLOOR;
+  }
+
+  /** The cleaning the form shows now (the ghost of a loaded motion is the motion cleaned so). */
+  smooth(): SmoothMode {
+    const v = this.fields.smooth.value;
+    return (SMOOTH_MODES as readonly string[]).includes(v) ? (v as SmoothMode) : DEFAULT_SMOOTH;
   }
 
   set(s: Settings): void {
@@ -167,6 +183,7 @@ export class SettingsForm {
     this.fields.mode.value = s.mode;
     this.fields.lineage.value = String(s.lineage);
     this.fields.floor.value = s.floor;
+    this.fields.smooth.value = s.smooth;
     this.describeMode();
   }
 

@@ -15,6 +15,8 @@
 // the rule links were made with before, the rest pose), `calibration=trim`
 // or `keep` its leading T-pose frames (absent: kept, as before), `contacts=1`
 // its foot contacts kept (absent: rotations copied, as before).
+// `smooth=auto|on|off` cleans a shaky input before tracking (motion/smooth.ts);
+// absent: off, as every link made before the key tracked its input.
 // `noise=1|2|3` runs the demo with that level of synthetic estimator noise
 // (the app's "test with noise", motion/perturb.ts); absent or 0: clean.
 import { deflateSync, inflateSync } from 'fflate';
@@ -107,12 +109,13 @@ export function encodeShare(state: ShareState): string {
   p.set('mode', s.mode);
   p.set('lineage', String(s.lineage));
   p.set('floor', s.floor);
+  p.set('smooth', s.smooth);
   if (state.scene) p.set('scene', state.scene);
   if (state.run) p.set('run', '1');
   return p.toString();
 }
 
-const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'scene', 'up', 'units', 'calibration', 'contacts', 'noise', 'run']);
+const KNOWN = new Set(['v', 'src', 'name', 'clip', 'samples', 'saved', 'seed', 'frames', 'prior', 'refine', 'mode', 'lineage', 'floor', 'smooth', 'scene', 'up', 'units', 'calibration', 'contacts', 'noise', 'run']);
 
 /**
  * Parses a fragment (with or without '#'); null when there is none.
@@ -154,7 +157,7 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
     settings = validateSettings(
       {
         samples: need('samples'), saved: need('saved'), seed: need('seed'), frames: need('frames'), prior: p.get('prior'), refine: p.get('refine'),
-        mode: p.get('mode'), lineage: p.get('lineage'), floor: p.get('floor'),
+        mode: p.get('mode'), lineage: p.get('lineage'), floor: p.get('floor'), smooth: p.get('smooth'),
       },
       priorAvailable, '', version === '1' ? legacyAbsent(priorAvailable) : CURRENT_ABSENT);
   } catch (e) {

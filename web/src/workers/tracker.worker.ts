@@ -21,6 +21,7 @@ import { fkAll } from '../motion/fk';
 import { readMotion, type MotionFormat, type ReadOptions, type ReferenceMotion } from '../motion/index';
 import { APP_NOISE_SEED, perturbMotion, type PerturbLevel } from '../motion/perturb';
 import { motionNotes, plausibilityWarnings, readChoice } from '../motion/plausibility';
+import { smoothIf, type SmoothMode } from '../motion/smooth';
 import { readSmplModel, shapedVertices, skinWeights, smplJoints, type SmplModel } from '../motion/smpl-model';
 import { evaluateTracking, inputBalance, firstFall, lowestPoints, referenceOnFloor } from '../tracking/evaluate';
 import { encodeResult, physicalToReference } from '../tracking/export';
@@ -49,13 +50,14 @@ const sourceName = (s: MotionSource): string => (s.kind === 'file' ? s.name : s.
 export type TrackerRequest =
   /** scene: the scene the reference is lifted onto (and tracked in); null or absent: the flat ground */
   /** floor: where the reference stands (absent: the default rule), as the run will put it */
-  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null; floor?: FloorRule }
+  /** smooth: whether the motion is cleaned first (motion/smooth.ts; absent: off), as the run will clean it */
+  | { type: 'load'; id: number; source: MotionSource; joints?: number[] | null; scene?: SceneInput | null; floor?: FloorRule; smooth?: SmoothMode }
   /** candidates: how many of the lowest-cost saved states to pose and send per frame (default 0) */
   /** prior false: sample a Gaussian around the reference instead of the learned prior (the default, as in the CLI) */
   /** mode: the control mode (tracking/modes.ts; absent: the default), applied under `settings` as `mocon track --mode` does */
   | {
     type: 'track'; source: MotionSource; settings: Partial<TrackSettings>; workers: number; candidates?: number; joints?: number[] | null; prior?: boolean;
-    scene?: SceneInput | null; refine?: boolean; mode?: ModeName;
+    scene?: SceneInput | null; refine?: boolean; mode?: ModeName; smooth?: SmoothMode;
   }
   /** bytes null: new betas for the model loaded last */
   | { type: 'model'; id: number; name: string; bytes: Uint8Array | null; betas: number[] }
@@ -146,12 +148,17 @@ function core(): Promise<Core> {
   return corePromise;
 }
 
-async function loadSource(source: MotionSource): Promise<ReferenceMotion> {
+async function readSource(source: MotionSource): Promise<ReferenceMotion> {
   if (source.kind === 'file') return readMotion(source.bytes, source.name, source.read);
   const res = await fetch(demoBvhUrl);
   if (!res.ok) throw new Error(`cannot fetch the demo motion: HTTP ${res.status}`);
   const demo = demoMotion(await res.text());
   return source.noise ? perturbMotion(demo, { level: source.noise, seed: APP_NOISE_SEED }).motion : demo;
+}
+
+/** The motion a source gives the tracker: read, then cleaned as `smooth` says (mocon track --smooth). */
+async function loadSource(source: MotionSource, smooth: SmoothMode = 'off'): Promise<ReferenceMotion> {
+  return smoothIf(await readSource(source), smooth);
 }
 
 /** Body poses (frames × nbody × 7) of a qpos sequence. */
@@ -167,9 +174,9 @@ function posesOf(sim: Sim, qpos: Float64Array, nq: number, frames: number): Floa
   return out;
 }
 
-async function load(id: number, source: MotionSource, joints: number[] | null | undefined, sceneInput: SceneInput | null, floor?: FloorRule): Promise<void> {
+async function load(id: number, source: MotionSource, joints: number[] | null | undefined, sceneInput: SceneInput | null, floor?: FloorRule, smooth?: SmoothMode): Promise<void> {
   const c = await core();
-  const motion = await loadSource(source);
+  const motion = await loadSource(source, smooth);
   const character = c.buildCharacter(joints ?? undefined);
   const scene = sceneInput ? Scene.create(c, sceneInput.description) : undefined;
   try {
@@ -198,7 +205,7 @@ async function run(msg: Extract<TrackerRequest, { type: 'track' }>): Promise<voi
   abort = new AbortController();
   last = null;
   const c = await core();
-  const motion = await loadSource(msg.source);
+  const motion = await loadSource(msg.source, msg.smooth);
   const run = underMode(msg.mode ?? DEFAULT_MODE, msg.settings);
   const character = c.buildCharacter(msg.joints ?? undefined, run.options);
   const sim = character.simulate();
@@ -319,7 +326,7 @@ self.onmessage = async (ev: MessageEvent<TrackerRequest>) => {
       return;
     case 'load':
       try {
-        await load(msg.id, msg.source, msg.joints, msg.scene ?? null, msg.floor);
+        await load(msg.id, msg.source, msg.joints, msg.scene ?? null, msg.floor, msg.smooth);
       } catch (e) {
         post({ type: 'load-error', id: msg.id, message: message(e) });
       }
