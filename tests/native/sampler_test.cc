@@ -107,6 +107,64 @@ TEST(Sampler, NonFiniteStartStateIsRejectedNotSimulated) {
   EXPECT_TRUE(std::isfinite(f.costs(1, 0, 1)[0]));
 }
 
+// Horizontal positions (x, y) of the left and right ankle bodies in a state.
+std::vector<double> ankles_xy(mc_sim* sim, const double* state) {
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(sim, dims);
+  EXPECT_EQ(mc_sim_set_state(sim, state), 0);
+  std::vector<double> poses(dims[MC_DIM_NBODY] * MC_BODY_POSE);
+  mc_sim_body_poses(sim, poses.data());
+  std::vector<double> out;
+  for (const char* name : {"left_ankle", "right_ankle"}) {
+    int b = -1;
+    for (int i = 0; i < dims[MC_DIM_NBODY]; i++) {
+      if (std::string(mc_sim_body_name(sim, i)) == name) b = i;
+    }
+    EXPECT_GE(b, 0) << name;
+    out.push_back(poses[b * MC_BODY_POSE]);
+    out.push_back(poses[b * MC_BODY_POSE + 1]);
+  }
+  return out;
+}
+
+TEST(Sampler, StanceTermIsTheSlipOfThePlantedFeetAndOffLeavesTheCost) {
+  Fixture f;
+  // a start state that moves: the body drifts sideways at 0.5 m/s, so the feet slip
+  int dims[MC_DIMS_COUNT];
+  mc_sim_dims(f.sim, dims);
+  f.state[1 + dims[MC_DIM_NQ] + 0] = 0.5;
+  ASSERT_EQ(mc_sampler_set_starts(f.s, 1, f.state.data(), f.mean.data(), f.sd.data()), 0);
+  std::vector<double> w = {2, 30, 20, 50, 20, 0};
+  mc_sampler_set_weights(f.s, w.data());
+  const std::vector<double> off = f.costs(9, 0, 6);
+  mc_sampler_set_planted(f.s, 1, 1);
+  EXPECT_EQ(f.costs(9, 0, 6), off);  // weight 0: the same bits whatever is planted
+
+  w[MC_COST_STANCE] = 1000;
+  mc_sampler_set_weights(f.s, w.data());
+  const int rs = mc_sampler_record_size(f.s);
+  std::vector<double> c(6), rec(6 * rs);
+  for (int left = 0; left <= 1; left++) {
+    mc_sampler_set_planted(f.s, left, 1);
+    ASSERT_EQ(mc_sampler_run(f.s, 9, 1, 0, 6, 6, c.data(), rec.data()), 6) << mc_last_error();
+    const std::vector<double> start = ankles_xy(f.sim, f.state.data());
+    for (int i = 0; i < 6; i++) {
+      const double* r = rec.data() + i * rs;
+      const std::vector<double> end = ankles_xy(f.sim, r + MC_RECORD_STATE);
+      double slip = 0;
+      for (int foot = 1 - left; foot < 2; foot++) {
+        slip += std::pow(end[2 * foot] - start[2 * foot], 2) + std::pow(end[2 * foot + 1] - start[2 * foot + 1], 2);
+      }
+      const double* t = r + MC_RECORD_TERMS;
+      EXPECT_NEAR(t[MC_COST_STANCE], slip, 1e-12) << "sample " << i << ", left planted " << left;
+      EXPECT_GT(t[MC_COST_STANCE], 1e-6);  // it did slip
+      double base = 0;
+      for (int k = 0; k < MC_COST_STANCE; k++) base += w[k] * t[k];
+      EXPECT_NEAR(r[MC_RECORD_COST], base + 1000 * t[MC_COST_STANCE], 1e-9 * r[MC_RECORD_COST]);
+    }
+  }
+}
+
 }  // namespace
 
 namespace {

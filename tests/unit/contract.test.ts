@@ -150,7 +150,7 @@ describe('a kept-sample record as the core writes it', () => {
   });
 
   it('holds the sample, its start, its cost, contacts, torques, terms and end state at the header offsets', () => {
-    const weights = { pose: 2, root: 5, effector: 20, balance: 50, com: 20 };
+    const weights = { pose: 2, root: 5, effector: 20, balance: 50, com: 20, stance: 0 };
     const { s, start } = standingFrame(2, 3, 0.05, new Float64Array(TARGET_DOF));
     s.setWeights(weights);
     const first = 4;

@@ -239,7 +239,7 @@ describe('eval options', () => {
   it('names a bad option', () => {
     expect(() => parseOptions(['--gain-scale', '0'])).toThrow(/--gain-scale: must be a number in \(0, 10\], got '0'/);
     expect(() => parseOptions(['--gain-scale', 'x'])).toThrow(/--gain-scale/);
-    expect(() => parseOptions(['--weights', 'mass=3'])).toThrow(/--weights: expected NAME=VALUE,… with NAME one of pose, root, effector, balance, com, got 'mass=3'/);
+    expect(() => parseOptions(['--weights', 'mass=3'])).toThrow(/--weights: expected NAME=VALUE,… with NAME one of pose, root, effector, balance, com, stance, got 'mass=3'/);
     expect(() => parseOptions(['--weights', 'com=-1'])).toThrow(/--weights: com must be a finite number >= 0/);
     expect(() => parseOptions(['--weights', 'com'])).toThrow(/--weights: expected NAME=VALUE/);
     expect(() => parseOptions(['--cost-bound', '0'])).toThrow(/--cost-bound: expected a number > 0 or 'off', got '0'/);

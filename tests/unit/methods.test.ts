@@ -136,7 +136,7 @@ describe('online CMA-ES in the tracker', () => {
       states.set(initialState(ref, 1, S), S);
       const base = {
         seed: 3, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
-        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), starts: 2, states, keep: 4,
+        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), planted: [0, 0] as const, starts: 2, states, keep: 4,
       };
       // N = 60, K = 4: 4 runs of 2 generations, alternating over the 2 start states
       const out = await cmaesSampler()({ ref, pool, base, samples: 60, lineage: new Float64Array(2 * 51) });

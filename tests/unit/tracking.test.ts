@@ -13,7 +13,8 @@ import { demoMotion } from '../../web/src/motion/demo';
 import { readMotion } from '../../web/src/motion/index';
 import { SamplerPool, type WorkerPort } from '../../web/src/tracking/pool';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
-import { makeReference, STEP_QUATS, type TrackingReference } from '../../web/src/tracking/reference';
+import { makeReference, qposJoints, STEP_QUATS, type TrackingReference } from '../../web/src/tracking/reference';
+import { referenceContacts } from '../../web/src/tracking/contacts';
 import { trackMotion, type SessionHooks } from '../../web/src/tracking/session';
 import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
 import { trackSettings } from '../../web/src/cli/track';
@@ -63,6 +64,34 @@ describe('tracker determinism', () => {
     expect(await run(1, { options: { gainScale: 2 } })).not.toBe(scaled);
   });
 
+  it('the stance term reaches the sampler with the reference\'s planted feet: another result, the same on 1 and 2 workers, less slip', async () => {
+    const motion = demoMotion(readFileSync(boxing, 'utf8'));
+    const stance = { weights: { ...DEFAULT_WEIGHTS, stance: 20_000 } };
+    const run = async (workers: number, h: SessionHooks) => trackMotion(core, motion, spawnNodeWorker, workers, small, h);
+    const off = await run(1, {});
+    const on = await run(1, stance);
+    expect(await resultHash(on.result)).not.toBe(await resultHash(off.result));
+    expect(await resultHash((await run(2, stance)).result)).toBe(await resultHash(on.result));
+    // horizontal travel of the ankles over the frames the reference has that foot planted (the demo starts on both feet)
+    const labels = referenceContacts(on.reference);
+    const slip = (r: typeof on): number => {
+      const j = qposJoints(r.result.qpos, r.reference.description);
+      let s = 0, n = 0;
+      for (let f = 1; f < r.result.frames; f++) {
+        for (const [foot, joint] of [['left', 7], ['right', 8]] as const) {
+          if (!labels[foot][r.result.first + f]) continue;
+          const a = 3 * ((f - 1) * 24 + joint), b = 3 * (f * 24 + joint);
+          s += Math.hypot(j[b] - j[a], j[b + 1] - j[a + 1]);
+          n++;
+        }
+      }
+      expect(n).toBeGreaterThan(0);
+      return s / n;
+    };
+    console.log(`planted-foot slip per frame: stance off ${(1000 * slip(off)).toFixed(2)} mm, on ${(1000 * slip(on)).toFixed(2)} mm`);
+    expect(slip(on)).toBeLessThan(slip(off));
+  });
+
   it('matches the native build of the sampler', () => {
     const native = JSON.parse(execFileSync(resolve(repoRoot, '.cache/build/native/mocon_native'), ['sampler-costs', '9', '30'], { encoding: 'utf8' })) as number[];
     const sim = ch.simulate();
@@ -93,7 +122,7 @@ describe('tracker inputs and failures', () => {
     try {
       const base = {
         seed: 1, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
-        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: new Float64Array(STEP_QUATS).fill(0.5),
+        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: new Float64Array(STEP_QUATS).fill(0.5), planted: [0, 0] as const,
         starts: 1, mean: new Float64Array(51), std: new Float64Array(51).fill(0.05), first: 0, count: 4, keep: 2,
       };
       await expect(pool.run({ ...base, states: new Float64Array(pool.stateSize).fill(Number.NaN) })).rejects.toThrow(/not finite/);

@@ -212,6 +212,7 @@ enum {
   MC_COST_EFFECTOR,
   MC_COST_BALANCE,
   MC_COST_COM,
+  MC_COST_STANCE,  // horizontal slip of the feet the reference has planted (mc_sampler_set_planted)
   MC_COST_COUNT
 };
 
@@ -241,6 +242,11 @@ void mc_sampler_set_weights(mc_sampler* s, const double* weights);
 // control step, MC_STEP_QUATS doubles. -1 if not finite.
 int mc_sampler_set_reference(mc_sampler* s, const double* qpos_prev, const double* qpos, const double* qvel,
                              const double* step_quats);
+
+// Which feet the reference has planted at the frame to reach (1 or 0 each):
+// the stance term weighs their horizontal slip from where the sample started
+// (m^2). None until set; kept until the next call.
+void mc_sampler_set_planted(mc_sampler* s, int left, int right);
 
 // k start states (k x MC_DIM_STATE) and per start state the mean and
 // standard deviation of the offset (k x MC_TARGET_DOF each). -1 on NaN, k out of

@@ -63,7 +63,14 @@ void CostModel::Reference(const mjModel* m, mjData* scratch, const double* qpos_
   for (int k = 0; k < 3; k++) out->com_vel[k] = (out->com[k] - prev_com[k]) / dt;
 }
 
-double CostModel::Score(const mjModel* m, mjData* d, const CostReference& ref, const CostWeights& w,
+void CostModel::Feet(const mjData* d, FeetStart* out) const {
+  for (int f = 0; f < 2; f++) {
+    (*out)[2 * f] = d->xpos[3 * effector_body_[f]];
+    (*out)[2 * f + 1] = d->xpos[3 * effector_body_[f] + 1];
+  }
+}
+
+double CostModel::Score(const mjModel* m, mjData* d, const CostReference& ref, const CostWeights& w, const FeetStart& feet,
                         double* terms) const {
   // pose: sum_j w_j (|dq|^2 + 0.1 |domega|^2) / 17
   double pose = 0;
@@ -110,14 +117,26 @@ double CostModel::Score(const mjModel* m, mjData* d, const CostReference& ref, c
   effector /= kEffectors;
   balance /= kEffectors;
 
+  // stance: a planted foot should not move over the frame (world frame,
+  // horizontal; m^2). Effectors 0 and 1 are the left and right ankle.
+  double stance = 0;
+  for (int f = 0; f < 2; f++) {
+    if (ref.planted[f] == 0) continue;
+    const double dx = eff[3 * f] - feet[2 * f], dy = eff[3 * f + 1] - feet[2 * f + 1];
+    stance += ref.planted[f] * (dx * dx + dy * dy);
+  }
+
   if (terms) {
     terms[0] = pose;
     terms[1] = root;
     terms[2] = effector;
     terms[3] = balance;
     terms[4] = com_term;
+    terms[5] = stance;
   }
-  return w.pose * pose + w.root * root + w.effector * effector + w.balance * balance + w.com * com_term;
+  // the stance term only where it is on: a weight of 0 leaves the sum's bits as they were without it
+  const double base = w.pose * pose + w.root * root + w.effector * effector + w.balance * balance + w.com * com_term;
+  return w.stance != 0 ? base + w.stance * stance : base;
 }
 
 }  // namespace mocon

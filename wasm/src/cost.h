@@ -20,10 +20,11 @@ struct CostWeights {
   double effector = 20.0; // hands and feet: height, and position relative to the root
   double balance = 50.0;  // horizontal (CoM - end effector), sim vs reference, / 1.65 m
   double com = 20.0;      // centre-of-mass position (+0.1 x velocity)
+  double stance = 0.0;    // horizontal slip over the frame of each foot the reference has planted (off by default)
 };
 
 // one weight, and one unweighted term in a record, per cost term
-constexpr int kCostTerms = 5;
+constexpr int kCostTerms = 6;
 static_assert(sizeof(CostWeights) == kCostTerms * sizeof(double), "a weight per cost term");
 
 constexpr int kEffectors = 4;  // left/right ankle, left/right wrist bodies
@@ -34,7 +35,14 @@ struct CostReference {
   std::array<double, 3> com{}, com_vel{};
   std::array<double, 3 * kEffectors> effector{};  // world positions
   std::array<double, 3> root{};                   // pelvis world position
+  // 1 for each foot (left, right) the reference has planted at this frame
+  // (contact labels, web/src/tracking/contacts.ts): the stance term's feet
+  std::array<double, 2> planted{};
 };
+
+// Where the feet (left, right ankle bodies) were, horizontally, when a sample
+// started: x, y of each. The stance term is their slip from there.
+using FeetStart = std::array<double, 4>;
 
 // Scratch and body ids, made once per model.
 class CostModel {
@@ -47,9 +55,13 @@ class CostModel {
                  const double* qvel, double dt, CostReference* out) const;
 
   // Cost of the state in d (positions and velocities current; kinematics
-  // are recomputed here). Per-term values go to `terms` if not null.
-  double Score(const mjModel* m, mjData* d, const CostReference& ref, const CostWeights& w,
+  // are recomputed here), for a sample whose feet started at `feet`.
+  // Per-term values go to `terms` if not null.
+  double Score(const mjModel* m, mjData* d, const CostReference& ref, const CostWeights& w, const FeetStart& feet,
                double* terms) const;
+
+  // The feet's horizontal positions in d's current kinematics (d->xpos).
+  void Feet(const mjData* d, FeetStart* out) const;
 
  private:
   void Features(const mjModel* m, mjData* d, double* com, double* effector, double* root) const;

@@ -198,12 +198,16 @@ double Sampler::Simulate(int start, const double* offset) {
     pd_apply(m_, d_, pd_.data(), targets_.data(), implicit_damping_, torques_.data(),
              target_velocity_ ? ref_.qvel.data() : nullptr);
     Lap(&SamplerProfile::pd);
-    for (int s = 0; s < substeps_; s++) mj_step(m_, d_);
+    for (int s = 0; s < substeps_; s++) {
+      mj_step(m_, d_);
+      // mj_step's forward pass posed the start state before integrating: its feet are where the sample started
+      if (step == 0 && s == 0) cost_.Feet(d_, &feet_start_);
+    }
     Lap(&SamplerProfile::step);
   }
   double cost = std::numeric_limits<double>::infinity();
   if (instability_count(d_) == unstable_before && all_finite(d_->qpos, m_->nq)) {
-    cost = cost_.Score(m_, d_, ref_, weights, terms_.data());
+    cost = cost_.Score(m_, d_, ref_, weights, feet_start_, terms_.data());
   }
   Lap(&SamplerProfile::cost);
   if (profile_) CountContacts();

@@ -27,8 +27,8 @@ constexpr int kControlStepsPerFrame = 8;  // 240 Hz control / 30 Hz frames
 //   [4] right-foot contacts  [5] contacts of other bodies with the floor
 //   [6 .. 6+51)   offset (axis-angle, after clamping to Table 3)
 //   [57 .. 57+51) PD torques of the last control step
-//   [108 .. 108+5) cost terms (pose, root, effector, balance, com)
-//   [113 ..)      end state (mc_sim state layout)
+//   [108 .. 108+6) cost terms (pose, root, effector, balance, com, stance)
+//   [114 ..)      end state (mc_sim state layout)
 // mocon.h's MC_RECORD_* say the same to TypeScript (tests/native/contract_test.cc).
 constexpr int kRecordOffset = 6;
 constexpr int kRecordTorques = kRecordOffset + 3 * kMovableJoints;
@@ -73,6 +73,10 @@ class Sampler {
   // (the 240 Hz interpolation, slerped between the two frames).
   bool SetReference(const double* qpos_prev, const double* qpos, const double* qvel, const double* step_quats,
                     std::string* error);
+
+  // Which feet (left, right) the reference has planted at the frame to
+  // reach, for the stance term; none until set. Kept until the next call.
+  void SetPlanted(bool left, bool right) { ref_.planted = {left ? 1.0 : 0.0, right ? 1.0 : 0.0}; }
 
   // K start states (mc_sim layout) and, per start state, the sampling
   // distribution of the 51-D offset: mean and standard deviation.
@@ -127,6 +131,7 @@ class Sampler {
   std::vector<double> start_states_, mean_, std_;
   // per sample scratch
   std::vector<double> offset_, targets_, torques_, terms_;
+  FeetStart feet_start_{};
   std::vector<int> left_foot_geoms_, right_foot_geoms_;
   // Run's best-`keep` list: max_keep records, and their order by cost
   std::vector<double> slots_;

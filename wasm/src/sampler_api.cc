@@ -27,7 +27,7 @@ void mc_sampler_free(mc_sampler* s) { delete s; }
 int mc_sampler_record_size(const mc_sampler* s) { return s->s->record_size(); }
 
 void mc_sampler_set_weights(mc_sampler* s, const double* w) {
-  s->s->weights = mocon::CostWeights{w[0], w[1], w[2], w[3], w[4]};
+  s->s->weights = mocon::CostWeights{w[MC_COST_POSE], w[MC_COST_ROOT], w[MC_COST_EFFECTOR], w[MC_COST_BALANCE], w[MC_COST_COM], w[MC_COST_STANCE]};
 }
 
 int mc_sampler_set_reference(mc_sampler* s, const double* qpos_prev, const double* qpos, const double* qvel,
@@ -37,6 +37,8 @@ int mc_sampler_set_reference(mc_sampler* s, const double* qpos_prev, const doubl
   mocon::clear_error();
   return 0;
 }
+
+void mc_sampler_set_planted(mc_sampler* s, int left, int right) { s->s->SetPlanted(left != 0, right != 0); }
 
 int mc_sampler_set_starts(mc_sampler* s, int k, const double* states, const double* mean, const double* std) {
   std::string error;

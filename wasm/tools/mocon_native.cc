@@ -289,7 +289,7 @@ int sdf_bench(const char* path, int resolution, double margin) {
 }
 
 // One frame of real tracking (scripts/bench.ts writes it): float64 values
-//   K, count, seed, frame, gain_scale, substeps, weights[5], nq, nv, state size,
+//   K, count, seed, frame, gain_scale, substeps, weights[5] (the stance term off), nq, nv, state size,
 //   qpos_prev[nq], qpos[nq], qvel[nv], step_quats[8 x 17 x 4], states[K x S], mean[K x 51], std[K x 51]
 struct ProfileFrame {
   int k = 0, count = 0, seed = 0, frame = 0, nq = 0, nv = 0, state = 0;

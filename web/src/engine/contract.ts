@@ -36,6 +36,7 @@ export interface CoreExports {
   _mc_sampler_record_size(s: number): number;
   _mc_sampler_set_weights(s: number, weights: number): void;
   _mc_sampler_set_reference(s: number, qposPrev: number, qpos: number, qvel: number, stepQuats: number): number;
+  _mc_sampler_set_planted(s: number, left: number, right: number): void;
   _mc_sampler_set_starts(s: number, k: number, states: number, mean: number, std: number): number;
   _mc_sampler_run(s: number, seed: number, frame: number, first: number, count: number, keep: number, costs: number, records: number): number;
   _mc_sampler_optimize(s: number, start: number, seed: number, frame: number, generations: number, population: number, sigma0: number, mean: number, std: number, record: number): number;
@@ -59,4 +60,4 @@ export interface CoreExports {
 }
 
 /** FNV-1a of mc_contract()'s text for these constants: what mc_contract_hash() of a core built from the same header returns. */
-export const CONTRACT_HASH = 0xb2cdb185;
+export const CONTRACT_HASH = 0x0b8207d1;

@@ -393,6 +393,8 @@ export interface CostWeights {
   effector: number;
   balance: number;
   com: number;
+  /** the horizontal slip over a frame of each foot the reference has planted (Sampler.setReference's `planted`); 0: off */
+  stance: number;
 }
 
 const COST_INDEX: Record<keyof CostWeights, number> = {
@@ -401,6 +403,7 @@ const COST_INDEX: Record<keyof CostWeights, number> = {
   effector: MC.COST_EFFECTOR,
   balance: MC.COST_BALANCE,
   com: MC.COST_COM,
+  stance: MC.COST_STANCE,
 };
 
 /** Layout of one kept-sample record (mocon.h MC_RECORD_*). */
@@ -477,7 +480,11 @@ export class Sampler {
     this.core.mod._mc_sampler_set_weights(this.live, this.buf.weights);
   }
 
-  setReference(qposPrev: ArrayLike<number>, qpos: ArrayLike<number>, qvel: ArrayLike<number>, stepQuats: ArrayLike<number>): void {
+  /** planted: whether the reference has the left and the right foot planted at the frame to reach (the stance term's feet) */
+  setReference(
+    qposPrev: ArrayLike<number>, qpos: ArrayLike<number>, qvel: ArrayLike<number>, stepQuats: ArrayLike<number>,
+    planted: readonly [number, number] = [0, 0],
+  ): void {
     this.put(this.buf.qprev, qposPrev, this.nq, 'reference qpos_prev');
     this.put(this.buf.q, qpos, this.nq, 'reference qpos');
     this.put(this.buf.qvel, qvel, this.nv, 'reference qvel');
@@ -485,6 +492,7 @@ export class Sampler {
     if (this.core.mod._mc_sampler_set_reference(this.live, this.buf.qprev, this.buf.q, this.buf.qvel, this.buf.steps) !== 0) {
       throw new EngineError(this.core.lastError());
     }
+    this.core.mod._mc_sampler_set_planted(this.live, planted[0] ? 1 : 0, planted[1] ? 1 : 0);
   }
 
   setStarts(k: number, states: ArrayLike<number>, mean: ArrayLike<number>, std: ArrayLike<number>): void {

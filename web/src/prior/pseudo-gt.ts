@@ -343,6 +343,8 @@ export async function runUnits(units: readonly Unit[], run: PseudoGtRun): Promis
         qpos: ref.qpos.slice((t + 1) * ref.nq, (t + 2) * ref.nq),
         qvel: ref.qvel.slice((t + 1) * ref.nv, (t + 2) * ref.nv),
         stepQuats: controlStepTargets(ref, t),
+        // CMA-ES's pseudo ground truth is scored by the default weights, which have no stance term
+        planted: [0, 0] as const,
       };
       stateVector(desc, state, 1, state, 1 + ref.nq, a.state, p * STATE_DIM);
       stateVector(desc, ref.qpos, (t + 1) * ref.nq, ref.qvel, (t + 1) * ref.nv, a.reference, p * STATE_DIM);

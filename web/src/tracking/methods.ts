@@ -80,7 +80,7 @@ export function cmaesSampler(options: Partial<typeof CMAES> = {}): FrameSampler 
       const start = r % base.starts;
       return pool.optimize({
         seed: cmaesRunSeed(base.seed, r), frame: base.frame,
-        qposPrev: base.qposPrev, qpos: base.qpos, qvel: base.qvel, stepQuats: base.stepQuats,
+        qposPrev: base.qposPrev, qpos: base.qpos, qvel: base.qvel, stepQuats: base.stepQuats, planted: base.planted,
         state: base.states.slice(start * S, (start + 1) * S),
         generations: plan.generations, population: o.population, sigma0: o.sigma0,
       });

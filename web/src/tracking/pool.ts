@@ -224,8 +224,8 @@ export class SamplerPool {
    * arrays must not change until the promise settles.
    */
   runFrame(frame: FrameSamples, ranges: readonly (readonly [first: number, count: number])[]): Promise<RunResult[]> {
-    const { seed, frame: f, keep, qposPrev, qpos, qvel, stepQuats, starts, states, mean, std } = frame;
-    const message: FrameMessage = { type: 'frame', frameId: this.nextFrame++, qposPrev, qpos, qvel, stepQuats, starts, states, mean, std };
+    const { seed, frame: f, keep, qposPrev, qpos, qvel, stepQuats, planted, starts, states, mean, std } = frame;
+    const message: FrameMessage = { type: 'frame', frameId: this.nextFrame++, qposPrev, qpos, qvel, stepQuats, planted, starts, states, mean, std };
     return Promise.all(ranges.map(([first, count]) =>
       this.submit({ kind: 'range', frame: message, range: { type: 'range', frameId: message.frameId, seed, frame: f, first, count, keep } }) as Promise<RunResult>));
   }

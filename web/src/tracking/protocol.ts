@@ -28,6 +28,8 @@ export interface FrameRequest {
   qpos: Float64Array;
   qvel: Float64Array;
   stepQuats: Float64Array;
+  /** whether the reference has the left and the right foot planted at the frame to reach (contacts.ts; the stance term) */
+  planted: readonly [number, number];
 }
 
 export interface RunMessage extends FrameRequest {
@@ -50,6 +52,7 @@ export interface FrameMessage {
   qpos: Float64Array;
   qvel: Float64Array;
   stepQuats: Float64Array;
+  planted: readonly [number, number];
   starts: number;
   states: Float64Array;
   mean: Float64Array;

@@ -34,7 +34,7 @@ export function createSamplerHost(
         frameId = msg.frameId;
         frameError = null;
         try {
-          sampler.setReference(msg.qposPrev, msg.qpos, msg.qvel, msg.stepQuats);
+          sampler.setReference(msg.qposPrev, msg.qpos, msg.qvel, msg.stepQuats, msg.planted);
           sampler.setStarts(msg.starts, msg.states, msg.mean, msg.std);
         } catch (e) {
           frameError = e instanceof Error ? e.message : String(e);
@@ -53,7 +53,7 @@ export function createSamplerHost(
       }
       // CMA-ES sets its own reference and start state: the frame is gone
       frameId = -1;
-      sampler.setReference(msg.qposPrev, msg.qpos, msg.qvel, msg.stepQuats);
+      sampler.setReference(msg.qposPrev, msg.qpos, msg.qvel, msg.stepQuats, msg.planted);
       // the distribution of setStarts is not used by CMA-ES (it starts at mean 0, sigma0)
       sampler.setStarts(1, msg.state, new Float64Array(TARGET_DOF), new Float64Array(TARGET_DOF));
       const r = sampler.optimize(0, msg.seed, msg.frame, msg.generations, msg.population, msg.sigma0);

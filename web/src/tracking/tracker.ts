@@ -13,6 +13,7 @@ import { judgeRun } from './evaluate';
 import type { SamplerPool } from './pool';
 import type { RunMessage } from './protocol';
 import { STEP_QUATS, controlStepTargets, DEFAULT_FLOOR, initialState, type FloorRule, type TrackingReference } from './reference';
+import { referenceContacts, type ContactLabels } from './contacts';
 
 /** Default sampling spread per joint (radians, std of the axis-angle offset, axes x y z); see docs/tracking.md. */
 export const DEFAULT_STD: Record<string, [number, number, number]> = {
@@ -26,7 +27,7 @@ export const DEFAULT_STD: Record<string, [number, number, number]> = {
   left_elbow: [0.1, 0.1, 0.1], right_elbow: [0.1, 0.1, 0.1],
 };
 
-export const DEFAULT_WEIGHTS: CostWeights = { pose: 2, root: 30, effector: 20, balance: 50, com: 20 };
+export const DEFAULT_WEIGHTS: CostWeights = { pose: 2, root: 30, effector: 20, balance: 50, com: 20, stance: 0 };
 
 export interface TrackSettings {
   /** samples per frame, N (default 1000) */
@@ -268,6 +269,8 @@ interface Run {
   /** SMPL joint → qpos address of its quaternion (-1: not moved) */
   qposadr: number[];
   stepQuats: Float64Array<ArrayBuffer>;
+  /** the reference's contact labels (contacts.ts): the feet the stance term holds still */
+  contacts: ContactLabels;
 }
 
 function checkedSettings(ref: TrackingReference, settingsIn: Partial<TrackSettings>, hooks: TrackHooks): TrackSettings {
@@ -298,6 +301,7 @@ function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSett
     retry: { total: 0, attempt: 0, failureFrame: -1, windowRetries: 0, quietUntil: -1 },
     evaluated: 0,
     stepQuats: new Float64Array(STEP_QUATS),
+    contacts: referenceContacts(ref),
   };
 }
 
@@ -316,7 +320,7 @@ async function sampleFrame(run: Run, t: number, frameSampler: FrameSampler): Pro
     qposPrev: ref.qpos.subarray(t * ref.nq, (t + 1) * ref.nq).slice(),
     qpos: ref.qpos.subarray((t + 1) * ref.nq, (t + 2) * ref.nq).slice(),
     qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
-    stepQuats: run.stepQuats, starts: k, states, keep: settings.saved,
+    stepQuats: run.stepQuats, planted: [run.contacts.left[t + 1], run.contacts.right[t + 1]] as const, starts: k, states, keep: settings.saved,
   };
   const lineage = new Float64Array(k * TARGET_DOF);
   elites.forEach((e, i) => {
