@@ -60,9 +60,13 @@ export const SUITE_NOISE: readonly number[] = [0, 2];
 
 const motionPath = (file: string): string => resolve(repoRoot, '.cache/motion', file);
 
-/** A motion file as the suite reads it: readMotion's defaults, at 30 Hz. */
+/**
+ * A motion file as the suite reads it: as the CLI and the app read it (the
+ * T-pose a take starts with trimmed: CMU's 01_01 and 01_03 hold it for one
+ * frame, and a run that starts on it falls within a second), at 30 Hz.
+ */
 export function suiteFileMotion(file: SuiteFile): ReferenceMotion {
-  return resample(readMotion(readFileSync(motionPath(file)), file), 30);
+  return resample(readMotion(readFileSync(motionPath(file)), file, { keepCalibration: false }), 30);
 }
 
 /** The window's clean motion (`com`: the character's centre of mass, which the lift leg is made to balance). */

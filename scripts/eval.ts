@@ -31,7 +31,7 @@ import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core
 import { loadCoreNode, repoRoot, wasmPath } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
-import { DEFAULT_SMOOTH, SMOOTH_MODES, smoothIf, type SmoothMode } from '../web/src/motion/smooth';
+import { DEFAULT_SMOOTH, SHAKY_JITTER, SMOOTH_DEFAULT, SMOOTH_MODES, smoothIf, type SmoothMode } from '../web/src/motion/smooth';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
 import { resample, trim } from '../web/src/motion/process';
 import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
@@ -462,7 +462,8 @@ function characterLine(o: Options): string {
     (o.character.selfContacts === false ? '; no contacts between the body\'s own links' : '');
   const lineage = o.lineage > 0 ? `Gaussian offsets follow their lineage, ρ = ${o.lineage}` : "Gaussian offsets drawn afresh each frame, ρ = 0 (the paper's SAMCON baseline)";
   const floor = o.floor === 'contact' ? 'floor where the feet rest (median lowest point over the contact frames)' : "floor at the clip's lowest point";
-  return `Mode ${o.mode}; ${floor}; ${lineage}. Character: Table 1 gains × ${o.character.gainScale ?? 1}${steps}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
+  const smooth = o.smooth === 'off' ? '' : ` Inputs cleaned before tracking (--smooth ${o.smooth}: ${o.smooth === 'auto' ? `when their joints jitter over ${SHAKY_JITTER} mm/frame², ` : ''}median ±${1000 * SMOOTH_DEFAULT.medianSeconds} ms, low-pass σ ${1000 * SMOOTH_DEFAULT.sigmaSeconds} ms).`;
+  return `Mode ${o.mode}; ${floor}; ${lineage}.${smooth} Character: Table 1 gains × ${o.character.gainScale ?? 1}${steps}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
 }
 
 function failureLine(o: Options): string {

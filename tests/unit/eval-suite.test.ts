@@ -93,6 +93,8 @@ describe('the suite windows', () => {
         expect(m.frames, w.name).toBe(w.frames);
         expect(m.fps).toBe(30);
       }
+      // read as the CLI reads it: 01_01's T-pose frame trimmed (a run that starts on it falls within a second)
+      expect(windowMotion(SUITE_WINDOWS[0], com).meta.calibration).toEqual({ frames: 1, kept: false });
       expect(() => windowMotion({ ...SUITE_WINDOWS[0], start: 600 }, com)).toThrow(/past the end of 01_01\.bvh \(688 frames at 30 Hz\)/);
     });
 
