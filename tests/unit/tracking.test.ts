@@ -300,6 +300,13 @@ describe('mocon track (CLI)', () => {
     expect(paper.control).toEqual({ options: { substeps: 2 }, weights: DEFAULT_WEIGHTS });
   });
 
+  it('--stance W sets the stance-foot weight over the mode\'s and nothing else; a bad one names the option', () => {
+    const robust = trackSettings({ samples: '1000', seed: '1' }, 1).control.weights;
+    expect(trackSettings({ samples: '1000', seed: '1', stance: '20000' }, 1).control.weights).toEqual({ ...robust, stance: 20000 });
+    expect(trackSettings({ samples: '1000', seed: '1', mode: 'paper', stance: '5' }, 1).control.weights).toEqual({ ...DEFAULT_WEIGHTS, stance: 5 });
+    for (const bad of ['-1', 'much', '']) expect(() => trackSettings({ samples: '1000', seed: '1', stance: bad }, 1)).toThrow(/--stance/);
+  });
+
   it('tracks under the mode it is given and names it in the summary', async () => {
     const args = (mode: string): string[] => [cli, 'track', boxing, '--out', join(dir, `${mode}.npz`), '--samples', '40', '--saved', '4', '--frames', '0:3', '--workers', '1', '--quiet', '--no-prior', '--mode', mode];
     const hash = (stderr: string): string => /result hash ([0-9a-f]{64})/.exec(stderr)![1];

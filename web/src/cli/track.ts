@@ -55,6 +55,8 @@ export interface TrackOptions extends MotionCliOptions {
   refine?: boolean;
   /** --lineage RHO: offsets that follow their lineage (Gaussian sampling only); absent: DEFAULT_LINEAGE with Gaussian sampling, else 0 */
   lineage?: string;
+  /** --stance W: the weight of the stance-foot cost term (docs/tracking.md, "Cost terms and weights"); absent: the mode's */
+  stance?: string;
 }
 
 /** --lineage: ρ in [0, MAX_LINEAGE]; absent: `absent`. */
@@ -70,7 +72,7 @@ const int = (name: string, v: string, min: number, max: number): number => intIn
  * checked (shared with `mocon batch`); `settings` is under the mode already.
  */
 export function trackSettings(
-  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode' | 'lineage' | 'floor'>, defaultWorkers = availableParallelism(),
+  o: Pick<TrackOptions, 'samples' | 'saved' | 'seed' | 'workers' | 'frames' | 'mode' | 'lineage' | 'floor' | 'stance'>, defaultWorkers = availableParallelism(),
   /** the run samples the tracker's Gaussian (its lineage then defaults to DEFAULT_LINEAGE), not a prior */
   gaussian = true,
 ): { settings: Partial<TrackSettings> & Pick<TrackSettings, 'samples' | 'saved' | 'seed' | 'first' | 'last' | 'floor'>; mode: ModeName; control: ModeControl; workers: number } {
@@ -84,7 +86,8 @@ export function trackSettings(
   const lineage = parseLineage(o.lineage, gaussian ? DEFAULT_LINEAGE : 0);
   const floor = floorRuleNamed(o.floor ?? DEFAULT_FLOOR, '--floor');
   const run = underMode(mode, { samples, saved, seed, first, last, lineage, floor });
-  return { settings: { ...run.settings, samples, saved, seed, first, last, lineage, floor }, mode, control: { options: run.options, weights: run.weights }, workers };
+  const weights = o.stance === undefined ? run.weights : { ...run.weights, stance: numberIn('--stance', o.stance, 0, 1e9) };
+  return { settings: { ...run.settings, samples, saved, seed, first, last, lineage, floor }, mode, control: { options: run.options, weights }, workers };
 }
 
 /** One tracking session on Node worker threads, with the CLI's progress bar (none when quiet). */
@@ -197,6 +200,7 @@ export function trackerOptions(cmd: Command): Command {
     .option('--seed <n>', 'random seed', String(DEFAULT_SETTINGS.seed))
     .option('--mode <mode>', `control mode: ${MODE_NAMES.join(' or ')} (docs/tracking.md, "Control modes")`, DEFAULT_MODE)
     .option('--lineage <rho>', `Gaussian sampling: keep this share of the offset that made each start state (0 to ${MAX_LINEAGE}; 0: drawn afresh, the paper's SAMCON; default ${DEFAULT_LINEAGE}, 0 with the prior; docs/tracking.md)`)
+    .option('--stance <weight>', `weight of the stance-foot term: the slip of each foot the reference has planted (default: the mode's, ${MODE_NAMES.map((m) => `${MODES[m].weights.stance} in ${m} mode`).join(', ')}; docs/tracking.md)`)
     .option('--floor <rule>', `where the reference stands: ${FLOOR_RULES.map((r) => `${r} (${FLOOR_TEXT[r]})`).join(' or ')}`, DEFAULT_FLOOR);
 }
 
