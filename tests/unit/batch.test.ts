@@ -22,6 +22,7 @@ import { readMotion, writeMotion } from '../../web/src/motion/index';
 import { readNpzArrays } from '../../web/src/motion/npz';
 import { resample, trim } from '../../web/src/motion/process';
 import { DEFAULT_WEIGHTS, floatsHash } from '../../web/src/tracking/tracker';
+import { ROBUST_STANCE } from '../../web/src/tracking/modes';
 
 const tmp = (name: string): string => mkdtempSync(join(tmpdir(), `mocon-batch-${name}-`));
 const touch = (p: string, text: string | Uint8Array = 'x'): void => {
@@ -126,7 +127,7 @@ describe('run key', () => {
     const paper = await keyOf('paper');
     const robust = await keyOf('robust');
     expect(paper.settings).toMatchObject({ saved: 20, costBound: 25, weights: DEFAULT_WEIGHTS });
-    expect(robust.settings).toMatchObject({ saved: 400, costBound: null, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 } });
+    expect(robust.settings).toMatchObject({ saved: 400, costBound: null, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE } });
     expect(JSON.parse(JSON.stringify(robust))).toEqual(robust);
     expect(robust.engine.characterSha256).not.toBe(paper.engine.characterSha256);
     expect({ ...robust.engine, characterSha256: null }).toEqual({ ...paper.engine, characterSha256: null });

@@ -13,6 +13,7 @@ import { parseOptions, progress, reportPlace, sameEngineGuard, seedsToRun } from
 import { runKey } from '../../web/src/batch/run-key';
 import { loadCoreNode, wasmDir } from '../../web/src/engine/load-node';
 import { DEFAULT_SETTINGS, DEFAULT_WEIGHTS } from '../../web/src/tracking/tracker';
+import { ROBUST_STANCE } from '../../web/src/tracking/modes';
 
 const plaus = { penetrationMeanMm: 1, penetrationMaxMm: 5, floatingMeanMm: 2, skating: 0.1, jitter: 3, unbalanced: null };
 function run(clip: string, method: Run['method'], samples: number, seed: number, success: boolean): Run {
@@ -225,9 +226,9 @@ describe('eval options', () => {
 
   it('--mode robust sets the gains, weights, cost bound and K of the robust mode; each flag overrides its part', () => {
     const o = parseOptions(['--mode', 'robust', '--methods', 'gaussian']);
-    expect(o).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 }, costBound: Infinity, saved: 400 });
+    expect(o).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE }, costBound: Infinity, saved: 400 });
     const over = parseOptions(['--mode', 'robust', '--methods', 'gaussian', '--saved', '100', '--gain-scale', '1.5', '--weights', 'com=100', '--cost-bound', '60']);
-    expect(over).toMatchObject({ character: { gainScale: 1.5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 100, balance: 5000 }, costBound: 60, saved: 100 });
+    expect(over).toMatchObject({ character: { gainScale: 1.5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 100, balance: 5000, stance: ROBUST_STANCE }, costBound: 60, saved: 100 });
     expect(parseOptions(['--mode', 'paper']).character).toEqual({ substeps: 2 });
     expect(parseOptions(['--mode', 'paper'])).toMatchObject({ mode: 'paper', weights: DEFAULT_WEIGHTS, costBound: DEFAULT_SETTINGS.costBound, saved: DEFAULT_SETTINGS.saved });
     expect(parseOptions([])).toMatchObject({ mode: 'robust', character: { gainScale: 2 }, saved: 400 });

@@ -17,6 +17,7 @@ import { makeReference, qposJoints, STEP_QUATS, type TrackingReference } from '.
 import { referenceContacts } from '../../web/src/tracking/contacts';
 import { trackMotion, type SessionHooks } from '../../web/src/tracking/session';
 import { DEFAULT_WEIGHTS, resultHash, track } from '../../web/src/tracking/tracker';
+import { ROBUST_STANCE } from '../../web/src/tracking/modes';
 import { trackSettings } from '../../web/src/cli/track';
 
 const boxing = resolve(repoRoot, '.cache/motion/Boxing_Toes.bvh');
@@ -291,7 +292,7 @@ describe('mocon track (CLI)', () => {
     const robust = trackSettings({ samples: '1000', seed: '1', mode: 'robust' }, 1);
     expect(robust.mode).toBe('robust');
     expect(robust.settings).toMatchObject({ samples: 1000, saved: 400, costBound: Infinity });
-    expect(robust.control).toEqual({ options: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 } });
+    expect(robust.control).toEqual({ options: { gainScale: 2 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE } });
     expect(trackSettings({ samples: '1000', seed: '1', saved: '50', mode: 'robust' }, 1).settings.saved).toBe(50);
     expect(trackSettings({ samples: '1000', seed: '1' }, 1).mode).toBe('robust');
     const paper = trackSettings({ samples: '1000', seed: '1', mode: 'paper' }, 1);

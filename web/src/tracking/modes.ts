@@ -32,6 +32,9 @@ export interface ControlMode {
   weights: CostWeights;
 }
 
+/** The robust mode's stance-foot weight (cost.cc: the planted feet's squared slip over a frame, m²). */
+export const ROBUST_STANCE = 20_000;
+
 export const MODES: Readonly<Record<ModeName, ControlMode>> = {
   // Table 2's two MuJoCo steps of 1/480 s per control step (the engine's default is one of 1/240 s)
   paper: { saved: DEFAULT_SETTINGS.saved, costBound: DEFAULT_SETTINGS.costBound, options: { substeps: 2 }, weights: DEFAULT_WEIGHTS },
@@ -41,7 +44,9 @@ export const MODES: Readonly<Record<ModeName, ControlMode>> = {
     // frames that stand; off, as measured
     costBound: Infinity,
     options: { gainScale: 2 },
-    weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 },
+    // weights B, and the stance-foot term: on the suite's training windows it took foot sliding on the
+    // tracked windows from 0.18 to 0.10 without a lost run (docs/experiments/2026-12-20-stance-term.md)
+    weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE },
   },
 };
 
