@@ -41,7 +41,7 @@ test('the page\'s defaults: Track on the demo succeeds, = the CLI with no option
   // the form as it opens: nothing here is filled in
   const form: [string, string][] = [
     ['#track-mode', 'robust'], ['#track-samples', '1000'], ['#track-saved', '400'], ['#track-seed', '1'],
-    ['#track-frames', '0:89'], ['#track-lineage', '0.9'], ['#track-floor', 'contact'], ['#track-smooth', 'off'],
+    ['#track-frames', '0:89'], ['#track-lineage', '0.9'], ['#track-floor', 'contact'], ['#track-smooth', 'auto'],
   ];
   for (const [id, value] of form) await expect(page.locator(id)).toHaveValue(value);
   await expect(page.locator('#track-prior')).not.toBeChecked();

@@ -1,8 +1,10 @@
 // "test with noise": the demo perturbed in the page is the demo `mocon
 // perturb demo` writes (same reference hash), its run is `mocon track`'s of
 // that file (same result hash), and the link carries the level (noise=).
-// "Clean input" cleans it as `mocon track --smooth` does (same hashes), the
-// ghost showing the cleaned motion, and the link carries it (smooth=).
+// By default ("Clean input: when shaky") the page cleans it as `mocon track`
+// does by default (--smooth auto: same hashes); "off" tracks it as it is, as
+// `mocon track --smooth off` does, the ghost showing the motion tracked; the
+// link carries the choice (smooth=).
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -21,12 +23,12 @@ function cli(...args: string[]): string {
 }
 
 /** `mocon perturb demo` at this level (the app's seed, 1), then `mocon track` of the file with the settings. */
-function cliNoisyDemo(level: number, smooth = 'off'): CliSummary {
+function cliNoisyDemo(level: number, smooth?: 'off' | 'on'): CliSummary {
   const dir = mkdtempSync(join(tmpdir(), 'mocon-e2e-noise-'));
   const noisy = join(dir, 'demo-noisy.json');
   cli('perturb', 'demo', noisy, '--level', String(level), '--seed', '1');
   const out = cli('track', noisy, '--out', join(dir, 'out.npz'), '--quiet', '--json',
-    '--samples', settings.samples, '--saved', settings.saved, '--seed', settings.seed, '--frames', settings.frames, '--smooth', smooth);
+    '--samples', settings.samples, '--saved', settings.saved, '--seed', settings.seed, '--frames', settings.frames, ...(smooth ? ['--smooth', smooth] : []));
   return JSON.parse(out.trim().split('\n').pop()!) as CliSummary;
 }
 
@@ -55,28 +57,28 @@ test('noise 2: the reference and the run of mocon perturb demo + mocon track; th
   });
 });
 
-test('noise 2 cleaned: the reference and the run of mocon track --smooth on; the link keeps the cleaning', async ({ page, context }) => {
+test('noise 2 not cleaned: the reference and the run of mocon track --smooth off; the link keeps the choice', async ({ page, context }) => {
   test.setTimeout(240_000);
-  const noisy = cliNoisyDemo(2);
-  const expected = cliNoisyDemo(2, 'on');
-  expect(expected.referenceHash).not.toBe(noisy.referenceHash);
+  const cleaned = cliNoisyDemo(2);
+  const expected = cliNoisyDemo(2, 'off');
+  expect(expected.referenceHash).not.toBe(cleaned.referenceHash);
   const problems = watchProblems(page);
   await page.goto('/');
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
-  await expect(page.locator('#track-smooth')).toHaveValue('off');
+  await expect(page.locator('#track-smooth')).toHaveValue('auto');
   await page.selectOption('#demo-noise', '2');
-  await expect(page.locator('#reference-hash')).toHaveText(noisy.referenceHash, { timeout: 20_000 });
-  // picking the cleaning reads the motion again: the ghost is the cleaned motion
-  await page.selectOption('#track-smooth', 'on');
-  await expect(page.locator('#reference-hash')).toHaveText(expected.referenceHash, { timeout: 20_000 });
+  await expect(page.locator('#reference-hash')).toHaveText(cleaned.referenceHash, { timeout: 20_000 });
   await expect(page.locator('#motion-notes-list')).toContainText('cleaned before tracking');
+  // switching the cleaning off reads the motion again: the ghost is the noisy motion
+  await page.selectOption('#track-smooth', 'off');
+  await expect(page.locator('#reference-hash')).toHaveText(expected.referenceHash, { timeout: 20_000 });
   await fillTrackForm(page, settings);
   await page.click('#track-start');
   await expectResultHash(page, expected.resultHash);
   const link = await page.locator('#share-url').inputValue();
-  expect(link).toContain('smooth=on');
+  expect(link).toContain('smooth=off');
   expect(problems).toEqual([]);
   await expectLinkReproduces(context, link, expected.resultHash, async (fresh) => {
-    await expect(fresh.locator('#track-smooth')).toHaveValue('on');
+    await expect(fresh.locator('#track-smooth')).toHaveValue('off');
   });
 });

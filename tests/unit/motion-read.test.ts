@@ -113,8 +113,8 @@ describe('read options of the CLI (track, batch, refine, convert)', () => {
     expect(() => readOptions({ bvhUp: 'up' })).toThrow(/--bvh-up must be one of x, y, z, -x, -y, -z, got 'up'/);
     expect(() => readOptions({ units: 'feet' })).toThrow(/--units must be one of m, cm, mm, inch, cmu, got 'feet'/);
     expect(readOptions({ bvhUp: '-z', units: 'mm', keepCalibration: true })).toEqual({ bvh: { upAxis: '-z', units: 'mm' }, keepCalibration: true });
-    expect(readKey({})).toEqual({ up: 'motion', units: 'detected', calibration: 'trim' });
-    expect(readKey({ units: 'cm', keepCalibration: true, contacts: true })).toEqual({ up: 'motion', units: 'cm', calibration: 'keep', contacts: true });
+    expect(readKey({})).toEqual({ up: 'motion', units: 'detected', calibration: 'trim', smooth: 'auto' });
+    expect(readKey({ units: 'cm', keepCalibration: true, contacts: true, smooth: 'off' })).toEqual({ up: 'motion', units: 'cm', calibration: 'keep', contacts: true });
     expect(() => readInput(new Uint8Array(), 'demo', { units: 'cm' }, () => demo)).toThrow(/apply to motion files/);
     expect(readInput(new Uint8Array(), 'demo', {}, () => demo)).toBe(demo);
   });
@@ -131,6 +131,9 @@ describe('read options of the CLI (track, batch, refine, convert)', () => {
     expect(cleaned.meta.smoothed!.jitterAfter).toBeLessThan(cleaned.meta.smoothed!.jitterBefore / 3);
     expect(motionNotes(cleaned).join('\n')).toMatch(/cleaned before tracking: median over ±50 ms, low-pass σ 50 ms; joint jitter [\d.]+ -> [\d.]+ mm\/frame²/);
     expect(trackInput(new Uint8Array(), 'demo', { smooth: 'off' }, () => shaky)).toBe(shaky);
+    // the default is auto
+    expect(trackInput(new Uint8Array(), 'demo', {}, () => shaky).meta.smoothed).toEqual(cleaned.meta.smoothed);
+    expect(trackInput(new Uint8Array(), 'demo', {}, () => demo)).toBe(demo);
   });
 
   it('mocon convert says how it read the file; --start/--end count the file\'s frames with the calibration trimmed', () => {

@@ -28,8 +28,12 @@ export const SMOOTH_DEFAULT: Readonly<SmoothOptions> = { sigmaSeconds: 0.05, med
 /** Whether a motion is cleaned before tracking: 'auto' when its joints jitter more than SHAKY_JITTER. */
 export const SMOOTH_MODES = ['auto', 'on', 'off'] as const;
 export type SmoothMode = (typeof SMOOTH_MODES)[number];
-/** --smooth's default: the motion is tracked as it was read */
-export const DEFAULT_SMOOTH: SmoothMode = 'off';
+/**
+ * --smooth's default: a shaky motion is cleaned, a clean one tracked as read
+ * (on the suite's noisy windows the falls came twice as late, and no clean
+ * window is touched: docs/experiments/2026-12-20-input-cleaning.md).
+ */
+export const DEFAULT_SMOOTH: SmoothMode = 'auto';
 
 /**
  * Joint jitter (mm/frame² at 30 Hz, jitterOfPoses) above which 'auto' cleans a motion.
