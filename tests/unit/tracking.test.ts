@@ -314,7 +314,7 @@ describe('mocon track (CLI)', () => {
     const paper = (await run('node', args('paper'))).stderr;
     const robust = (await run('node', args('robust'))).stderr;
     expect(paper).toMatch(/^mode: paper \(Table 1 gains × 1, 2 MuJoCo steps per control step, 4 saved states, cost weights pose 2 root 30 effector 20 balance 50 CoM 20, a frame fails at a fall or above cost 25\)$/m);
-    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, 1 MuJoCo step per control step, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200, only a fall fails a frame\)$/m);
+    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, 1 MuJoCo step per control step, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200 stance 20000, only a fall fails a frame\)$/m);
     expect(hash(robust)).not.toBe(hash(paper));
   });
 

@@ -83,7 +83,7 @@ export function modeSummary(mode: ModeName, saved: number): string {
   const fails = Number.isFinite(m.costBound) ? `a frame fails at a fall or above cost ${m.costBound}` : 'only a fall fails a frame';
   const steps = m.options.substeps ?? 1;
   return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steps} MuJoCo step${steps === 1 ? '' : 's'} per control step, ${saved} saved states, ` +
-    `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}, ${fails})`;
+    `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}${w.stance ? ` stance ${w.stance}` : ''}, ${fails})`;
 }
 
 /** What a run that fell in `mode` could try next (the CLI's and the app's summary); empty when there is nothing to suggest. */
