@@ -31,12 +31,12 @@ import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core
 import { loadCoreNode, repoRoot, wasmPath } from '../web/src/engine/load-node';
 import { demoMotion, DEMO_FRAMES } from '../web/src/motion/demo';
 import { readMotion } from '../web/src/motion/index';
-import { DEFAULT_SMOOTH, SHAKY_JITTER, SMOOTH_DEFAULT, SMOOTH_MODES, smoothIf, type SmoothMode } from '../web/src/motion/smooth';
+import { DEFAULT_SMOOTH, isSmoothMode, SHAKY_JITTER, SMOOTH_DEFAULT, SMOOTH_MODES, smoothIf, type SmoothMode } from '../web/src/motion/smooth';
 import { LIFT_LEG, liftLegFromBvh } from '../web/src/motion/lift-leg';
 import { resample, trim } from '../web/src/motion/process';
 import type { CentreOfMass, ReferenceMotion } from '../web/src/motion/types';
 import { DEFAULT_PRIOR } from '../web/src/prior/load-node';
-import { evaluateTracking, fallNote, firstFall } from '../web/src/tracking/evaluate';
+import { evaluateTracking, fallNote, firstFall, mpjpeAgainst } from '../web/src/tracking/evaluate';
 import { parseMethods, METHOD_LABELS, type MethodHooks, type MethodSpec } from '../web/src/tracking/methods';
 import { loadMethodNode, type LoadedMethod } from '../web/src/tracking/methods-node';
 import { DEFAULT_MODE, MODES, modeNamed, type ModeName } from '../web/src/tracking/modes';
@@ -262,8 +262,8 @@ export function parseOptions(argv: string[]): Options {
   // the quick run's 60 samples are fewer than the robust mode's 400 saved states: it keeps 20, the paper's
   const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved), 4096);
   const floor = floorRuleNamed(a.floor ?? DEFAULT_FLOOR, '--floor');
-  const smooth = (a.smooth ?? DEFAULT_SMOOTH) as SmoothMode;
-  if (!SMOOTH_MODES.includes(smooth)) throw new Error(`--smooth: expected one of ${SMOOTH_MODES.join(', ')}, got '${a.smooth}'`);
+  const smooth = a.smooth ?? DEFAULT_SMOOTH;
+  if (!isSmoothMode(smooth)) throw new Error(`--smooth: expected one of ${SMOOTH_MODES.join(', ')}, got '${a.smooth}'`);
   const smallest = Math.min(...methods.flatMap((m) => m.budgets));
   if (saved > smallest) throw new Error(`--saved: expected at most the smallest sample budget (${smallest}), got ${saved}`);
   const runsDir = a.runs === undefined ? null : runsDirArg(a.runs);
@@ -435,7 +435,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               samplesPerSecond: result.stats.samplesEvaluated / result.stats.seconds, retries: result.stats.retries, hash: await resultHash(result),
               mpjpeMm: r.accuracy.mpjpeMm, paMpjpeMm: r.accuracy.paMpjpeMm, globalMpjpeMm: r.accuracy.globalMpjpeMm,
               accelErrorMmPerFrame2: r.accuracy.accelErrorMmPerFrame2, jointAngleDeg: r.accuracy.jointAngleDeg,
-              truthMpjpeMm: truth ? evaluateTracking(result, truth, sim).accuracy.mpjpeMm : null, output: plausibility(r.output), input: plausibility(r.reference),
+              truthMpjpeMm: truth ? mpjpeAgainst(result, truth) : null, output: plausibility(r.output), input: plausibility(r.reference),
             };
             sameEngine(await engineKey());
             if (o.runsDir !== null) keepRun(o.runsDir, key, run);

@@ -8,6 +8,7 @@
 //   npx tsx scripts/smooth-sweep.ts [--seeds 3] [--levels 0,1,2,3]
 import { loadCoreNode } from '../web/src/engine/load-node';
 import { intIn } from '../web/src/fields';
+import { globalMpjpe } from '../web/src/metrics/index';
 import { fkAll } from '../web/src/motion/fk';
 import { perturbMotion, type PerturbLevel } from '../web/src/motion/perturb';
 import { jointJitter, smoothMotion, SMOOTH_DEFAULT, type SmoothOptions } from '../web/src/motion/smooth';
@@ -22,13 +23,9 @@ const GRID: SmoothOptions[] = [
   { sigmaSeconds: 0, medianSeconds: 0.05 },
 ];
 
-/** Mean distance (mm) of the SMPL joints of two motions of the same length. */
-function mpjpe(a: ReferenceMotion, b: ReferenceMotion): number {
-  const x = fkAll(a), y = fkAll(b);
-  let s = 0;
-  for (let i = 0; i < x.length; i += 3) s += Math.hypot(x[i] - y[i], x[i + 1] - y[i + 1], x[i + 2] - y[i + 2]);
-  return (1000 * s) / (x.length / 3);
-}
+/** Global MPJPE (mm) of the SMPL joints of two motions of the same length (the metrics' definition). */
+const mpjpe = (a: ReferenceMotion, b: ReferenceMotion): number =>
+  globalMpjpe({ fps: a.fps, frames: a.frames, joints: fkAll(a) }, { fps: b.fps, frames: b.frames, joints: fkAll(b) });
 
 const name = (o: SmoothOptions): string => (o.sigmaSeconds === 0 && o.medianSeconds === 0 ? 'none' : `σ ${(o.sigmaSeconds * 1000).toFixed(0)} ms, median ±${(o.medianSeconds * 1000).toFixed(0)} ms`);
 

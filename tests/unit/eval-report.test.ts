@@ -243,6 +243,8 @@ describe('eval options', () => {
     expect(() => parseOptions(['--weights', 'mass=3'])).toThrow(/--weights: expected NAME=VALUE,… with NAME one of pose, root, effector, balance, com, stance, got 'mass=3'/);
     expect(() => parseOptions(['--weights', 'com=-1'])).toThrow(/--weights: com must be a finite number >= 0/);
     expect(() => parseOptions(['--weights', 'com'])).toThrow(/--weights: expected NAME=VALUE/);
+    expect(() => parseOptions(['--smooth', 'yes'])).toThrow(/--smooth: expected one of auto, on, off, got 'yes'/);
+    expect(parseOptions([]).smooth).toBe('auto');
     expect(() => parseOptions(['--cost-bound', '0'])).toThrow(/--cost-bound: expected a number > 0 or 'off', got '0'/);
     expect(() => parseOptions(['--cost-bound', 'none'])).toThrow(/--cost-bound/);
     expect(() => parseOptions(['--cost-bound', 'Infinity'])).toThrow(/--cost-bound/);

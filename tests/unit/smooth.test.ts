@@ -3,6 +3,7 @@
 // the same bits every time, and refuses bad options without touching the motion.
 import { describe, expect, it } from 'vitest';
 
+import { globalMpjpe } from '../../web/src/metrics/index';
 import { fkAll } from '../../web/src/motion/fk';
 import { perturbMotion } from '../../web/src/motion/perturb';
 import { jointJitter, SHAKY_JITTER, shouldSmooth, smoothingKernel, smoothMotion, SMOOTH_DEFAULT } from '../../web/src/motion/smooth';
@@ -25,13 +26,9 @@ function slowMotion(frames: number, fps = 30): ReferenceMotion {
   return { fps, frames, poses, trans, meta: { source: 'slow', format: 'json', sourceFps: fps, sourceFrames: frames, units: 'm', upAxis: 'z', steps: [] } };
 }
 
-/** Mean distance (mm) of the SMPL joints of two motions of the same length. */
-function mpjpe(a: ReferenceMotion, b: ReferenceMotion): number {
-  const x = fkAll(a), y = fkAll(b);
-  let s = 0;
-  for (let i = 0; i < x.length; i += 3) s += Math.hypot(x[i] - y[i], x[i + 1] - y[i + 1], x[i + 2] - y[i + 2]);
-  return (1000 * s) / (x.length / 3);
-}
+/** Global MPJPE (mm) of the SMPL joints of two motions of the same length (the metrics' definition). */
+const mpjpe = (a: ReferenceMotion, b: ReferenceMotion): number =>
+  globalMpjpe({ fps: a.fps, frames: a.frames, joints: fkAll(a) }, { fps: b.fps, frames: b.frames, joints: fkAll(b) });
 
 const clean = slowMotion(600);
 

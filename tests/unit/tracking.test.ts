@@ -89,8 +89,9 @@ describe('tracker determinism', () => {
       expect(n).toBeGreaterThan(0);
       return s / n;
     };
-    console.log(`planted-foot slip per frame: stance off ${(1000 * slip(off)).toFixed(2)} mm, on ${(1000 * slip(on)).toFixed(2)} mm`);
-    expect(slip(on)).toBeLessThan(slip(off));
+    const [slipOff, slipOn] = [slip(off), slip(on)];
+    console.log(`planted-foot slip per frame: stance off ${(1000 * slipOff).toFixed(2)} mm, on ${(1000 * slipOn).toFixed(2)} mm`);
+    expect(slipOn).toBeLessThan(slipOff);
   });
 
   it('matches the native build of the sampler', () => {

@@ -134,9 +134,8 @@ double CostModel::Score(const mjModel* m, mjData* d, const CostReference& ref, c
     terms[4] = com_term;
     terms[5] = stance;
   }
-  // the stance term only where it is on: a weight of 0 leaves the sum's bits as they were without it
-  const double base = w.pose * pose + w.root * root + w.effector * effector + w.balance * balance + w.com * com_term;
-  return w.stance != 0 ? base + w.stance * stance : base;
+  // last in the sum: at weight 0 it adds +0 to a sum of non-negative terms, which leaves its bits as they were
+  return w.pose * pose + w.root * root + w.effector * effector + w.balance * balance + w.com * com_term + w.stance * stance;
 }
 
 }  // namespace mocon

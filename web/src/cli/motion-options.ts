@@ -4,7 +4,7 @@ import type { Command } from 'commander';
 
 import { AXIS_NAMES } from '../motion/bvh-axes';
 import { readMotion, type ReadOptions } from '../motion/index';
-import { DEFAULT_SMOOTH, SHAKY_JITTER, SMOOTH_DEFAULT, SMOOTH_MODES, smoothIf, type SmoothMode } from '../motion/smooth';
+import { DEFAULT_SMOOTH, isSmoothMode, SHAKY_JITTER, SMOOTH_DEFAULT, SMOOTH_MODES, smoothIf, type SmoothMode } from '../motion/smooth';
 import { motionNotes, plausibilityWarnings } from '../motion/plausibility';
 import { UNIT_METRES, type Axis, type LengthUnit, type ReferenceMotion } from '../motion/types';
 
@@ -41,8 +41,8 @@ export function smoothOption(cmd: Command): Command {
 /** The --smooth mode, checked. */
 export function smoothMode(o: MotionCliOptions): SmoothMode {
   const v = o.smooth ?? DEFAULT_SMOOTH;
-  if (!(SMOOTH_MODES as readonly string[]).includes(v)) throw new Error(`--smooth must be one of ${SMOOTH_MODES.join(', ')}, got '${v}'`);
-  return v as SmoothMode;
+  if (!isSmoothMode(v)) throw new Error(`--smooth must be one of ${SMOOTH_MODES.join(', ')}, got '${v}'`);
+  return v;
 }
 
 /** The read options of the CLI options, checked. */
@@ -69,10 +69,11 @@ function readGiven(o: MotionCliOptions): boolean {
  * from the motion, units detected, calibration frames trimmed) or what was given.
  */
 export function readKey(o: MotionCliOptions): Record<string, unknown> {
+  const smooth = smoothMode(o);
   return {
     up: o.bvhUp ?? 'motion', units: o.units ?? 'detected', calibration: o.keepCalibration ? 'keep' : 'trim',
     ...(o.contacts ? { contacts: true } : {}),
-    ...(smoothMode(o) !== 'off' ? { smooth: smoothMode(o) } : {}),
+    ...(smooth !== 'off' ? { smooth } : {}),
   };
 }
 
@@ -94,6 +95,6 @@ export function readInput(bytes: Uint8Array, name: string, o: MotionCliOptions, 
 
 /** The motion a tracking command tracks: readInput's, cleaned as --smooth says (motion/smooth.ts). */
 export function trackInput(bytes: Uint8Array, name: string, o: MotionCliOptions, demo: (() => ReferenceMotion) | null = null): ReferenceMotion {
-  const mode = smoothMode(o);
+  const mode = smoothMode(o); // a bad --smooth stops before the file is read
   return smoothIf(readInput(bytes, name, o, demo), mode);
 }

@@ -28,6 +28,7 @@ export const SMOOTH_DEFAULT: Readonly<SmoothOptions> = { sigmaSeconds: 0.05, med
 /** Whether a motion is cleaned before tracking: 'auto' when its joints jitter more than SHAKY_JITTER. */
 export const SMOOTH_MODES = ['auto', 'on', 'off'] as const;
 export type SmoothMode = (typeof SMOOTH_MODES)[number];
+export const isSmoothMode = (v: string): v is SmoothMode => (SMOOTH_MODES as readonly string[]).includes(v);
 /**
  * --smooth's default: a shaky motion is cleaned, a clean one tracked as read
  * (on the suite's noisy windows the falls came twice as late, and no clean
@@ -117,8 +118,8 @@ function checkSmoothOptions(o: SmoothOptions): void {
   }
 }
 
-/** The motion cleaned by `o` (a new motion; the input is not changed). */
-export function smoothMotion(m: ReferenceMotion, o: SmoothOptions = SMOOTH_DEFAULT): ReferenceMotion {
+/** The motion cleaned by `o` (a new motion; the input is not changed); `jitterBefore`: jointJitter(m), when the caller has it. */
+export function smoothMotion(m: ReferenceMotion, o: SmoothOptions = SMOOTH_DEFAULT, jitterBefore = jointJitter(m)): ReferenceMotion {
   checkSmoothOptions(o);
   const T = m.frames;
   const trans = filterChannels(m.trans, 3, m.fps, o);
@@ -139,7 +140,7 @@ export function smoothMotion(m: ReferenceMotion, o: SmoothOptions = SMOOTH_DEFAU
     }
   }
   const out = { ...m, poses, trans, ...(m.betas ? { betas: new Float64Array(m.betas) } : {}) };
-  return { ...out, meta: { ...m.meta, steps: [...m.meta.steps], smoothed: { ...o, jitterBefore: jointJitter(m), jitterAfter: jointJitter(out) } } };
+  return { ...out, meta: { ...m.meta, steps: [...m.meta.steps], smoothed: { ...o, jitterBefore, jitterAfter: jointJitter(out) } } };
 }
 
 /**
@@ -162,15 +163,20 @@ export function jointJitter(motion: ReferenceMotion): number {
   return (1000 * s) / ((m.frames - 2) * SMPL_JOINTS);
 }
 
-/** Whether `mode` cleans `m`: 'auto' when its joints jitter more than SHAKY_JITTER. */
-export function shouldSmooth(m: ReferenceMotion, mode: SmoothMode): boolean {
-  if (mode !== 'auto') return mode === 'on';
-  return jointJitter(m) > SHAKY_JITTER;
+/** The joints' jitter of `m` when `mode` cleans it ('auto': when it is over SHAKY_JITTER), else null. */
+function jitterToClean(m: ReferenceMotion, mode: SmoothMode): number | null {
+  if (mode === 'off') return null;
+  const jitter = jointJitter(m);
+  return mode === 'on' || jitter > SHAKY_JITTER ? jitter : null;
 }
 
-/** The motion as `mode` gives it to the tracker: cleaned with SMOOTH_DEFAULT when shouldSmooth, else itself. */
+/** Whether `mode` cleans `m`. */
+export const shouldSmooth = (m: ReferenceMotion, mode: SmoothMode): boolean => jitterToClean(m, mode) !== null;
+
+/** The motion as `mode` gives it to the tracker: cleaned with SMOOTH_DEFAULT when it cleans it, else itself. */
 export function smoothIf(m: ReferenceMotion, mode: SmoothMode): ReferenceMotion {
-  return shouldSmooth(m, mode) ? smoothMotion(m) : m;
+  const jitter = jitterToClean(m, mode);
+  return jitter === null ? m : smoothMotion(m, SMOOTH_DEFAULT, jitter);
 }
 
 /** The note a reader prints for a cleaned motion; null when it was not cleaned. */

@@ -3,7 +3,9 @@
 // both on the same floor, with the lowest point of the character's geometry
 // from the engine for each (posed kinematically for the reference).
 import type { CharacterDescription, Sim } from '../engine/core';
-import { balance, BALANCE_TOLERANCE, isUnbalanced, runOutcome, SUPPORT_HEIGHT, trackingReport, type MetricMotion, type RunOutcome, type TrackingReport } from '../metrics/index';
+import {
+  balance, BALANCE_TOLERANCE, firstFrames, isUnbalanced, mpjpe, runOutcome, SUPPORT_HEIGHT, trackingReport, type MetricMotion, type RunOutcome, type TrackingReport,
+} from '../metrics/index';
 import { fkAll } from '../motion/fk';
 import type { ReferenceMotion } from '../motion/types';
 import { physicalToReference } from './export';
@@ -139,6 +141,16 @@ export function evaluateTracking(
     poses,
     failed,
   });
+}
+
+/**
+ * The root-relative MPJPE (mm) of a result against another reference of the
+ * same span, e.g. the clean motion a noisy input was made from: the report's
+ * mpjpeMm without the rest of the report (the input's balance, plausibility).
+ */
+export function mpjpeAgainst(result: PhysicalMotion, ref: TrackingReference): number {
+  const { output, input } = runMotions(result, ref);
+  return mpjpe(output, firstFrames(input, output.frames));
 }
 
 /**

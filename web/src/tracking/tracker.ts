@@ -12,8 +12,8 @@ import { SMPL_JOINTS } from '../motion/types';
 import { judgeRun } from './evaluate';
 import type { SamplerPool } from './pool';
 import type { RunMessage } from './protocol';
-import { STEP_QUATS, controlStepTargets, DEFAULT_FLOOR, initialState, type FloorRule, type TrackingReference } from './reference';
-import { referenceContacts, type ContactLabels } from './contacts';
+import { STEP_QUATS, controlStepTargets, DEFAULT_FLOOR, FRAME_RATE, initialState, qposJoints, type FloorRule, type TrackingReference } from './reference';
+import { contactLabels, type ContactLabels } from './contacts';
 
 /** Default sampling spread per joint (radians, std of the axis-angle offset, axes x y z); see docs/tracking.md. */
 export const DEFAULT_STD: Record<string, [number, number, number]> = {
@@ -292,8 +292,7 @@ function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSett
   const last = Math.min(ref.frames - 1, settings.last);
   const qposadr = new Array<number>(SMPL_JOINTS).fill(-1);
   for (const j of ref.description.joints) qposadr[j.smpl] = j.qposadr;
-  const refJoints = new Float64Array(ref.frames * SMPL_JOINTS * 3);
-  for (let f = 0; f < ref.frames; f++) fkQpos(ref.qpos, f * ref.nq, qposadr, refJoints.subarray(f * SMPL_JOINTS * 3, (f + 1) * SMPL_JOINTS * 3));
+  const refJoints = qposJoints(ref.qpos, ref.description);
   return {
     ref, pool, settings, first, last, qposadr, refJoints,
     history: [[{ state: initialState(ref, first, pool.stateSize), cost: 0, parent: null, record: null, frame: first }]],
@@ -301,7 +300,8 @@ function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSett
     retry: { total: 0, attempt: 0, failureFrame: -1, windowRetries: 0, quietUntil: -1 },
     evaluated: 0,
     stepQuats: new Float64Array(STEP_QUATS),
-    contacts: referenceContacts(ref),
+    // the reference's joints serve both the off-track test and the contact labels (referenceContacts' rule)
+    contacts: contactLabels({ fps: FRAME_RATE, frames: ref.frames, joints: refJoints }),
   };
 }
 

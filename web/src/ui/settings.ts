@@ -10,7 +10,7 @@
 import { DEFAULT_MODE, MODES, isModeName, modeSummary, unknownMode, type ModeName } from '../tracking/modes';
 import { DEFAULT_FLOOR, FLOOR_RULES, isFloorRule, type FloorRule } from '../tracking/reference';
 import { DEFAULT_LINEAGE, MAX_LINEAGE } from '../tracking/tracker';
-import { DEFAULT_SMOOTH, SMOOTH_MODES, type SmoothMode } from '../motion/smooth';
+import { DEFAULT_SMOOTH, isSmoothMode, SMOOTH_MODES, type SmoothMode } from '../motion/smooth';
 import { FieldError, frameRange, intIn, numberIn } from '../fields';
 import { input, select } from './dom';
 
@@ -102,8 +102,8 @@ export function validateSettings(raw: RawSettings, priorAvailable: boolean, pref
     throw new FieldError(`${prefix}lineage`, 'applies to Gaussian sampling: switch the prior off (it was trained on offsets drawn afresh each frame), or set 0');
   }
   if (raw.floor !== null && !isFloorRule(raw.floor)) throw new FieldError(`${prefix}floor`, `one of ${FLOOR_RULES.join(', ')} expected, got '${raw.floor}'`);
-  if (raw.smooth !== null && !(SMOOTH_MODES as readonly string[]).includes(raw.smooth)) throw new FieldError(`${prefix}smooth`, `one of ${SMOOTH_MODES.join(', ')} expected, got '${raw.smooth}'`);
-  const smooth = (raw.smooth ?? absent.smooth) as SmoothMode;
+  if (raw.smooth !== null && !isSmoothMode(raw.smooth)) throw new FieldError(`${prefix}smooth`, `one of ${SMOOTH_MODES.join(', ')} expected, got '${raw.smooth}'`);
+  const smooth = raw.smooth ?? absent.smooth;
   return { samples, saved, seed, first, last, prior, refine: raw.refine === '1', mode: raw.mode ?? absent.mode, lineage, floor: raw.floor ?? absent.floor, smooth };
 }
 
@@ -170,7 +170,7 @@ export class SettingsForm {
   /** The cleaning the form shows now (the ghost of a loaded motion is the motion cleaned so). */
   smooth(): SmoothMode {
     const v = this.fields.smooth.value;
-    return (SMOOTH_MODES as readonly string[]).includes(v) ? (v as SmoothMode) : DEFAULT_SMOOTH;
+    return isSmoothMode(v) ? v : DEFAULT_SMOOTH;
   }
 
   set(s: Settings): void {
