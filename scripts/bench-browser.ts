@@ -18,11 +18,13 @@ import { underMode } from '../web/src/tracking/modes';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { trackMotion } from '../web/src/tracking/session';
 import { resultHash } from '../web/src/tracking/tracker';
-import { demo } from './bench-profile';
+import { demo, TRACK_RUN } from './bench-profile';
 
 const PORT = 4273;
 const DIST = resolve(repoRoot, '.cache/bench/dist');
-const RUN = { samples: 1000, saved: 400, seed: 1, frames: [0, 20] as const, lineage: 0.9 };
+// the run of the other tracking figures (bench-profile.ts): 2 s of the demo, long
+// enough that the renders at its start and end are not most of the page's work
+const RUN = { samples: TRACK_RUN.samples, saved: 400, seed: TRACK_RUN.seed, frames: TRACK_RUN.frames, lineage: TRACK_RUN.lineage };
 export const BROWSER_RUN = `the demo, frames ${RUN.frames[0]}:${RUN.frames[1]}, robust mode, N = ${RUN.samples}, K = ${RUN.saved}, prior off, lineage ${RUN.lineage}, seed ${RUN.seed}`;
 
 export interface BrowserRate {
@@ -41,7 +43,10 @@ export interface BrowserRate {
 async function serve(): Promise<ChildProcess> {
   const built = spawnSync('npx', ['vite', 'build', '--outDir', DIST, '--emptyOutDir', '--logLevel', 'warn'], { cwd: repoRoot, encoding: 'utf8' });
   if (built.status !== 0) throw new Error(`vite build failed: ${built.stderr}`);
-  const server = spawn('npx', ['vite', 'preview', '--outDir', DIST, '--host', '127.0.0.1', '--port', String(PORT), '--strictPort'], { cwd: repoRoot, stdio: 'ignore' });
+  // vite's own script under this node, not through npx: killing npx left its
+  // vite child serving the port, and the next run (or the browser tests) found it taken
+  const vite = resolve(repoRoot, 'node_modules/vite/bin/vite.js');
+  const server = spawn(process.execPath, [vite, 'preview', '--outDir', DIST, '--host', '127.0.0.1', '--port', String(PORT), '--strictPort'], { cwd: repoRoot, stdio: 'ignore' });
   for (let i = 0; i < 100; i++) {
     try {
       if ((await fetch(`http://127.0.0.1:${PORT}/`)).ok) return server;
@@ -107,7 +112,16 @@ async function nodeRun(core: Core, workers: number): Promise<BrowserRate> {
   return { workers, host: 'node', seconds: result.stats.seconds, framesPerSecond: (result.frames - 1) / result.stats.seconds, hash: await resultHash(result) };
 }
 
-/** Chromium with 1 and 2 sampler workers, then Node with 2. */
+const ROUNDS = 3;
+
+/** The faster of two runs of one setting; the hash must be the same. */
+function faster(a: BrowserRate | undefined, b: BrowserRate): BrowserRate {
+  if (a === undefined) return b;
+  if (a.hash !== b.hash) throw new Error(`bench --browser: ${b.host} on ${b.workers} workers gave two hashes (${a.hash.slice(0, 12)}, ${b.hash.slice(0, 12)})`);
+  return b.framesPerSecond > a.framesPerSecond ? b : a;
+}
+
+/** Chromium with 1 and 2 sampler workers, then Node with 2, in ROUNDS alternating rounds; the best of each. */
 export async function browserRates(core: Core): Promise<BrowserRate[]> {
   const server = await serve();
   const browser = await chromium.launch({
@@ -115,9 +129,12 @@ export async function browserRates(core: Core): Promise<BrowserRate[]> {
     args: ['--no-sandbox', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
   });
   try {
-    const out: BrowserRate[] = [];
-    for (const w of [1, 2]) out.push(await pageRun(browser, w));
-    out.push(await nodeRun(core, 2));
+    // this machine's speed drifts by tens of per cent within a minute: rounds in turn, best kept
+    let out: BrowserRate[] = [];
+    for (let r = 0; r < ROUNDS; r++) {
+      const round = [await pageRun(browser, 1), await pageRun(browser, 2), await nodeRun(core, 2)];
+      out = round.map((x, i) => faster(out[i], x));
+    }
     return out;
   } finally {
     await browser.close();
@@ -130,7 +147,7 @@ export function browserLines(rates: BrowserRate[]): string[] {
   return [
     `## Chromium against Node (${BROWSER_RUN})`,
     '',
-    'The page at 1200 × 800 renders while it tracks (headless Chromium draws WebGL in software, SwiftShader: more CPU than a GPU would take).',
+    `The page at 1200 × 800 renders while it tracks (headless Chromium draws WebGL in software, SwiftShader: more CPU than a GPU would take). Best of ${ROUNDS} rounds, the three runs of a round in turn.`,
     '',
     '| where | sampler workers | s | frames/s | ÷ Node on 2 workers | same hash as Node | renders | page long tasks (longest ms) |',
     '|---|---:|---:|---:|---:|---|---:|---|',

@@ -5,9 +5,10 @@
 // sample's time goes: one frame of that run written out and replayed in the
 // native build with MuJoCo's phase timers and in the wasm build, and what the
 // TypeScript side costs per frame (messages, start-state copies, merging).
-import { execFileSync } from 'node:child_process';
+import { execFile, execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
+import { promisify } from 'node:util';
 
 import type { CharacterOptions, Core, CostWeights } from '../web/src/engine/core';
 import { RECORD } from '../web/src/engine/core';
@@ -42,6 +43,17 @@ export interface Rate { wall: number; cpu: number }
 export function nativeHumanoidRate(steps = 20_000): Rate {
   const r = JSON.parse(execFileSync(NATIVE, ['bench', HUMANOID, String(steps)], { encoding: 'utf8' }));
   return { wall: r.steps_per_second, cpu: r.steps_per_cpu_second };
+}
+
+/**
+ * Two native humanoid benches at once, each one's steps/s: what this
+ * machine gives two busy threads (two vCPUs may share a core, a cache,
+ * the host's time), the ceiling of two sampler workers against one.
+ */
+export async function nativeHumanoidPair(steps = 20_000): Promise<number[]> {
+  const run = promisify(execFile);
+  const outs = await Promise.all([0, 1].map(() => run(NATIVE, ['bench', HUMANOID, String(steps)], { encoding: 'utf8' })));
+  return outs.map((o) => JSON.parse(o.stdout).steps_per_second as number);
 }
 
 /** The best of several rates, each way. */
@@ -155,13 +167,14 @@ export async function trackRate(core: Core, workers: number, options: CharacterO
 }
 
 /** Real tracking on 1 and 2 workers, native humanoid steps/s before and after each. */
-export async function trackingRates(core: Core, options?: CharacterOptions): Promise<{ one: TrackRate; two: TrackRate; humanoid: Rate[] }> {
+export async function trackingRates(core: Core, options?: CharacterOptions): Promise<{ one: TrackRate; two: TrackRate; humanoid: Rate[]; pair: number[] }> {
   const humanoid = [nativeHumanoidRate()];
   const one = await trackRate(core, 1, options);
   humanoid.push(nativeHumanoidRate());
   const two = await trackRate(core, 2, options);
+  const pair = await nativeHumanoidPair();
   humanoid.push(nativeHumanoidRate());
-  return { one, two, humanoid };
+  return { one, two, humanoid, pair };
 }
 
 // The captured frame as mocon_native sampler-profile reads it.
@@ -241,29 +254,69 @@ const us = (seconds: number, samples: number): string => ((1e6 * seconds) / samp
 const fmt = (n: number): string => Math.round(n).toLocaleString('en-US');
 
 /** Native variants of the profiled frame: options of mocon_native sampler-profile. */
+// Each variant is the tracked character's options (characterArgs) with these on top.
 const VARIANTS: { what: string; args: string[] }[] = [
-  { what: 'as tracked (the default character: 1 MuJoCo step per control step, PGS 10 iterations)', args: [] },
   { what: "2 MuJoCo steps of 1/480 s per control step (Table 2's, the default before 2026-12-20)", args: ['--substeps', '2'] },
-  { what: 'PGS 5 iterations', args: ['--iterations', '5'] },
+  { what: "Kd as MuJoCo's joint damping (a second factorisation a step; the default before 2026-12-25)", args: ['--no-damping-in-mass'] },
+  { what: "PGS 10 iterations (Table 2's; the default before 2026-12-25)", args: ['--iterations', '10'] },
+  { what: "Kd as MuJoCo's joint damping, PGS 10 iterations (the character before 2026-12-25)", args: ['--no-damping-in-mass', '--iterations', '10'] },
   { what: 'PGS tolerance 1e-4', args: ['--tolerance', '1e-4'] },
   { what: 'no self-contacts (the body against the floor only)', args: ['--no-self-contacts'] },
-  { what: 'PGS 5 iterations, no self-contacts', args: ['--iterations', '5', '--no-self-contacts'] },
 ];
+
+const VARIANT_ROUNDS = 5;
+
+/**
+ * The variants' speed on the profiled frame, each the best of VARIANT_ROUNDS
+ * rounds taken in turn (variant 1, 2, …, 1, 2, …): this machine's speed
+ * drifts by tens of per cent within a minute, so one variant's rounds in a
+ * row would measure the drift.
+ */
+function variantRates(variants: { what: string; args: string[] }[], tracked: string[]): ({ what: string } & { p: NativeProfile })[] {
+  const best: (NativeProfile | null)[] = variants.map(() => null);
+  for (let r = 0; r < VARIANT_ROUNDS; r++) {
+    variants.forEach((v, i) => {
+      const p = nativeProfile([...tracked, ...v.args, '--rounds', '1']);
+      const b = best[i];
+      best[i] = b === null ? p : {
+        ...b,
+        samples_per_second: Math.max(b.samples_per_second, p.samples_per_second),
+        samples_per_cpu_second: Math.max(b.samples_per_cpu_second, p.samples_per_cpu_second),
+      };
+    });
+  }
+  return variants.map((v, i) => ({ what: v.what, p: best[i]! }));
+}
+
+/** The tracked character's options as mocon_native sampler-profile arguments, and in words. */
+function characterArgs(o: CharacterOptions): { args: string[]; what: string } {
+  const substeps = o.substeps ?? 1;
+  const iterations = o.solverIterations ?? 10;
+  const inMass = o.dampingInMass ?? false;
+  return {
+    args: ['--substeps', String(substeps), '--iterations', String(iterations), inMass ? '--damping-in-mass' : '--no-damping-in-mass',
+      ...(o.selfContacts === false ? ['--no-self-contacts'] : [])],
+    what: `${substeps} MuJoCo step${substeps === 1 ? '' : 's'} per control step, ${inMass ? 'Kd in the mass' : "Kd as MuJoCo's joint damping"}, PGS ${iterations} iterations` +
+      (o.selfContacts === false ? ', no self-contacts' : ''),
+  };
+}
 
 /** The --profile section of docs/benchmarks.md. */
 export async function profileLines(core: Core, command: string): Promise<string[]> {
   const { options, weights } = trackControl();
-  // Table 2's two steps first, on one worker, for the ratio of the change
+  // Table 2's two steps and the character before 2026-12-25 first, on one worker, for the ratios of the changes
   const table2 = await trackRate(core, 1, { ...options, substeps: 2 });
-  const { one, two, humanoid } = await trackingRates(core, options);
+  const before = await trackRate(core, 1, { ...options, dampingInMass: false, solverIterations: 10 });
+  const { one, two, humanoid, pair } = await trackingRates(core, options);
   const t = one.traffic;
   const frames = one.framesPerSecond * one.seconds;
   const overhead = one.seconds - t.workerSeconds;
   if (!t.captured) throw new Error(`bench --profile: the run did not sample frame ${PROFILE_FRAME}`);
   const { k, count } = writeFrame(t.captured, options, weights);
-  const base = nativeProfile(['--substeps', String(options.substeps ?? 1), '--rounds', '3']);
+  const tracked = characterArgs(options);
+  const base = nativeProfile([...tracked.args, '--rounds', '3']);
   const wasm = wasmFrame(core, t.captured, options, weights);
-  const variants = VARIANTS.map((v) => ({ ...v, p: nativeProfile(v.args) }));
+  const variants = variantRates([{ what: `as tracked (${tracked.what})`, args: [] }, ...VARIANTS], tracked.args);
   const h = bestRate(humanoid);
   const ph = base.phases;
   const total = ph.draw + ph.load + ph.pd + ph.step + ph.cost + ph.keep;
@@ -290,8 +343,11 @@ export async function profileLines(core: Core, command: string): Promise<string[
     `| the same per CPU second (samples per CPU second of the process ÷ humanoid steps per CPU second) | ${(one.samplesPerCpuSecond / h.cpu).toFixed(3)} |`,
     `| the same with Table 2's 2 MuJoCo steps per control step (run just before), 1 worker, samples/s | ${fmt(table2.samplesPerSecond)} |`,
     `| 1 step ÷ 2 steps, per CPU second | ${(one.samplesPerCpuSecond / table2.samplesPerCpuSecond).toFixed(2)} |`,
+    `| the character before 2026-12-25 (Kd as MuJoCo's joint damping, PGS 10 iterations; run just before), 1 worker, samples/s | ${fmt(before.samplesPerSecond)} |`,
+    `| today's ÷ that, per CPU second | ${(one.samplesPerCpuSecond / before.samplesPerCpuSecond).toFixed(2)} |`,
     `| real tracking, 2 workers, samples/s | ${fmt(two.samplesPerSecond)} |`,
     `| 2 workers ÷ (2 × 1 worker) | ${(two.samplesPerSecond / (2 * one.samplesPerSecond)).toFixed(2)} |`,
+    `| two native humanoid benches at once, steps/s of each ÷ the best alone (the machine's ceiling for the row above) | ${pair.map((r) => (r / h.wall).toFixed(2)).join(' / ')} |`,
     `| same result on 1 and 2 workers | ${one.hash === two.hash ? 'yes' : `no (${one.hash.slice(0, 12)} / ${two.hash.slice(0, 12)})`} |`,
     `| the profiled frame in the wasm build, samples/s (one thread, no messages) | ${fmt(wasm.rate)} |`,
     `| the profiled frame in the native build, samples/s | ${fmt(base.samples_per_second)} |`,
@@ -315,7 +371,7 @@ export async function profileLines(core: Core, command: string): Promise<string[
     `| &nbsp;&nbsp;making and projecting constraints | ${us(mj.make_constraint + mj.project_constraint, base.samples)} | ${pct(mj.make_constraint + mj.project_constraint, total)} |`,
     `| &nbsp;&nbsp;velocity, actuation, acceleration | ${us(mj.velocity + mj.actuation + mj.acceleration, base.samples)} | ${pct(mj.velocity + mj.actuation + mj.acceleration, total)} |`,
     `| &nbsp;&nbsp;constraint solve (PGS) | ${us(mj.solve, base.samples)} | ${pct(mj.solve, total)} |`,
-    `| &nbsp;&nbsp;integration (implicit damping: a second factorisation) and checks | ${us(integrate, base.samples)} | ${pct(integrate, total)} |`,
+    `| &nbsp;&nbsp;integration${options.dampingInMass ? '' : " (MuJoCo's implicit damping: a second factorisation)"} and checks | ${us(integrate, base.samples)} | ${pct(integrate, total)} |`,
     `| instability check and tracking cost | ${us(ph.cost, base.samples)} | ${pct(ph.cost, total)} |`,
     `| records and the best-K list | ${us(ph.keep, base.samples)} | ${pct(ph.keep, total)} |`,
     '',
@@ -339,7 +395,9 @@ export async function profileLines(core: Core, command: string): Promise<string[
     '',
     '### Cheaper steps on the profiled frame (native)',
     '',
-    'Speed only; what they do to tracking is in docs/experiments/2026-12-20-cheaper-steps.md.',
+    'Speed only; what they do to tracking is in docs/experiments/2026-12-20-cheaper-steps.md and docs/experiments/2026-12-25-kd-in-the-mass.md.',
+    '',
+    `Best of ${VARIANT_ROUNDS} rounds per variant, the variants taken in turn.`,
     '',
     '| variant | samples/s | samples per CPU second | × as tracked (CPU) | mean cost of the frame\'s samples |',
     '|---|---:|---:|---:|---:|',

@@ -274,11 +274,13 @@ async function main(): Promise<void> {
     trackRow(real.two, humanoidBest),
     `| 2 workers ÷ (2 × 1 worker) | ${(real.two.samplesPerSecond / (2 * real.one.samplesPerSecond)).toFixed(2)} | | | | |`,
     '',
+    `Two native humanoid benches run at once reach ${real.pair.map((r) => (r / humanoidBest.wall).toFixed(2)).join(' and ')} of the best one alone: what this machine gives two busy threads, the ceiling of the 2-worker ratio.`,
+    '',
     ...keptSection(path, 'profile'),
     ...keptSection(path, 'browser'),
   ];
   lines.push(...sdfLines(await benchSdf(core)));
-  lines.push(...priorLines(await benchPrior(core)));
+  lines.push(...priorLines(await benchPrior(core), 1000 * 1000 / real.one.samplesPerSecond));
   lines.push(trackingSection(), '');
   writeFileSync(path, lines.join('\n'));
   console.log(lines.join('\n'));

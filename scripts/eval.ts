@@ -13,7 +13,8 @@
 //   npm run eval -- --clips demo --methods gaussian --saved 200   (K saved states per frame instead of 20)
 //   npm run eval -- --clips demo --methods gaussian --no-target-velocity   (PD damps the velocity, not its error)
 //   npm run eval -- --clips demo --methods gaussian --mode robust --lineage 0.9 --substeps 1   (offsets along their lineage; MuJoCo steps per control step)
-//   npm run eval -- --clips demo --methods gaussian --solver-iterations 5 --no-self-contacts   (cheaper steps: docs/benchmarks.md, "Profile of real tracking")
+//   npm run eval -- --clips demo --methods gaussian --solver-iterations 10 --no-damping-in-mass --no-self-contacts   (cheaper steps: docs/benchmarks.md, "Profile of real tracking")
+//   npm run eval -- --suite --rollback 10 --retries 3   (how a failed frame is retried; web/src/tracking/tracker.ts)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs   (keeps each finished run there and takes the ones it has: Ctrl-C and rerun to continue; scripts/eval-runs.ts)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --workers 1 --shard 0/2   (and 1/2 beside it: one process per core; then without --shard for the report)
 //   npm run eval -- --lift-leg --runs .cache/eval-runs --cached   (tracks nothing: reports the seeds 1 … k whose every run is in the cache)
@@ -128,6 +129,9 @@ interface Options {
   costBound: number;
   /** K: start states saved per frame */
   saved: number;
+  /** frames a failed frame goes back, and retries per failure (each with twice the samples) */
+  rollback: number;
+  retries: number;
   /** ρ of offsets that follow their lineage (Gaussian sampling only; 0: drawn afresh, the paper's SAMCON baseline) */
   lineage: number;
   /** where the reference stands (web/src/tracking/reference.ts) */
@@ -159,8 +163,8 @@ function substepsArg(v: string | undefined, base: CharacterOptions): CharacterOp
 }
 
 // PGS iterations and self-contacts (docs/benchmarks.md, the profile's cheaper steps); absent: the character's defaults
-function solverArgs(iterations: string | undefined, selfContacts: boolean, base: CharacterOptions): CharacterOptions {
-  const o: CharacterOptions = selfContacts ? { ...base } : { ...base, selfContacts: false };
+function solverArgs(iterations: string | undefined, selfContacts: boolean, dampingInMass: boolean | undefined, base: CharacterOptions): CharacterOptions {
+  const o: CharacterOptions = { ...base, ...(selfContacts ? {} : { selfContacts: false }), ...(dampingInMass === undefined ? {} : { dampingInMass }) };
   if (iterations === undefined) return o;
   return { ...o, solverIterations: intIn('--solver-iterations', iterations, 1, 1000) };
 }
@@ -191,8 +195,8 @@ function weightsArg(v: string | undefined, base: CostWeights): CostWeights {
 /** The command line as given; parseOptions turns it into Options. */
 interface EvalArgs {
   quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
-  prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string;
-  lineage?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
+  prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string; rollback?: string; retries?: string;
+  lineage?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; dampingInMass?: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
   suite?: boolean; noise?: string; smooth?: string;
 }
 
@@ -215,11 +219,15 @@ const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per
   .option('--weights <NAME=VALUE,…>', "cost weights that replace the mode's")
   .option('--cost-bound <x|off>', 'the cost above which a frame fails')
   .option('--saved <k>', 'saved states per frame')
+  .option('--rollback <frames>', `frames a failed frame goes back (default ${DEFAULT_SETTINGS.rollback})`)
+  .option('--retries <n>', `retries per failure, each with twice the samples (default ${DEFAULT_SETTINGS.retries})`)
   .option('--lineage <rho>', 'offsets that follow their lineage (gaussian only)')
   .option('--floor <rule>', 'where the floor is')
   .option('--substeps <n>', 'MuJoCo steps per control step')
   .option('--solver-iterations <n>', 'PGS iterations per MuJoCo step')
   .option('--no-self-contacts', "the body's links collide only with the floor and the scene")
+  .option('--damping-in-mass', "implicit Kd as joint armature h·Kd instead of MuJoCo's joint damping")
+  .option('--no-damping-in-mass', "implicit Kd as MuJoCo's joint damping (after the contact solve)")
   .option('--mode <name>', 'control mode')
   .option('--runs <dir>', 'run cache: keep each finished run there and take the ones it has')
   .option('--shard <i/n>', 'track shard i of n of the runs into --runs, reporting nothing')
@@ -253,12 +261,14 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
-  const character = solverArgs(a.solverIterations, a.selfContacts, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
+  const character = solverArgs(a.solverIterations, a.selfContacts, a.dampingInMass, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
   // the suite measures the tracker at its defaults (ρ 0.9); the method comparisons name the paper's ρ 0
   const lineage = a.lineage === undefined ? (suite ? DEFAULT_LINEAGE : 0) : numberIn('--lineage', a.lineage, 0, MAX_LINEAGE);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
   const costBound = costBoundArg(a.costBound, m.costBound);
+  const rollback = a.rollback === undefined ? DEFAULT_SETTINGS.rollback : intIn('--rollback', a.rollback, 1, 30);
+  const retries = a.retries === undefined ? DEFAULT_SETTINGS.retries : intIn('--retries', a.retries, 0, 6);
   // the quick run's 60 samples are fewer than the robust mode's 400 saved states: it keeps 20, the paper's
   const saved = intArg('saved', a.saved ?? String(quick ? Math.min(m.saved, 20) : m.saved), 4096);
   const floor = floorRuleNamed(a.floor ?? DEFAULT_FLOOR, '--floor');
@@ -273,7 +283,7 @@ export function parseOptions(argv: string[]): Options {
   const cachedOnly = a.cached ?? false;
   if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
   if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
-  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, lineage, floor, smooth, runsDir, shard, cachedOnly, command };
+  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, rollback, retries, lineage, floor, smooth, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -408,7 +418,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
           const m = loaded.find((x) => x.name === spec.name)!;
           if (!m.available) continue;
           for (const samples of spec.budgets) {
-            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, stopAtFall: true, lineage: o.lineage, floor: o.floor };
+            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, rollback: o.rollback, retries: o.retries, stopAtFall: true, lineage: o.lineage, floor: o.floor };
             const engineKey = (): Promise<RunKey> => runKey(core, settings, base.mjcf, null, false, o.weights);
             const key: RunCacheKey = {
               format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await engineKey(),
@@ -459,7 +469,8 @@ function characterLine(o: Options): string {
   const pd = o.character.targetVelocity === false ? 'PD damping against zero velocity' : 'PD damping against the reference\'s joint velocity';
   const steps = (o.character.substeps === undefined ? '' : `; ${o.character.substeps} MuJoCo step${o.character.substeps === 1 ? '' : 's'} per control step`) +
     (o.character.solverIterations === undefined ? '' : `; ${o.character.solverIterations} PGS iterations`) +
-    (o.character.selfContacts === false ? '; no contacts between the body\'s own links' : '');
+    (o.character.selfContacts === false ? '; no contacts between the body\'s own links' : '') +
+    (o.character.dampingInMass === undefined ? '' : o.character.dampingInMass ? '; Kd in the mass (armature h·Kd)' : "; Kd as MuJoCo's joint damping");
   const lineage = o.lineage > 0 ? `Gaussian offsets follow their lineage, ρ = ${o.lineage}` : "Gaussian offsets drawn afresh each frame, ρ = 0 (the paper's SAMCON baseline)";
   const floor = o.floor === 'contact' ? 'floor where the feet rest (median lowest point over the contact frames)' : "floor at the clip's lowest point";
   const smooth = o.smooth === 'off' ? '' : ` Inputs cleaned before tracking (--smooth ${o.smooth}: ${o.smooth === 'auto' ? `when their joints jitter over ${SHAKY_JITTER} mm/frame², ` : ''}median ±${1000 * SMOOTH_DEFAULT.medianSeconds} ms, low-pass σ ${1000 * SMOOTH_DEFAULT.sigmaSeconds} ms).`;
@@ -467,7 +478,8 @@ function characterLine(o: Options): string {
 }
 
 function failureLine(o: Options): string {
-  const { fallDrop, rollback, retries } = DEFAULT_SETTINGS;
+  const { fallDrop } = DEFAULT_SETTINGS;
+  const { rollback, retries } = o;
   const when = Number.isFinite(o.costBound)
     ? `when the pelvis is ${fallDrop} m below the reference's (a fall) or its best cost is above ${o.costBound}`
     : `only when the pelvis is ${fallDrop} m below the reference's (a fall; cost bound off)`;

@@ -231,4 +231,57 @@ TEST(Character, PdDampsTheVelocityErrorAgainstATargetVelocity) {
   mc_character_free(ch);
 }
 
+// Kd in the mass: the joints' armature gains h * Kd and MuJoCo damps nothing,
+// so mj_Euler skips its second factorisation. Away from contacts that is the
+// same implicit step as MuJoCo's joint damping with Kd * omega added back
+// ((M + h Kd) qacc = tau - bias either way); only the contact solve, which
+// now sees h * Kd too, differs.
+TEST(Character, KdInTheMassIsMujocosImplicitDampingAwayFromContacts) {
+  double o[MC_OPT_COUNT];
+  mc_character_default_options(o);
+  EXPECT_EQ(o[MC_OPT_DAMPING_IN_MASS], 0);
+  o[MC_OPT_GAIN_SCALE] = 2;
+  mc_character* joint = mc_character_build(nullptr, 0, o);
+  o[MC_OPT_DAMPING_IN_MASS] = 1;
+  mc_character* mass = mc_character_build(nullptr, 0, o);
+  ASSERT_NE(joint, nullptr);
+  ASSERT_NE(mass, nullptr);
+  mc_sim* a = mc_sim_from_character(joint);
+  mc_sim* b = mc_sim_from_character(mass);
+  const mocon::PdJoint& hip = a->pd[0];
+  const double h = a->m->opt.timestep;
+  EXPECT_DOUBLE_EQ(a->m->dof_damping[hip.dofadr], hip.kd);
+  EXPECT_EQ(b->m->dof_damping[hip.dofadr], 0.0);
+  EXPECT_NEAR(b->m->dof_armature[hip.dofadr] - a->m->dof_armature[hip.dofadr], h * hip.kd, 1e-12);
+  // 1 m up, so nothing touches during the swing; both legs and an arm driven
+  std::vector<double> targets(51, 0.0);
+  targets[0] = 0.8, targets[3] = -0.6, targets[9] = 1.2, targets[3 * 12 + 2] = 1.0;
+  for (mc_sim* s : {a, b}) {
+    s->d->qpos[2] += 1.0;
+    ASSERT_EQ(mc_sim_set_pd_targets(s, targets.data()), 0);
+    ASSERT_EQ(mc_sim_control_step(s, 48), 0);
+    EXPECT_EQ(s->d->ncon, 0);
+  }
+  double moved = 0, apart = 0;
+  for (int i = 7; i < a->m->nq; i++) {
+    apart = std::fmax(apart, std::fabs(a->d->qpos[i] - b->d->qpos[i]));
+    moved = std::fmax(moved, std::fabs(a->d->qpos[i] - b->m->qpos0[i]));
+  }
+  EXPECT_GT(moved, 0.1);
+  EXPECT_LT(apart, 1e-9);
+  mc_sim_free(a);
+  mc_sim_free(b);
+  mc_character_free(joint);
+  mc_character_free(mass);
+  // and standing on the floor with it holds as MuJoCo's damping does
+  double s[MC_OPT_COUNT];
+  mc_character_default_options(s);
+  s[MC_OPT_GAIN_SCALE] = 2;
+  s[MC_OPT_DAMPING_IN_MASS] = 1;
+  const Standing r = stand(s, 10.0);
+  EXPECT_FALSE(r.unstable);
+  EXPECT_LE(r.max_pelvis_drift, 0.03);
+  EXPECT_GE(r.min_foot_z, -0.005);
+}
+
 }  // namespace

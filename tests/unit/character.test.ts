@@ -90,4 +90,20 @@ describe('character (wasm)', () => {
       d.free();
     }
   });
+
+  it('takes Kd in the mass as an option: armature 0.05 + h·Kd, no joint damping', () => {
+    const d = core.buildCharacter(undefined, { gainScale: 2 });
+    const c = core.buildCharacter(undefined, { gainScale: 2, dampingInMass: true });
+    try {
+      // the left hip: Table 1's Kd 50 × 2
+      const hip = (x: string): string => /<joint name="left_hip"[^>]*>/.exec(x)![0];
+      expect(hip(d.mjcf)).toMatch(/armature="0\.05" damping="100"/);
+      expect(hip(c.mjcf)).not.toMatch(/damping=/);
+      const armature = Number(/armature="([^"]+)"/.exec(hip(c.mjcf))![1]);
+      expect(armature).toBeCloseTo(0.05 + 100 / 240, 12);
+    } finally {
+      c.free();
+      d.free();
+    }
+  });
 });

@@ -121,6 +121,18 @@ describe('eval options', () => {
     expect(parseOptions(['--lift-leg', '--seeds', '3', '--samples', '500']).command).toBe('npm run eval -- --lift-leg --seeds 3 --samples 500');
   });
 
+  it("the character and retry flags override the mode's: Kd in the mass either way, PGS iterations, rollback and retries, with their ranges", () => {
+    const robust = parseOptions(['--lift-leg']);
+    expect(robust.character).toMatchObject({ gainScale: 2, dampingInMass: true, solverIterations: 5 });
+    expect(robust).toMatchObject({ rollback: 5, retries: 2 });
+    expect(parseOptions(['--lift-leg', '--no-damping-in-mass', '--solver-iterations', '10']).character).toMatchObject({ dampingInMass: false, solverIterations: 10 });
+    expect(parseOptions(['--lift-leg', '--mode', 'paper']).character.dampingInMass).toBeUndefined();
+    expect(parseOptions(['--lift-leg', '--mode', 'paper', '--damping-in-mass']).character.dampingInMass).toBe(true);
+    expect(parseOptions(['--lift-leg', '--rollback', '10', '--retries', '0'])).toMatchObject({ rollback: 10, retries: 0 });
+    expect(() => parseOptions(['--lift-leg', '--rollback', '0'])).toThrow(/--rollback/);
+    expect(() => parseOptions(['--lift-leg', '--retries', '7'])).toThrow(/--retries/);
+  });
+
   it('--shard i/n splits the seeds between processes that share one --runs DIR: disjoint, covering 1 … M', () => {
     const dir = mkdtempSync(join(tmpdir(), 'mocon-eval-shard-'));
     try {
@@ -203,7 +215,7 @@ describe('eval options', () => {
     expect(o.character).toEqual({ substeps: 2, gainScale: 2 });
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
     expect(o.command).toBe('npm run eval -- --lift-leg --mode paper --gain-scale 2 --weights root=5, com=200,balance=5000');
-    expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2 });
+    expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2, dampingInMass: true, solverIterations: 5 });
     expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/unknown option '--no-target-velocity=1'/);
   });
 

@@ -209,8 +209,12 @@ void body_xml(const BuildInput& in, int j, int depth, std::string* out) {
   } else {
     *out += " pos=\"" + vec(pos) + "\">\n";
     if (link->kp > 0) {
-      *out += pad + "  <joint name=\"" + kSmplNames[j] + "\" type=\"ball\" armature=\"" + num(kJointArmature) + "\"";
-      if (in.opt.implicit_damping) *out += " damping=\"" + num(link->kd * in.opt.gain_scale) + "\"";
+      const double kd = link->kd * in.opt.gain_scale;
+      const double h = 1.0 / (240.0 * in.opt.substeps);
+      const bool in_mass = in.opt.implicit_damping && in.opt.damping_in_mass;
+      *out += pad + "  <joint name=\"" + kSmplNames[j] + "\" type=\"ball\" armature=\"" +
+              num(kJointArmature + (in_mass ? h * kd : 0.0)) + "\"";
+      if (mujoco_damps_joints(in.opt)) *out += " damping=\"" + num(kd) + "\"";
       *out += "/>\n";
     }
   }

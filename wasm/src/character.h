@@ -33,8 +33,13 @@ struct CharacterOptions {
   int solver_iterations = 10;     // PGS iterations per MuJoCo step (Table 2 NumSolverIterations)
   double solver_tolerance = 1e-8; // PGS stops early below this improvement (MuJoCo's default)
   bool self_contacts = true;      // false: the body's geoms touch only the world's (floor, scene)
+  bool damping_in_mass = false;   // implicit Kd as armature h*Kd instead of MuJoCo's joint damping (docs/character.md)
   std::shared_ptr<const Scene> scene;  // world geoms; none: the flat ground plane at z = 0
 };
+
+// Whether MuJoCo damps the joints itself (dof_damping), so that PD control
+// adds Kd * qvel back to its explicit torque (pd.cc).
+inline bool mujoco_damps_joints(const CharacterOptions& o) { return o.implicit_damping && !o.damping_in_mass; }
 
 // One row per movable joint: where it sits in qpos/qvel, its Table 1 gains
 // and the Table 3 sampling bounds of its axis-angle offset.

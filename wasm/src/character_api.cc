@@ -23,6 +23,7 @@ mocon::CharacterOptions options_from(const double* o) {
   opt.target_velocity = o[MC_OPT_TARGET_VELOCITY] != 0;
   opt.solver_iterations = std::isfinite(o[MC_OPT_SOLVER_ITERATIONS]) ? (int)o[MC_OPT_SOLVER_ITERATIONS] : 0;
   opt.self_contacts = o[MC_OPT_SELF_CONTACTS] != 0;
+  opt.damping_in_mass = o[MC_OPT_DAMPING_IN_MASS] != 0;
   return opt;
 }
 
@@ -41,6 +42,7 @@ void mc_character_default_options(double* out) {
   out[MC_OPT_TARGET_VELOCITY] = d.target_velocity ? 1 : 0;
   out[MC_OPT_SOLVER_ITERATIONS] = d.solver_iterations;
   out[MC_OPT_SELF_CONTACTS] = d.self_contacts ? 1 : 0;
+  out[MC_OPT_DAMPING_IN_MASS] = d.damping_in_mass ? 1 : 0;
 }
 
 }  // extern "C"
@@ -94,7 +96,7 @@ mc_sim* mc_sim_from_character(const mc_character* ch) {
     sim->d = mj_makeData(sim->m);
     sim->has_pd = true;
     sim->pd = ch->ch->pd;
-    sim->implicit_damping = ch->ch->options.implicit_damping;
+    sim->mujoco_damps = mocon::mujoco_damps_joints(ch->ch->options);
     sim->substeps = ch->ch->options.substeps;
     for (int i = 0; i < mocon::kMovableJoints; i++) {
       sim->target_quats[4 * i] = 1;  // rest pose
@@ -123,7 +125,7 @@ int mc_sim_control_step(mc_sim* sim, int n) {
   return mocon::guarded<int>(-1, [&]() {
     const int before = mocon::instability_count(sim->d);
     for (int i = 0; i < n; i++) {
-      mocon::pd_control_step(sim->m, sim->d, sim->pd.data(), sim->target_quats.data(), sim->implicit_damping,
+      mocon::pd_control_step(sim->m, sim->d, sim->pd.data(), sim->target_quats.data(), sim->mujoco_damps,
                              sim->substeps, sim->pd_torques.data());
       if (mocon::instability_count(sim->d) != before) {
         return mocon::fail<int>(-1, "simulation unstable at t=" + std::to_string(sim->d->time) +

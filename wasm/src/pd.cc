@@ -20,7 +20,7 @@ void pd_targets_from_axis_angle(const double* axis_angle, double* quats) {
 }
 
 void pd_apply(const mjModel* m, mjData* d, const PdJoint* joints, const double* target_quats,
-              bool implicit_damping, double* torques, const double* target_vel) {
+              bool mujoco_damps, double* torques, const double* target_vel) {
   (void)m;
   for (int i = 0; i < kMovableJoints; i++) {
     const PdJoint& p = joints[i];
@@ -34,14 +34,14 @@ void pd_apply(const mjModel* m, mjData* d, const PdJoint* joints, const double* 
       double t = p.kp * err[k] - p.kd * (omega[k] - (target_vel ? target_vel[p.dofadr + k] : 0.0));
       t = t > p.force_limit ? p.force_limit : (t < -p.force_limit ? -p.force_limit : t);
       torques[3 * i + k] = t;
-      tau[k] = implicit_damping ? t + p.kd * omega[k] : t;
+      tau[k] = mujoco_damps ? t + p.kd * omega[k] : t;
     }
   }
 }
 
 void pd_control_step(const mjModel* m, mjData* d, const PdJoint* joints, const double* target_quats,
-                     bool implicit_damping, int substeps, double* torques, const double* target_vel) {
-  pd_apply(m, d, joints, target_quats, implicit_damping, torques, target_vel);
+                     bool mujoco_damps, int substeps, double* torques, const double* target_vel) {
+  pd_apply(m, d, joints, target_quats, mujoco_damps, torques, target_vel);
   for (int s = 0; s < substeps; s++) mj_step(m, d);
 }
 

@@ -21,18 +21,20 @@ void pd_targets_from_axis_angle(const double* axis_angle, double* quats);
 // omega_target is target_vel (nv, the reference's qvel layout) or 0 if null.
 // Against 0, Kd brakes every fast reference motion: the PD lags it by about
 // Kd / Kp = 0.1 s, and a jump's push-off is lost (docs/character.md).
-// With implicit damping the joints carry damping = Kd, which MuJoCo's Euler
+// With mujoco_damps the joints carry damping = Kd, which MuJoCo's Euler
 // integrator applies implicitly as -Kd * omega_next; we add Kd * omega back so
 // the total stays the clamped PD torque while the damping is unconditionally
-// stable (Kd/I is far beyond what an explicit 1/240 s step tolerates).
+// stable (Kd/I is far beyond what an explicit 1/240 s step tolerates). With
+// the damping in the mass (armature h * Kd) the torque goes in as it is: the
+// same implicit step, M + h Kd, already inside the constraint solve.
 // torques (kMovableJoints x 3) receives the clamped PD torques themselves.
 void pd_apply(const mjModel* m, mjData* d, const PdJoint* joints, const double* target_quats,
-              bool implicit_damping, double* torques, const double* target_vel = nullptr);
+              bool mujoco_damps, double* torques, const double* target_vel = nullptr);
 
 // One 1/240 s control step: PD torques, then `substeps` MuJoCo steps with the
 // torque held (as PyBullet holds it over its substeps).
 void pd_control_step(const mjModel* m, mjData* d, const PdJoint* joints, const double* target_quats,
-                     bool implicit_damping, int substeps, double* torques, const double* target_vel = nullptr);
+                     bool mujoco_damps, int substeps, double* torques, const double* target_vel = nullptr);
 
 }  // namespace mocon
 

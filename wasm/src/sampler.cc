@@ -68,7 +68,7 @@ Sampler::Sampler(const Character& ch, int max_starts, int max_keep)
   d_ = mj_makeData(m_);
   scratch_ = mj_makeData(m_);
   pd_ = ch.pd;
-  implicit_damping_ = ch.options.implicit_damping;
+  mujoco_damps_ = mujoco_damps_joints(ch.options);
   target_velocity_ = ch.options.target_velocity;
   substeps_ = ch.options.substeps;
   state_size_ = 1 + m_->nq + 2 * m_->nv + m_->na;
@@ -195,7 +195,7 @@ double Sampler::Simulate(int start, const double* offset) {
   for (int step = 0; step < kControlStepsPerFrame; step++) {
     const double* ref = step_quats_.data() + (size_t)step * kMovableJoints * 4;
     for (int j = 0; j < kMovableJoints; j++) mju_mulQuat(targets_.data() + 4 * j, ref + 4 * j, off_quat + 4 * j);
-    pd_apply(m_, d_, pd_.data(), targets_.data(), implicit_damping_, torques_.data(),
+    pd_apply(m_, d_, pd_.data(), targets_.data(), mujoco_damps_, torques_.data(),
              target_velocity_ ? ref_.qvel.data() : nullptr);
     Lap(&SamplerProfile::pd);
     for (int s = 0; s < substeps_; s++) {

@@ -117,7 +117,7 @@ class Sampler {
   mjData* d_ = nullptr;
   mjData* scratch_ = nullptr;
   std::array<PdJoint, kMovableJoints> pd_{};
-  bool implicit_damping_ = true;
+  bool mujoco_damps_ = true;
   bool target_velocity_ = true;
   int substeps_ = 1;
   int state_size_ = 0;

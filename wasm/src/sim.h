@@ -19,7 +19,7 @@ struct mc_sim {
   std::array<mocon::PdJoint, mocon::kMovableJoints> pd{};
   std::array<double, 4 * mocon::kMovableJoints> target_quats{};
   std::array<double, 3 * mocon::kMovableJoints> pd_torques{};  // of the last control step
-  bool implicit_damping = true;
+  bool mujoco_damps = true;  // MuJoCo's joint damping carries Kd (character.h mujoco_damps_joints)
   int substeps = 1;
 
   ~mc_sim() {

@@ -17,7 +17,7 @@
 //                                           scene SDF build time and memory (MESH.bin as
 //                                           written by scripts/bench-sdf.ts)
 //   mocon_native sampler-profile FRAME.bin [--substeps N] [--iterations N] [--tolerance X]
-//                                [--no-self-contacts] [--rounds N]
+//                                [--no-self-contacts] [--[no-]damping-in-mass] [--rounds N]
 //                                           samples/s and where a sample's time goes on one
 //                                           frame of real tracking (FRAME.bin as written by
 //                                           scripts/bench.ts --profile), character options varied
@@ -335,6 +335,8 @@ int sampler_profile(int argc, char** argv) {
     else if (a == "--tolerance" && has_value) f.options.solver_tolerance = std::atof(argv[++i]);
     else if (a == "--rounds" && has_value) rounds = std::max(1, std::atoi(argv[++i]));
     else if (a == "--no-self-contacts") f.options.self_contacts = false;
+    else if (a == "--damping-in-mass") f.options.damping_in_mass = true;
+    else if (a == "--no-damping-in-mass") f.options.damping_in_mass = false;
     else return std::fprintf(stderr, "sampler-profile: unknown argument %s\n", argv[i]), 2;
   }
   std::string error;

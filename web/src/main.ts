@@ -83,15 +83,20 @@ let pendingIdle: Float64Array | null = null; // latest poses, sent at the next f
 let pelvis = 1; // body index of the root link, from the description
 
 // During tracking the latest frame's candidates are drawn at most every
-// CANDIDATES_INTERVAL_MS, and never more often than every two frame times:
-// with WebGL in software (no GPU) a frame costs the GPU process 100–800 ms
-// of CPU here, which the samplers and the page's thread would go without.
+// CANDIDATES_INTERVAL_MS, and no more often than keeps drawing to
+// CANDIDATES_RENDER_SHARE of the time: with WebGL in software (no GPU) a
+// frame costs the GPU process 100–800 ms of CPU here, which the samplers
+// would go without (on the demo's frames 0:20, Chromium on 2 cores tracked
+// 0.68 of Node's frames/s when it drew every two frame times, 0.79 at this
+// share; docs/benchmarks.md has the longer run). With a GPU a frame takes a
+// few ms and the 200 ms bound is the one that holds.
 const CANDIDATES_INTERVAL_MS = 200;
+const CANDIDATES_RENDER_SHARE = 0.1;
 let pendingCandidates: Extract<TrackerMessage, { type: 'candidates' }> | null = null;
 let candidatesShownAt = -Infinity;
 
 function drawCandidates(now: number): void {
-  const interval = Math.max(CANDIDATES_INTERVAL_MS, 2 * (view?.lastFrameMs ?? 0));
+  const interval = Math.max(CANDIDATES_INTERVAL_MS, (view?.lastFrameMs ?? 0) / CANDIDATES_RENDER_SHARE);
   if (pendingCandidates === null || now - candidatesShownAt < interval) return;
   const m = pendingCandidates;
   pendingCandidates = null;

@@ -67,6 +67,8 @@ export interface CharacterOptions {
   solverIterations?: number;
   /** the body's links collide with each other too (default true), or only with the floor and the scene */
   selfContacts?: boolean;
+  /** with implicit damping, h·Kd as joint armature (inside the contact solve, one factorisation a step) instead of MuJoCo's joint damping (default false) */
+  dampingInMass?: boolean;
 }
 const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
   totalMass: MC.OPT_TOTAL_MASS,
@@ -78,6 +80,7 @@ const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
   targetVelocity: MC.OPT_TARGET_VELOCITY,
   solverIterations: MC.OPT_SOLVER_ITERATIONS,
   selfContacts: MC.OPT_SELF_CONTACTS,
+  dampingInMass: MC.OPT_DAMPING_IN_MASS,
 };
 
 /**

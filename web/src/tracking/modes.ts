@@ -12,7 +12,10 @@
 // stance), and a cost that weighs the centre of mass and balance over the
 // root's orientation, with one MuJoCo step per 1/240 s control step (the
 // engine's default: half the work of a sample, the same successes measured,
-// docs/experiments/2026-12-20-cheaper-steps.md). It departs from Table 1, Table 2 and the paper's 20 saved
+// docs/experiments/2026-12-20-cheaper-steps.md), Kd in the joints' mass
+// and PGS 5 iterations (one factorisation a step instead of two, the feet
+// no deeper than 2.4 mm instead of 14.6, the same successes measured,
+// docs/experiments/2026-12-25-kd-in-the-mass.md). It departs from Table 1, Table 2 and the paper's 20 saved
 // states, which the paper allows for (Sec. 2: more samples and saved samples
 // improve the success rate); every run says which mode made it.
 import type { CharacterOptions, CostWeights } from '../engine/core';
@@ -43,7 +46,7 @@ export const MODES: Readonly<Record<ModeName, ControlMode>> = {
     // the weights put costs on a larger scale (the CoM term alone is 25 at 0.35 m), so the bound of 25 would fail
     // frames that stand; off, as measured
     costBound: Infinity,
-    options: { gainScale: 2 },
+    options: { gainScale: 2, dampingInMass: true, solverIterations: 5 },
     // weights B, and the stance-foot term: on the suite's training windows it took foot sliding on the
     // tracked windows from 0.18 to 0.10 without a lost run (docs/experiments/2026-12-20-stance-term.md)
     weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE },
@@ -82,7 +85,9 @@ export function modeSummary(mode: ModeName, saved: number): string {
   const w = m.weights;
   const fails = Number.isFinite(m.costBound) ? `a frame fails at a fall or above cost ${m.costBound}` : 'only a fall fails a frame';
   const steps = m.options.substeps ?? 1;
-  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steps} MuJoCo step${steps === 1 ? '' : 's'} per control step, ${saved} saved states, ` +
+  const kd = m.options.dampingInMass ? 'Kd in the joints\' mass' : 'Kd as joint damping';
+  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steps} MuJoCo step${steps === 1 ? '' : 's'} per control step, ${kd}, ` +
+    `PGS ${m.options.solverIterations ?? 10} iterations, ${saved} saved states, ` +
     `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}${w.stance ? ` stance ${w.stance}` : ''}, ${fails})`;
 }
 
