@@ -16,7 +16,7 @@ import { repoRoot } from '../web/src/engine/load-node';
 import { FALL_DROP } from '../web/src/metrics/index';
 import { demoMotion } from '../web/src/motion/demo';
 import type { ReferenceMotion } from '../web/src/motion/types';
-import { underMode } from '../web/src/tracking/modes';
+import { steppingSummary, underMode } from '../web/src/tracking/modes';
 import type { Spawn, WorkerPort } from '../web/src/tracking/pool';
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import type { FrameMessage, FromWorker } from '../web/src/tracking/protocol';
@@ -254,7 +254,7 @@ const us = (seconds: number, samples: number): string => ((1e6 * seconds) / samp
 const fmt = (n: number): string => Math.round(n).toLocaleString('en-US');
 
 /** Native variants of the profiled frame: options of mocon_native sampler-profile. */
-// Each variant is the tracked character's options (characterArgs) with these on top.
+// Each variant is the tracked character's options (nativeArgs) with these on top.
 const VARIANTS: { what: string; args: string[] }[] = [
   { what: "2 MuJoCo steps of 1/480 s per control step (Table 2's, the default before 2026-12-20)", args: ['--substeps', '2'] },
   { what: "Kd as MuJoCo's joint damping (a second factorisation a step; the default before 2026-12-25)", args: ['--no-damping-in-mass'] },
@@ -288,17 +288,10 @@ function variantRates(variants: { what: string; args: string[] }[], tracked: str
   return variants.map((v, i) => ({ what: v.what, p: best[i]! }));
 }
 
-/** The tracked character's options as mocon_native sampler-profile arguments, and in words. */
-function characterArgs(o: CharacterOptions): { args: string[]; what: string } {
-  const substeps = o.substeps ?? 1;
-  const iterations = o.solverIterations ?? 10;
-  const inMass = o.dampingInMass ?? false;
-  return {
-    args: ['--substeps', String(substeps), '--iterations', String(iterations), inMass ? '--damping-in-mass' : '--no-damping-in-mass',
-      ...(o.selfContacts === false ? ['--no-self-contacts'] : [])],
-    what: `${substeps} MuJoCo step${substeps === 1 ? '' : 's'} per control step, ${inMass ? 'Kd in the mass' : "Kd as MuJoCo's joint damping"}, PGS ${iterations} iterations` +
-      (o.selfContacts === false ? ', no self-contacts' : ''),
-  };
+/** The tracked character's options as mocon_native sampler-profile arguments. */
+function nativeArgs(o: CharacterOptions): string[] {
+  return ['--substeps', String(o.substeps ?? 1), '--iterations', String(o.solverIterations ?? 10), o.dampingInMass ? '--damping-in-mass' : '--no-damping-in-mass',
+    ...(o.selfContacts === false ? ['--no-self-contacts'] : [])];
 }
 
 /** The --profile section of docs/benchmarks.md. */
@@ -313,10 +306,10 @@ export async function profileLines(core: Core, command: string): Promise<string[
   const overhead = one.seconds - t.workerSeconds;
   if (!t.captured) throw new Error(`bench --profile: the run did not sample frame ${PROFILE_FRAME}`);
   const { k, count } = writeFrame(t.captured, options, weights);
-  const tracked = characterArgs(options);
-  const base = nativeProfile([...tracked.args, '--rounds', '3']);
+  const tracked = nativeArgs(options);
+  const base = nativeProfile([...tracked, '--rounds', '3']);
   const wasm = wasmFrame(core, t.captured, options, weights);
-  const variants = variantRates([{ what: `as tracked (${tracked.what})`, args: [] }, ...VARIANTS], tracked.args);
+  const variants = variantRates([{ what: `as tracked (${steppingSummary(options)})`, args: [] }, ...VARIANTS], tracked);
   const h = bestRate(humanoid);
   const ph = base.phases;
   const total = ph.draw + ph.load + ph.pd + ph.step + ph.cost + ph.keep;

@@ -162,8 +162,8 @@ function substepsArg(v: string | undefined, base: CharacterOptions): CharacterOp
   return { ...base, substeps: intIn('--substeps', v, 1, 16) };
 }
 
-// PGS iterations and self-contacts (docs/benchmarks.md, the profile's cheaper steps); absent: the character's defaults
-function solverArgs(iterations: string | undefined, selfContacts: boolean, dampingInMass: boolean | undefined, base: CharacterOptions): CharacterOptions {
+// PGS iterations, self-contacts and Kd in the mass (docs/benchmarks.md, the profile's cheaper steps); absent: the mode's
+function stepArgs(iterations: string | undefined, selfContacts: boolean, dampingInMass: boolean | undefined, base: CharacterOptions): CharacterOptions {
   const o: CharacterOptions = { ...base, ...(selfContacts ? {} : { selfContacts: false }), ...(dampingInMass === undefined ? {} : { dampingInMass }) };
   if (iterations === undefined) return o;
   return { ...o, solverIterations: intIn('--solver-iterations', iterations, 1, 1000) };
@@ -261,7 +261,7 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
-  const character = solverArgs(a.solverIterations, a.selfContacts, a.dampingInMass, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
+  const character = stepArgs(a.solverIterations, a.selfContacts, a.dampingInMass, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
   // the suite measures the tracker at its defaults (ρ 0.9); the method comparisons name the paper's ρ 0
   const lineage = a.lineage === undefined ? (suite ? DEFAULT_LINEAGE : 0) : numberIn('--lineage', a.lineage, 0, MAX_LINEAGE);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);

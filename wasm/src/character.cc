@@ -87,6 +87,9 @@ std::string num(double v) {
 }
 std::string vec(const Vec3& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
 
+// One MuJoCo step: the 1/240 s control step over its substeps.
+double step_seconds(const CharacterOptions& o) { return 1.0 / (240.0 * o.substeps); }
+
 // One collision shape in its body's frame. Sizes follow MuJoCo: sphere
 // {r}, capsule {r} between from/to, box half-sizes with the box z along zaxis.
 struct Shape {
@@ -210,7 +213,7 @@ void body_xml(const BuildInput& in, int j, int depth, std::string* out) {
     *out += " pos=\"" + vec(pos) + "\">\n";
     if (link->kp > 0) {
       const double kd = link->kd * in.opt.gain_scale;
-      const double h = 1.0 / (240.0 * in.opt.substeps);
+      const double h = step_seconds(in.opt);
       const bool in_mass = in.opt.implicit_damping && in.opt.damping_in_mass;
       *out += pad + "  <joint name=\"" + kSmplNames[j] + "\" type=\"ball\" armature=\"" +
               num(kJointArmature + (in_mass ? h * kd : 0.0)) + "\"";
@@ -252,7 +255,7 @@ std::string make_mjcf(const BuildInput& in, double root_height) {
   const CharacterOptions defaults;
   const std::string tolerance =
       o.solver_tolerance == defaults.solver_tolerance ? "" : " tolerance=\"" + num(o.solver_tolerance) + "\"";
-  x += "  <option timestep=\"" + num(1.0 / (240.0 * o.substeps)) + "\" gravity=\"0 0 -9.81\" iterations=\"" +
+  x += "  <option timestep=\"" + num(step_seconds(o)) + "\" gravity=\"0 0 -9.81\" iterations=\"" +
        std::to_string(o.solver_iterations) + "\"" + tolerance + " solver=\"PGS\" integrator=\"Euler\"/>\n";
   x += "  <default><geom condim=\"" + std::string(rolling ? "6" : "3") + "\" friction=\"" + num(o.friction) +
        " 0.005 " + num(rolling ? o.rolling_friction : 0.0001) + "\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.6 0.4 1\"/></default>\n";

@@ -79,15 +79,19 @@ export function underMode(
   return { settings: { costBound: m.costBound, ...settings, saved: settings.saved ?? m.saved }, options: m.options, weights: m.weights };
 }
 
+/** How a character with options `o` steps, in words (the engine's defaults where `o` is silent). */
+export function steppingSummary(o: CharacterOptions): string {
+  const steps = o.substeps ?? 1;
+  return `${steps} MuJoCo step${steps === 1 ? '' : 's'} per control step, ${o.dampingInMass ? 'Kd in the joints\' mass' : 'Kd as joint damping'}, ` +
+    `PGS ${o.solverIterations ?? 10} iterations${o.selfContacts === false ? ', no self-contacts' : ''}`;
+}
+
 /** One line saying what a run under `mode` with `saved` states used (the CLI's summary, the app's title). */
 export function modeSummary(mode: ModeName, saved: number): string {
   const m = MODES[mode];
   const w = m.weights;
   const fails = Number.isFinite(m.costBound) ? `a frame fails at a fall or above cost ${m.costBound}` : 'only a fall fails a frame';
-  const steps = m.options.substeps ?? 1;
-  const kd = m.options.dampingInMass ? 'Kd in the joints\' mass' : 'Kd as joint damping';
-  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steps} MuJoCo step${steps === 1 ? '' : 's'} per control step, ${kd}, ` +
-    `PGS ${m.options.solverIterations ?? 10} iterations, ${saved} saved states, ` +
+  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steppingSummary(m.options)}, ${saved} saved states, ` +
     `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}${w.stance ? ` stance ${w.stance}` : ''}, ${fails})`;
 }
 
