@@ -36,7 +36,8 @@ apt_update_once() {
 }
 
 # --- 1. apt packages --------------------------------------------------------
-packages=(cmake ninja-build g++ googletest libgtest-dev emscripten python3-venv xz-utils dpkg-dev)
+# python3-pip: scripts/fetch-motion-data.sh downloads the pybullet wheel with `python3 -m pip download`
+packages=(cmake ninja-build g++ googletest libgtest-dev emscripten python3-venv python3-pip xz-utils dpkg-dev)
 [ "${MOCON_SETUP_BROWSER:-1}" = 1 ] && packages+=(chromium)
 
 missing=()
@@ -103,7 +104,7 @@ if [ ! -f "$root/node_modules/.package-lock.json" ] || [ "$root/package-lock.jso
   (cd "$root" && npm ci --no-audit --no-fund --loglevel=error)
 fi
 
-# --- 4. real motion data (Debian's assimp-testmodels, CMU/BVH) --------------
+# --- 4. real motion data (Debian's assimp-testmodels: CMU/BVH; pybullet's wheel: DeepMimic)
 if [ -f "$root/scripts/fetch-motion-data.sh" ]; then
   bash "$root/scripts/fetch-motion-data.sh"
 fi

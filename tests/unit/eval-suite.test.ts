@@ -8,7 +8,7 @@ import { describe, expect, it } from 'vitest';
 
 import { parseOptions, reportPlace, seedsToRun } from '../../scripts/eval';
 import type { Run } from '../../scripts/eval-report';
-import { parseNoiseLevels, SUITE_WINDOWS, suiteClips, suiteTables, windowMotion, WINDOW_FRAMES, type SuiteWindow } from '../../scripts/eval-suite';
+import { parseNoiseLevels, suiteFileMotion, SUITE_WINDOWS, suiteClips, suiteTables, windowMotion, WINDOW_FRAMES, type SuiteWindow } from '../../scripts/eval-suite';
 import { repoRoot } from '../../web/src/engine/load-node';
 import { DEMO_FILE, DEMO_FRAMES } from '../../web/src/motion/demo';
 import { centreOfMassOf } from '../../web/src/tracking/reference';
@@ -64,12 +64,19 @@ function trainingSpans(): { file: string; first: number; last: number }[] {
 }
 
 const overlaps = (a: { first: number; last: number }, b: { first: number; last: number }): boolean => a.first <= b.last && b.first <= a.last;
-const span = (w: SuiteWindow) => ({ file: w.source, first: w.start, last: w.start + w.frames - 1 });
+// a looped window holds the whole clip (every cycle is it)
+const span = (w: SuiteWindow) => ({ file: w.source, first: w.loop ? 0 : w.start, last: w.loop ? Infinity : w.start + w.frames - 1 });
 
 describe('the suite windows', () => {
-  it('are named once, 10 s each (the lift leg: its own length), with at least one held out', () => {
+  it('are named once, 10 s each of the BVH files and the looped DeepMimic walk and run, 5 s of the walker cycles (the lift leg and the other DeepMimic clips: their own length), with at least one held out', () => {
     expect(new Set(SUITE_WINDOWS.map((w) => w.name)).size).toBe(SUITE_WINDOWS.length);
-    for (const w of SUITE_WINDOWS) if (w.source !== 'lift-leg') expect(w.frames).toBe(WINDOW_FRAMES);
+    for (const w of SUITE_WINDOWS) {
+      if (w.source.endsWith('.bvh') || w.name === 'deepmimic-walk' || w.name === 'deepmimic-run') expect(w.frames, w.name).toBe(WINDOW_FRAMES);
+      else if (w.source.startsWith('deepmimic/walker/')) expect(w.frames, w.name).toBe(150);
+      if (w.loop) expect(w.source, w.name).toMatch(/^deepmimic\//);
+    }
+    // the ones named held out (run, a right turn, the kick, and CMU's walk), and no other
+    expect(SUITE_WINDOWS.filter((w) => w.heldOut).map((w) => w.name).sort()).toEqual(['01_03-walk', 'deepmimic-kick', 'deepmimic-run', 'walker-turn_right1']);
     expect(SUITE_WINDOWS.filter((w) => w.heldOut).length).toBeGreaterThanOrEqual(1);
     expect(new Set(SUITE_WINDOWS.map((w) => w.perturbSeed)).size).toBe(SUITE_WINDOWS.length);
   });
@@ -80,6 +87,8 @@ describe('the suite windows', () => {
     for (const w of SUITE_WINDOWS.filter((x) => x.heldOut)) {
       expect(w.source).not.toBe('lift-leg');     // made from the demo
       for (const t of tuning) if (t.file === w.source) expect(overlaps(span(w), t), `${w.name} against ${t.file} ${t.first}–${t.last}`).toBe(false);
+      // a DeepMimic clip is held out whole: no tuning window and no training span reads its file
+      if (w.source.startsWith('deepmimic/')) expect(tuning.map((t) => t.file), w.name).not.toContain(w.source);
     }
   });
 
@@ -95,6 +104,13 @@ describe('the suite windows', () => {
       }
       // read as the CLI reads it: 01_01's T-pose frame trimmed (a run that starts on it falls within a second)
       expect(windowMotion(SUITE_WINDOWS[0], com).meta.calibration).toEqual({ frames: 1, kept: false });
+      // DeepMimic windows: looped ones at 30 Hz from the clip looped at its own rate, the others the whole clip
+      for (const w of SUITE_WINDOWS.filter((x) => x.source.startsWith('deepmimic/'))) {
+        const m = windowMotion(w, com);
+        expect(m.meta.steps.map((s) => s.op), w.name).toEqual(w.loop ? ['loop', 'resample', 'trim'] : ['resample', 'trim']);
+        if (!w.loop) expect(suiteFileMotion(w.source as Parameters<typeof suiteFileMotion>[0]).frames, w.name).toBe(w.frames);
+        expect(m.meta.retarget?.contacts, w.name).toBeDefined(); // read with the feet kept planted
+      }
       expect(() => windowMotion({ ...SUITE_WINDOWS[0], start: 600 }, com)).toThrow(/past the end of 01_01\.bvh \(688 frames at 30 Hz\)/);
     });
 

@@ -80,6 +80,26 @@ export const BVH_PRESETS: readonly BvhPreset[] = /* @__PURE__ */ (() => [
       collar: `shoulder.${letter(s)}`, shoulder: `upper_arm.${letter(s)}`, elbow: `forearm.${letter(s)}`,
       wrist: `hand.${letter(s)}`, hand: [`f_middle.01.${letter(s)}`, `palm.02.${letter(s)}`],
     })),
+  // The DeepMimic humanoid3d skeleton as deepmimic.ts builds it (its URDF's
+  // joint names, plus fixed points for the head and toes). Its one chest joint
+  // sits where SMPL's spine2 does (0.236 m above the root against 0.244 m), so
+  // the chest's rotation drives spine2; spine1 and spine3 are points on the
+  // pelvis and chest bones at SMPL's heights (0.109/0.236 of root → chest,
+  // 0.053/0.224 of chest → neck) and follow them rigidly.
+  sided('deepmimic', 'DeepMimic humanoid3d (root, chest, neck, right_hip, right_knee, right_ankle, right_shoulder, right_elbow, …; web/src/motion/deepmimic.ts)',
+    {
+      pelvis: 'root',
+      spine1: { from: 'root', to: 'chest', t: 0.46 },
+      spine2: 'chest',
+      spine3: { from: 'chest', to: 'neck', t: 0.24 },
+      neck: 'neck',
+      head: 'head',
+    },
+    (s) => ({
+      hip: `${s}_hip`, knee: `${s}_knee`, ankle: `${s}_ankle`, foot: `${s}_toe`,
+      collar: { from: 'chest', to: `${s}_shoulder`, t: 0.45 },
+      shoulder: `${s}_shoulder`, elbow: `${s}_elbow`, wrist: `${s}_wrist`,
+    })),
 ])();
 
 /** Name normalisation for matching: case-insensitive, namespace prefixes

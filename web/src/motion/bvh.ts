@@ -153,7 +153,7 @@ function parseHierarchy(text: string, end: number, file: string): BvhJoint[] {
   return joints;
 }
 
-function makeJoint(name: string, parent: number, offset: Vec3, channels: BvhChannel[], channelStart: number): BvhJoint {
+export function makeJoint(name: string, parent: number, offset: Vec3, channels: BvhChannel[], channelStart: number): BvhJoint {
   const rotationOrder: EulerAxis[] = [];
   const rotationSlots: number[] = [];
   const positionSlots: [number, number, number] = [-1, -1, -1];

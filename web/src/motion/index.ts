@@ -3,8 +3,9 @@
 import { readBvh, type BvhReadOptions } from './bvh-retarget';
 import { handleCalibration } from './calibration';
 import { writeBvh } from './bvh-write';
+import { deepMimicFromJson, isDeepMimicJson, readDeepMimic } from './deepmimic';
 import { MotionFormatError } from './errors';
-import { readMotionJson, writeMotionJson } from './json';
+import { motionFromJson, parseJsonDocument, writeMotionJson } from './json';
 import { readNpz, writeNpz, type NpzWriteOptions } from './npz';
 import type { MotionFormat, ReferenceMotion } from './types';
 
@@ -14,11 +15,23 @@ export { MotionFormatError } from './errors';
 /** Largest file the readers accept (bytes); larger files are rejected before parsing. */
 export const MAX_MOTION_FILE_BYTES = 1 << 30;
 
+const extensionOf = (file: string): string | undefined => /\.([a-z0-9]+)$/i.exec(file)?.[1].toLowerCase();
+
+/** The format a file is written in, from its extension (the formats we write). */
 export function formatOf(file: string): MotionFormat {
-  const m = /\.([a-z0-9]+)$/i.exec(file);
-  const ext = m?.[1].toLowerCase();
+  const ext = extensionOf(file);
   if (ext === 'npz' || ext === 'json' || ext === 'bvh') return ext;
   throw new MotionFormatError(file, '(file name)', 'an extension .npz, .json or .bvh', ext ? `got .${ext}` : 'no extension');
+}
+
+/** Extensions readMotion reads: the written formats and DeepMimic's .txt. */
+export const READ_EXTENSIONS = ['npz', 'json', 'bvh', 'txt'] as const;
+
+function readFormatOf(file: string): (typeof READ_EXTENSIONS)[number] {
+  const ext = extensionOf(file);
+  const known = READ_EXTENSIONS.find((e) => e === ext);
+  if (known) return known;
+  throw new MotionFormatError(file, '(file name)', 'an extension .npz, .json, .bvh or .txt (DeepMimic)', ext ? `got .${ext}` : 'no extension');
 }
 
 export interface ReadOptions {
@@ -31,12 +44,20 @@ export interface ReadOptions {
   keepCalibration?: boolean;
 }
 
+/**
+ * Reads a motion file: .npz (AMASS), .json (ours; one with a top-level
+ * "Frames" array is DeepMimic's), .bvh, .txt (DeepMimic).
+ */
 export function readMotion(bytes: Uint8Array, file: string, options: ReadOptions = {}): ReferenceMotion {
-  const format = formatOf(file);
+  const format = readFormatOf(file);
   if (bytes.length > MAX_MOTION_FILE_BYTES) throw new MotionFormatError(file, '(file size)', `at most ${MAX_MOTION_FILE_BYTES} bytes`, `got ${bytes.length}`);
   if (format === 'npz') return readNpz(bytes, file);
   const text = new TextDecoder('utf-8').decode(bytes);
-  return format === 'json' ? readMotionJson(text, file) : handleCalibration(readBvh(text, file, options.bvh), options.keepCalibration ?? true);
+  const keep = options.keepCalibration ?? true;
+  if (format === 'bvh') return handleCalibration(readBvh(text, file, options.bvh), keep);
+  if (format === 'txt') return handleCalibration(readDeepMimic(text, file, options.bvh), keep);
+  const doc = parseJsonDocument(text, file);
+  return isDeepMimicJson(doc) ? handleCalibration(deepMimicFromJson(doc, file, options.bvh), keep) : motionFromJson(doc, file);
 }
 
 export function writeMotion(motion: ReferenceMotion, format: MotionFormat, options: { npz?: NpzWriteOptions } = {}): Uint8Array {

@@ -50,13 +50,27 @@ function rows(file: string, field: string, value: unknown, frames: number, width
   return out;
 }
 
-export function readMotionJson(text: string, file: string): ReferenceMotion {
-  let doc: unknown;
+/**
+ * Parses a JSON document for the readers (ours and DeepMimic's). Python's
+ * json module writes NaN and Infinity bare, which is not JSON: such tokens are
+ * read as the strings "NaN" / "Infinity", so that the reader's check of each
+ * value names the field that holds one instead of failing on the whole text.
+ */
+export function parseJsonDocument(text: string, file: string): unknown {
+  if (text.trim() === '') throw new MotionFormatError(file, 'json', 'valid JSON', 'the file is empty');
   try {
-    doc = JSON.parse(text);
+    return JSON.parse(text);
   } catch (e) {
+    const tolerant = text.replace(/(?<=[[,:]\s*)(-?Infinity|NaN)(?=\s*[\],}])/g, '"$1"');
+    if (tolerant !== text) {
+      try { return JSON.parse(tolerant); } catch { /* the original error says more */ }
+    }
     throw new MotionFormatError(file, 'json', 'valid JSON', (e as Error).message);
   }
+}
+
+/** Our JSON format from its parsed document. */
+export function motionFromJson(doc: unknown, file: string): ReferenceMotion {
   if (!doc || typeof doc !== 'object' || Array.isArray(doc)) throw new MotionFormatError(file, '(document)', 'a JSON object');
   const d = doc as Record<string, unknown>;
   if (d.format !== MOTION_JSON_FORMAT) throw new MotionFormatError(file, 'format', `"${MOTION_JSON_FORMAT}"`, `got ${JSON.stringify(d.format)?.slice(0, 40)}`);

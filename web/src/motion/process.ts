@@ -1,12 +1,12 @@
 // Processing of a ReferenceMotion: resampling (slerp rotations, lerp
 // translation), the interpolated reference at any time (the controller's
 // 240 Hz reference uses the same rule), up-axis conversion, ground alignment,
-// facing normalisation, trimming. Every step returns a new motion and appends
+// facing normalisation, trimming, looping. Every step returns a new motion and appends
 // itself to `meta.steps` with what is needed to undo it (`undoLastStep`).
 import { datan2 } from './detmath';
 import { fkAll } from './fk';
 import {
-  quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, quatRotate, quatSlerp,
+  QUAT_IDENTITY, quatConj, quatFromAxisAngleAt, quatFromAxisAngleParts, quatMul, quatRotate, quatSlerp,
   writeAxisAngleAt, type Quat, type Vec3,
 } from './rotation';
 import { SMPL_REST, smplIndex } from './skeleton';
@@ -121,6 +121,63 @@ export function trim(m: ReferenceMotion, start: number, end: number): ReferenceM
   }, { op: 'trim', start: s, end: e, fromFrames: m.frames });
 }
 
+/**
+ * Repeats a looping clip (`meta.loop` 'wrap': its last frame is its first
+ * pose carried on, as DeepMimic's are) to `frames` frames. A cycle is frames
+ * 0 … n−1, and cycle c + 1 starts where cycle c ends: cycle c is cycle 0
+ * turned about the vertical by c·turn and moved on, where turn and shift
+ * take frame 0's heading and pelvis onto frame n−1's (the root's heading
+ * change and horizontal displacement over one cycle; height is not carried,
+ * so the clip stays on its floor). The files' last frame is only near the
+ * carried-on first pose (docs/motion.md measures the seams): what is left
+ * (each joint's rotation, the root's tilt, the pelvis height) is spread
+ * linearly over the cycle, from −½ of it at frame 0 to +½ at frame n−1, so
+ * no frame steps at a seam and no frame moves by more than half the seam.
+ * Loop a clip as read (before resampling or trimming: the cycle is the
+ * file's frames); undoing keeps cycle 0 with its seam spread.
+ */
+export function loopMotion(m: ReferenceMotion, frames: number): ReferenceMotion {
+  if (m.meta.loop !== 'wrap') throw new Error(`loopMotion: ${m.meta.source} is not a looping clip (Loop "${m.meta.loop ?? 'none'}"; DeepMimic "wrap" clips loop)`);
+  if (m.meta.steps.length) throw new Error(`loopMotion: loop ${m.meta.source} as read, before ${m.meta.steps.map((s) => s.op).join(', ')} (a cycle is the file's frames)`);
+  if (m.frames < 2 || !Number.isInteger(frames) || frames < 1) throw new Error(`loopMotion: needs a clip of 2 frames or more and a positive frame count, got ${m.frames} and ${frames}`);
+  const last = m.frames - 1;
+  const j0 = SMPL_REST[0];
+  const pelvis = (f: number): Vec3 => [m.trans[3 * f] + j0[0], m.trans[3 * f + 1] + j0[1], m.trans[3 * f + 2] + j0[2]];
+  const p0 = pelvis(0), pL = pelvis(last);
+  const yawOf = (f: number): Quat => quatFromAxisAngleParts([0, 0, 1], heading(m, f));
+  // a root rotation is its heading times its tilt; the heading is carried exactly, the tilt is a joint
+  const tilt = (f: number): Quat => quatMul(quatConj(yawOf(f)), quatFromAxisAngleAt(m.poses, 72 * f));
+  const local = (f: number, j: number): Quat => (j === 0 ? tilt(f) : quatFromAxisAngleAt(m.poses, 72 * f + 3 * j));
+  let turn = heading(m, last) - heading(m, 0);
+  turn -= 2 * Math.PI * Math.round(turn / (2 * Math.PI));
+  const yaw = quatFromAxisAngleParts([0, 0, 1], turn);
+  // The seam: per joint, what takes the last frame onto the first.
+  const seam: Quat[] = Array.from({ length: 24 }, (_, j) => quatMul(local(0, j), quatConj(local(last, j))));
+  const dz = p0[2] - pL[2];
+  const spread = (j: number, s: number): Quat => (s >= 0 ? quatSlerp(QUAT_IDENTITY, seam[j], s) : quatConj(quatSlerp(QUAT_IDENTITY, seam[j], -s)));
+  const poses = new Float64Array(frames * 72), trans = new Float64Array(frames * 3);
+  let cycle = 0, rot: Quat = [1, 0, 0, 0], start: Vec3 = p0; // cycle c: turned by rot = yaw^c, frame 0's pelvis at start = M^c(p0)
+  for (let i = 0; i < frames; i++) {
+    const c = i === 0 ? 0 : Math.floor((i - 1) / last);
+    for (; cycle < c; cycle++) {
+      const d = quatRotate(yaw, [start[0] - p0[0], start[1] - p0[1], 0]);
+      start = [d[0] + pL[0], d[1] + pL[1], p0[2]];
+      rot = quatMul(yaw, rot);
+    }
+    const k = i - c * last, s = k / last - 0.5;
+    for (let j = 0; j < 24; j++) {
+      const q = quatMul(spread(j, s), local(k, j));
+      writeAxisAngleAt(j === 0 ? quatMul(quatMul(rot, yawOf(k)), q) : q, poses, 72 * i + 3 * j);
+    }
+    const p = pelvis(k);
+    const d = quatRotate(rot, [p[0] - p0[0], p[1] - p0[1], 0]);
+    trans[3 * i] = start[0] + d[0] - j0[0];
+    trans[3 * i + 1] = start[1] + d[1] - j0[1];
+    trans[3 * i + 2] = p[2] + dz * s - j0[2];
+  }
+  return withStep(m, { frames, poses, trans }, { op: 'loop', fromFrames: m.frames, toFrames: frames, turn, shift: [pL[0] - p0[0], pL[1] - p0[1]] });
+}
+
 /** Undoes the last processing step (resampling back is interpolation, not the original samples;
  *  trimming back pads with the edge frames). */
 export function undoLastStep(m: ReferenceMotion): ReferenceMotion {
@@ -142,6 +199,8 @@ export function undoLastStep(m: ReferenceMotion): ReferenceMotion {
     }
     case 'facing':
       return out(rotateWorld(m, quatFromAxisAngleParts([0, 0, 1], -step.angle), step.about));
+    case 'loop':
+      return out({ frames: step.fromFrames, poses: m.poses.slice(0, 72 * step.fromFrames), trans: m.trans.slice(0, 3 * step.fromFrames) });
     case 'trim': {
       const n = step.fromFrames;
       const poses = new Float64Array(n * 72), trans = new Float64Array(n * 3);

@@ -2,8 +2,11 @@
 // tracker. Conventions (AMASS/SMPL): world z-up, metres, axis-angle rotations
 // local to the parent, root (global_orient) first; see docs/motion.md.
 
-/** Format names as they appear in files' extensions and in `meta.format`. */
+/** Format names as they appear in files' extensions and in `meta.format`: the formats we write. */
 export type MotionFormat = 'npz' | 'json' | 'bvh';
+
+/** What `meta.format` records: a written format, or one we only read (DeepMimic text, deepmimic.ts). */
+export type SourceFormat = MotionFormat | 'deepmimic';
 
 /** Length units a BVH file may be written in (metres per unit in `UNIT_METRES`). */
 export type LengthUnit = 'm' | 'cm' | 'mm' | 'inch' | 'cmu';
@@ -16,7 +19,8 @@ export type ProcessingStep =
   | { op: 'up-axis'; from: Axis; quat: [number, number, number, number] }
   | { op: 'ground'; offset: [number, number, number] }
   | { op: 'facing'; angle: number; about: [number, number, number] }
-  | { op: 'trim'; start: number; end: number; fromFrames: number };
+  | { op: 'trim'; start: number; end: number; fromFrames: number }
+  | { op: 'loop'; fromFrames: number; toFrames: number; turn: number; shift: [number, number] };
 
 /** What a BVH retarget did: which SMPL joints got a source, which did not. */
 export interface RetargetReport {
@@ -38,12 +42,14 @@ export interface RetargetReport {
 
 export interface MotionMeta {
   source: string;                // file name the motion came from
-  format: MotionFormat;          // format of that file
+  format: SourceFormat;          // format of that file
   sourceFps: number;             // frame rate of the source file
   sourceFrames: number;          // frame count of the source file
   units: LengthUnit;             // units of the source file (npz/json: 'm')
   upAxis: Axis;                  // up axis of the source file
   gender?: string;               // AMASS `gender`, when present
+  /** DeepMimic `Loop`: 'wrap' clips repeat (the last frame is the first one displaced; process.ts loopMotion) */
+  loop?: 'wrap' | 'none';
   steps: ProcessingStep[];       // every processing step since reading, in order
   retarget?: RetargetReport;     // BVH only
   warnings?: string[];           // irregularities the reader tolerated
