@@ -45,7 +45,7 @@ import { DEFAULT_FLOOR, floorRuleNamed, makeReference, type FloorRule } from '..
 import { spawnNodeWorker } from '../web/src/tracking/pool-node';
 import { centreOfMassOf } from '../web/src/tracking/reference';
 import { trackMotion } from '../web/src/tracking/session';
-import { DEFAULT_LINEAGE, DEFAULT_SETTINGS, DEFAULT_WEIGHTS, MAX_LINEAGE, resultHash } from '../web/src/tracking/tracker';
+import { DEFAULT_LINEAGE, DEFAULT_SETTINGS, DEFAULT_WEIGHTS, MAX_LINEAGE, MAX_WINDOW, resultHash } from '../web/src/tracking/tracker';
 import { frameRange, intIn, numberIn } from '../web/src/fields';
 import { parseScriptArgs, scriptCommand } from './args';
 import { cachedRun, keepRun, NOT_CACHED, priorSha256, referenceSha256, runsDirArg, shownPath, sourcesSha256, RUN_FORMAT, type RunCacheKey } from './eval-runs';
@@ -134,6 +134,8 @@ interface Options {
   retries: number;
   /** ρ of offsets that follow their lineage (Gaussian sampling only; 0: drawn afresh, the paper's SAMCON baseline) */
   lineage: number;
+  /** frames per sampling window (Gaussian sampling only; 1: the K best chosen every frame) */
+  window: number;
   /** where the reference stands (web/src/tracking/reference.ts) */
   floor: FloorRule;
   /** whether each clip is cleaned before it is tracked (web/src/motion/smooth.ts; mocon track --smooth) */
@@ -150,10 +152,11 @@ interface Options {
 // counts the evaluation takes: seeds, workers, saved states
 const intArg = (name: string, v: string, max: number): number => intIn(`--${name}`, v, 1, max);
 
-function characterArgs(gainScale: string | undefined, noTargetVelocity: boolean, base: CharacterOptions): CharacterOptions {
+function characterArgs(gainScale: string | undefined, forceScale: string | undefined, noTargetVelocity: boolean, base: CharacterOptions): CharacterOptions {
   const o: CharacterOptions = noTargetVelocity ? { ...base, targetVelocity: false } : { ...base };
-  if (gainScale === undefined) return o;
-  return { ...o, gainScale: numberIn('--gain-scale', gainScale, 0, 10, true) };
+  if (gainScale !== undefined) o.gainScale = numberIn('--gain-scale', gainScale, 0, 10, true);
+  if (forceScale !== undefined) o.forceScale = numberIn('--force-scale', forceScale, 0, 10, true);
+  return o;
 }
 
 // MuJoCo steps per 1/240 s control step (docs/character.md); absent: the character's default
@@ -195,8 +198,8 @@ function weightsArg(v: string | undefined, base: CostWeights): CostWeights {
 /** The command line as given; parseOptions turns it into Options. */
 interface EvalArgs {
   quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
-  prior?: string; out?: string; gainScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string; rollback?: string; retries?: string;
-  lineage?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; dampingInMass?: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
+  prior?: string; out?: string; gainScale?: string; forceScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string; rollback?: string; retries?: string;
+  lineage?: string; window?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; dampingInMass?: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
   suite?: boolean; noise?: string; smooth?: string;
 }
 
@@ -215,6 +218,7 @@ const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per
   .option('--prior <file>', 'the prior model (.onnx)')
   .option('--out <base>', 'report base path (BASE.md, BASE.json)')
   .option('--gain-scale <x>', "multiplies Table 1's gains")
+  .option('--force-scale <x>', "multiplies Table 1's force limits (the PD torque's clamp)")
   .option('--no-target-velocity', 'PD damps the velocity, not its error')
   .option('--weights <NAME=VALUE,…>', "cost weights that replace the mode's")
   .option('--cost-bound <x|off>', 'the cost above which a frame fails')
@@ -222,6 +226,7 @@ const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per
   .option('--rollback <frames>', `frames a failed frame goes back (default ${DEFAULT_SETTINGS.rollback})`)
   .option('--retries <n>', `retries per failure, each with twice the samples (default ${DEFAULT_SETTINGS.retries})`)
   .option('--lineage <rho>', 'offsets that follow their lineage (gaussian only)')
+  .option('--window <frames>', `frames per sampling window: offsets held over it, the saved states chosen at its end (gaussian only; default the mode's)`)
   .option('--floor <rule>', 'where the floor is')
   .option('--substeps <n>', 'MuJoCo steps per control step')
   .option('--solver-iterations <n>', 'PGS iterations per MuJoCo step')
@@ -261,10 +266,12 @@ export function parseOptions(argv: string[]): Options {
   const command = ['npm run eval --', ...argv].join(' ').replace(/ --$/, '');
   const mode = modeNamed(a.mode ?? DEFAULT_MODE, '--mode');
   const m = MODES[mode];
-  const character = stepArgs(a.solverIterations, a.selfContacts, a.dampingInMass, substepsArg(a.substeps, characterArgs(a.gainScale, !a.targetVelocity, m.options)));
+  const character = stepArgs(a.solverIterations, a.selfContacts, a.dampingInMass, substepsArg(a.substeps, characterArgs(a.gainScale, a.forceScale, !a.targetVelocity, m.options)));
   // the suite measures the tracker at its defaults (ρ 0.9); the method comparisons name the paper's ρ 0
   const lineage = a.lineage === undefined ? (suite ? DEFAULT_LINEAGE : 0) : numberIn('--lineage', a.lineage, 0, MAX_LINEAGE);
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
+  const window = a.window === undefined ? m.window : intIn('--window', a.window, 1, MAX_WINDOW);
+  if (window > 1 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--window: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
   const costBound = costBoundArg(a.costBound, m.costBound);
   const rollback = a.rollback === undefined ? DEFAULT_SETTINGS.rollback : intIn('--rollback', a.rollback, 1, 30);
@@ -283,7 +290,7 @@ export function parseOptions(argv: string[]): Options {
   const cachedOnly = a.cached ?? false;
   if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
   if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
-  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, rollback, retries, lineage, floor, smooth, runsDir, shard, cachedOnly, command };
+  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, rollback, retries, lineage, window, floor, smooth, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -390,9 +397,9 @@ export function completeSeeds(runs: Run[], missing: Missing[], seeds: number): {
   return { seeds: gap - 1, runs: runs.filter((r) => r.seed < gap), lacks, why };
 }
 
-// with a lineage the tracker draws the Gaussian offsets itself (it refuses a distribution beside one)
-const hooksOf = (m: Extract<LoadedMethod, { available: true }>, lineage: number): MethodHooks =>
-  lineage > 0 && m.name === 'gaussian' ? {} : m.hooks;
+// with a lineage or windows the tracker draws the Gaussian offsets itself (it refuses a distribution beside them)
+const hooksOf = (m: Extract<LoadedMethod, { available: true }>, o: Pick<Options, 'lineage' | 'window'>): MethodHooks =>
+  (o.lineage > 0 || o.window > 1) && m.name === 'gaussian' ? {} : m.hooks;
 
 async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{ runs: Run[]; cached: number; missing: Missing[] }> {
   const character = core.buildCharacter();
@@ -418,7 +425,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
           const m = loaded.find((x) => x.name === spec.name)!;
           if (!m.available) continue;
           for (const samples of spec.budgets) {
-            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, rollback: o.rollback, retries: o.retries, stopAtFall: true, lineage: o.lineage, floor: o.floor };
+            const settings = { samples, saved: o.saved, seed, first, last, costBound: o.costBound, rollback: o.rollback, retries: o.retries, stopAtFall: true, lineage: o.lineage, window: o.window, floor: o.floor };
             const engineKey = (): Promise<RunKey> => runKey(core, settings, base.mjcf, null, false, o.weights);
             const key: RunCacheKey = {
               format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await engineKey(),
@@ -437,7 +444,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
               missing.push({ seed, run: `${clip.name} ${spec.name} N=${samples}`, reason: hit && !hit.run ? hit.reason : NOT_CACHED });
               continue;
             }
-            const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...hooksOf(m, o.lineage), options: o.character, weights: o.weights });
+            const { result, reference: ref } = await trackMotion(core, motion, spawnNodeWorker, o.workers, settings, { ...hooksOf(m, o), options: o.character, weights: o.weights });
             const r = evaluateTracking(result, ref, sim);
             const run: Run = {
               clip: clip.name, method: spec.name, samples, seed, success: result.success, failedFrames: result.failedFrames, fellAt: firstFall(result, ref),
@@ -471,10 +478,11 @@ function characterLine(o: Options): string {
     (o.character.solverIterations === undefined ? '' : `; ${o.character.solverIterations} PGS iterations`) +
     (o.character.selfContacts === false ? '; no contacts between the body\'s own links' : '') +
     (o.character.dampingInMass === undefined ? '' : o.character.dampingInMass ? '; Kd in the mass (armature h·Kd)' : "; Kd as MuJoCo's joint damping");
-  const lineage = o.lineage > 0 ? `Gaussian offsets follow their lineage, ρ = ${o.lineage}` : "Gaussian offsets drawn afresh each frame, ρ = 0 (the paper's SAMCON baseline)";
+  const lineage = (o.lineage > 0 ? `Gaussian offsets follow their lineage, ρ = ${o.lineage}` : "Gaussian offsets drawn afresh each frame, ρ = 0 (the paper's SAMCON baseline)") +
+    (o.window > 1 ? `, held over sampling windows of ${o.window} frames (the saved states chosen at a window's end)` : '');
   const floor = o.floor === 'contact' ? 'floor where the feet rest (median lowest point over the contact frames)' : "floor at the clip's lowest point";
   const smooth = o.smooth === 'off' ? '' : ` Inputs cleaned before tracking (--smooth ${o.smooth}: ${o.smooth === 'auto' ? `when their joints jitter over ${SHAKY_JITTER} mm/frame², ` : ''}median ±${1000 * SMOOTH_DEFAULT.medianSeconds} ms, low-pass σ ${1000 * SMOOTH_DEFAULT.sigmaSeconds} ms).`;
-  return `Mode ${o.mode}; ${floor}; ${lineage}.${smooth} Character: Table 1 gains × ${o.character.gainScale ?? 1}${steps}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
+  return `Mode ${o.mode}; ${floor}; ${lineage}.${smooth} Character: Table 1 gains × ${o.character.gainScale ?? 1}${o.character.forceScale === undefined ? '' : `, force limits × ${o.character.forceScale}`}${steps}; ${pd}; cost weights ${names.map((k) => `${k} ${o.weights[k]}`).join(', ')}${isDefault ? ' (the defaults)' : ''}.`;
 }
 
 function failureLine(o: Options): string {

@@ -132,10 +132,13 @@ test('a dropped BVH loads and shows its frame count; a corrupt one shows an erro
   await expect(page.locator('#motion-name')).toHaveText('01_01.bvh');
   await expect(page.locator('#motion-frames')).toHaveText(frames!);
 
-  // Not a motion at all.
-  await dropFile(page, 'notes.txt', 'hello');
+  // Not a motion at all: an extension the app does not read, and a .txt (read as DeepMimic) that is not one.
+  await dropFile(page, 'notes.pdf', 'hello');
   await expect(page.locator('#messages li')).toHaveCount(2);
-  await expect(page.locator('#messages li').nth(1)).toContainText('.npz, .json or .bvh');
+  await expect(page.locator('#messages li').nth(1)).toContainText('.npz, .json, .bvh or .txt (DeepMimic)');
+  await dropFile(page, 'notes.txt', 'hello');
+  await expect(page.locator('#messages li')).toHaveCount(3);
+  await expect(page.locator('#messages li').nth(2)).toContainText('notes.txt: json: expected a DeepMimic motion: valid JSON');
   await expect(page.locator('#motion-name')).toHaveText('01_01.bvh');
   expect(problems).toEqual([]);
 });

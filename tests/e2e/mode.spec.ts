@@ -18,10 +18,10 @@ test('paper mode: = CLI hash with --mode paper, differs from robust, restored fr
   await expect(page.locator('#motion-name')).toHaveText('demo', { timeout: 20_000 });
   await expect(page.locator('#track-mode')).toHaveValue('robust'); // the default, as in the CLI
   await expect(page.locator('#track-saved')).toHaveValue('400');
-  await expect(page.locator('#track-mode')).toHaveAttribute('title', /^robust \(Table 1 gains × 2, 1 MuJoCo step per control step, Kd in the joints' mass, PGS 5 iterations, 400 saved states, .*only a fall fails a frame\)$/);
+  await expect(page.locator('#track-mode')).toHaveAttribute('title', /^robust \(Table 1 gains × 2, force limits × 2, 1 MuJoCo step per control step, Kd in the joints' mass, PGS 5 iterations, 400 saved states, .*only a fall fails a frame\)$/);
   await page.selectOption('#track-mode', 'paper');
   await expect(page.locator('#track-saved')).toHaveValue('20');
-  await expect(page.locator('#track-mode')).toHaveAttribute('title', /^paper \(Table 1 gains × 1, 2 MuJoCo steps per control step, Kd as joint damping, PGS 10 iterations, 20 saved states, .*a frame fails at a fall or above cost [\d.]+\)$/);
+  await expect(page.locator('#track-mode')).toHaveAttribute('title', /^paper \(Table 1 gains × 1, force limits × 1, 2 MuJoCo steps per control step, Kd as joint damping, PGS 10 iterations, 20 saved states, .*a frame fails at a fall or above cost [\d.]+\)$/);
   await fillTrackForm(page, settings);
   await page.click('#track-start');
   await expectResultHash(page, expected);

@@ -113,13 +113,13 @@ describe('output names', () => {
 });
 
 describe('run key', () => {
-  it('of a robust-mode batch holds its weights, no cost bound (null) and its gains (in the MJCF sha256); a paper one the key earlier sidecars have', async () => {
+  it('of a robust-mode batch holds its weights, no cost bound (null), its gains (in the MJCF sha256) and its force limits\' scale; a paper one the key earlier sidecars have', async () => {
     const core = await loadCoreNode();
     const keyOf = async (mode: string): Promise<RunKey> => {
       const t = trackSettings({ samples: '1000', seed: '3', mode }, 1);
       const ch = core.buildCharacter(undefined, t.control.options);
       try {
-        return await runKey(core, t.settings, ch.mjcf, null, false, t.control.weights);
+        return await runKey(core, t.settings, ch.mjcf, null, false, t.control.weights, t.control.options);
       } finally {
         ch.free();
       }
@@ -128,6 +128,8 @@ describe('run key', () => {
     const robust = await keyOf('robust');
     expect(paper.settings).toMatchObject({ saved: 20, costBound: 25, weights: DEFAULT_WEIGHTS });
     expect(robust.settings).toMatchObject({ saved: 400, costBound: null, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE } });
+    expect(robust.settings.forceScale).toBe(2);
+    expect(Object.keys(JSON.parse(JSON.stringify(paper)).settings)).not.toContain('forceScale');
     expect(JSON.parse(JSON.stringify(robust))).toEqual(robust);
     expect(robust.engine.characterSha256).not.toBe(paper.engine.characterSha256);
     expect({ ...robust.engine, characterSha256: null }).toEqual({ ...paper.engine, characterSha256: null });

@@ -91,6 +91,23 @@ describe('character (wasm)', () => {
     }
   });
 
+  it('takes a force scale as an option: every Table 1 force limit (the PD clamp) times it, the gains and the MJCF as they were', () => {
+    const d = core.buildCharacter(undefined, { gainScale: 2 });
+    const c = core.buildCharacter(undefined, { gainScale: 2, forceScale: 1.5 });
+    try {
+      expect(c.mjcf).toBe(d.mjcf);
+      for (const [j, k] of d.description.joints.map((x, i) => [x, c.description.joints[i]] as const)) {
+        expect(k).toMatchObject({ name: j.name, kp: j.kp, kd: j.kd, force_limit: 1.5 * j.force_limit });
+      }
+      // Table 1's ankle: 100
+      expect(c.description.joints.find((j) => j.name === 'left_ankle')?.force_limit).toBe(150);
+      for (const forceScale of [0, -1, 11, Number.NaN]) expect(() => core.buildCharacter(undefined, { forceScale })).toThrow(/force_scale in \(0, 10\]/);
+    } finally {
+      c.free();
+      d.free();
+    }
+  });
+
   it('takes Kd in the mass as an option: armature 0.05 + h·Kd, no joint damping', () => {
     const d = core.buildCharacter(undefined, { gainScale: 2 });
     const c = core.buildCharacter(undefined, { gainScale: 2, dampingInMass: true });

@@ -123,7 +123,7 @@ describe('eval options', () => {
 
   it("the character and retry flags override the mode's: Kd in the mass either way, PGS iterations, rollback and retries, with their ranges", () => {
     const robust = parseOptions(['--lift-leg']);
-    expect(robust.character).toMatchObject({ gainScale: 2, dampingInMass: true, solverIterations: 5 });
+    expect(robust.character).toMatchObject({ gainScale: 2, forceScale: 2, dampingInMass: true, solverIterations: 5 });
     expect(robust).toMatchObject({ rollback: 5, retries: 2 });
     expect(parseOptions(['--lift-leg', '--no-damping-in-mass', '--solver-iterations', '10']).character).toMatchObject({ dampingInMass: false, solverIterations: 10 });
     expect(parseOptions(['--lift-leg', '--mode', 'paper']).character.dampingInMass).toBeUndefined();
@@ -215,7 +215,9 @@ describe('eval options', () => {
     expect(o.character).toEqual({ substeps: 2, gainScale: 2 });
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
     expect(o.command).toBe('npm run eval -- --lift-leg --mode paper --gain-scale 2 --weights root=5, com=200,balance=5000');
-    expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2, dampingInMass: true, solverIterations: 5 });
+    expect(parseOptions(['--mode', 'paper', '--force-scale', '1.5']).character).toEqual({ substeps: 2, forceScale: 1.5 });
+    expect(() => parseOptions(['--force-scale', '0'])).toThrow(/--force-scale/);
+    expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2, forceScale: 2, dampingInMass: true, solverIterations: 5 });
     expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/unknown option '--no-target-velocity=1'/);
   });
 

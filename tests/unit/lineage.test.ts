@@ -1,6 +1,7 @@
 // Offsets that follow their lineage (TrackSettings.lineage, docs/tracking.md):
 // the distribution's formula, what the tracker hands it, determinism over
-// worker counts, the smoother output it is for, and the settings it refuses.
+// worker counts, the smoother output it is for, and the settings it refuses;
+// and offsets held over sampling windows (TrackSettings.window).
 import { execFile } from 'node:child_process';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -16,7 +17,7 @@ import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { makeReference, type TrackingReference } from '../../web/src/tracking/reference';
 import {
   DEFAULT_LINEAGE,
-  DEFAULT_STD, DEFAULT_WEIGHTS, distributionSampler, gaussianAroundReference, resultHash, track,
+  DEFAULT_STD, DEFAULT_WEIGHTS, distributionSampler, gaussianAroundReference, MAX_WINDOW, resultHash, track,
   type FrameSampler, type PhysicalMotion, type TrackSettings,
 } from '../../web/src/tracking/tracker';
 import { parseLineage, trackSettings } from '../../web/src/cli/track';
@@ -157,5 +158,93 @@ describe('lineage: mocon track --lineage', () => {
     await expect(run('node', [cli, 'track', demo, '--out', refused, '--samples', '40', '--saved', '4', '--frames', '0:3', '--workers', '1', '--quiet', '--prior', prior, '--lineage', '0.9']))
       .rejects.toMatchObject({ code: 1, stderr: expect.stringMatching(/--lineage 0\.9: applies to Gaussian sampling, not to the prior .*: add --no-prior/) });
     expect(() => readFileSync(refused)).toThrow(/ENOENT/);
+  });
+});
+
+// Sampling windows (TrackSettings.window): offsets drawn at a window's first
+// frame and held over it, every sample going on from its own end state inside
+// it, the saved states chosen at its end; a rollback starts a fresh window.
+const windowed = { samples: 48, saved: 6, seed: 4, first: 0, last: 9, lineage: 0.9 };
+// inside a window all samples (doubled per retry) are start states
+const windowInit = { type: 'init', joints: null, options: {}, maxStarts: 4 * windowed.samples, maxKeep: 4 * windowed.samples, weights: DEFAULT_WEIGHTS } as const;
+
+interface Call { frame: number; starts: number; keep: number; samples: number; mean: Float64Array; std: Float64Array; offsets: Float64Array[] }
+
+/** Tracks with `settings` on `workers` workers, recording what each frame asked the pool for and the offsets it got back. */
+async function traced(workers: number, settings: Partial<TrackSettings>) {
+  const pool = await SamplerPool.create(workers, spawnNodeWorker, windowInit);
+  const calls: Call[] = [];
+  const runFrame = pool.runFrame.bind(pool);
+  pool.runFrame = async (frame, ranges) => {
+    const results = await runFrame(frame, ranges);
+    const offsets = results.flatMap((r) => Array.from({ length: r.records.length / pool.recordSize }, (_, i) =>
+      r.records.slice(i * pool.recordSize + RECORD.offset, i * pool.recordSize + RECORD.offset + TARGET_DOF)));
+    calls.push({ frame: frame.frame, starts: frame.starts, keep: frame.keep, samples: ranges.reduce((s, [, n]) => s + n, 0), mean: frame.mean, std: frame.std, offsets });
+    return results;
+  };
+  try {
+    const result = await track(ref, pool, settings);
+    return { result, calls, hash: await resultHash(result) };
+  } finally {
+    pool.close();
+  }
+}
+
+const zero = (a: Float64Array): boolean => a.every((x) => x === 0);
+const rowOf = (a: Float64Array, i: number): number[] => Array.from(a.subarray(i * TARGET_DOF, (i + 1) * TARGET_DOF));
+
+describe('sampling windows', () => {
+  it('draws offsets at a window\'s first frame and holds them over it; the saved states are chosen at its end', async () => {
+    const { calls, result } = await traced(1, { ...windowed, window: 3 });
+    expect(result.frames).toBe(10);
+    expect(calls.map((c) => c.frame)).toEqual([1, 2, 3, 4, 5, 6, 7, 8, 9]);
+    for (const [i, c] of calls.entries()) {
+      const first = i % 3 === 0;
+      expect(zero(c.std)).toBe(!first);
+      expect(c.samples).toBe(windowed.samples);
+      // a window's first frame: from the K saved states (the run's first frame: its one start state), K kept
+      // inside: every end state of the frame before goes on, once, and all are kept
+      expect(c.starts).toBe(first ? (i === 0 ? 1 : windowed.saved) : windowed.samples);
+      expect(c.keep).toBe(first ? windowed.saved : windowed.samples);
+      if (first) continue;
+      // each held offset is one the frame before made, and its sample ran with it unchanged
+      const before = new Set(calls[i - 1].offsets.map((o) => Array.from(o).join()));
+      for (let s = 0; s < c.starts; s++) expect(before.has(rowOf(c.mean, s).join())).toBe(true);
+      expect(c.offsets.length).toBe(windowed.samples);
+      const means = new Set(Array.from({ length: c.starts }, (_, s) => rowOf(c.mean, s).join()));
+      for (const o of c.offsets) expect(means.has(Array.from(o).join())).toBe(true);
+    }
+  });
+
+  it('gives the same bits on 1 and 2 workers, and another result than choosing every frame', async () => {
+    const one = await traced(1, { ...windowed, window: 3 });
+    expect((await traced(2, { ...windowed, window: 3 })).hash).toBe(one.hash);
+    expect((await traced(1, windowed)).hash).not.toBe(one.hash);
+  });
+
+  it('starts a fresh window where a rollback lands: a failure is not replayed with the offsets held from before', async () => {
+    // a cost bound this low fails frames early: rollbacks of 2 frames, 1 retry each
+    const { result, calls } = await traced(1, { ...windowed, last: 20, costBound: 0.5, rollback: 2, retries: 1, window: 3 });
+    expect(result.stats.retries).toBeGreaterThan(0);
+    // the frame sampled right after each rollback (its number is not one more than the call's before) draws fresh offsets
+    const landings = calls.filter((c, i) => i > 0 && c.frame !== calls[i - 1].frame + 1);
+    expect(landings.length).toBe(result.stats.retries);
+    for (const c of landings) {
+      expect(zero(c.std)).toBe(false);
+      // twice the samples on a retry
+      expect(c.samples).toBe(2 * windowed.samples);
+    }
+  });
+
+  it('refuses a window that is not a whole number of frames from 1 to MAX_WINDOW, and one beside a prior or another method', async () => {
+    const pool = await SamplerPool.create(1, spawnNodeWorker, windowInit);
+    try {
+      for (const window of [0, 2.5, MAX_WINDOW + 1, Number.NaN]) {
+        await expect(track(ref, pool, { ...windowed, window })).rejects.toThrow(/window: a whole number of frames from 1/);
+      }
+      await expect(track(ref, pool, { ...windowed, lineage: 0, window: 3 }, { distribution: gaussianAroundReference(DEFAULT_STD) })).rejects.toThrow(/window 3: applies to the tracker's own Gaussian sampling/);
+    } finally {
+      pool.close();
+    }
   });
 });

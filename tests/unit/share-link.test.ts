@@ -27,6 +27,11 @@ describe('share link', () => {
     }
     const clip: ShareState = { ...state(), source: { kind: 'clip', name: 'walk.bvh', bytes: new TextEncoder().encode('HIERARCHY…') } };
     expect(decodeShare(encodeShare(clip), false)).toEqual(clip);
+    // a DeepMimic clip (.txt) travels too; another extension names the field
+    const txt: ShareState = { ...clip, source: { kind: 'clip', name: 'humanoid3d_walk.txt', bytes: new TextEncoder().encode('{"Loop": "wrap", "Frames": []}') } };
+    expect(decodeShare(encodeShare(txt), false)).toEqual(txt);
+    const exe: ShareState = { ...clip, source: { kind: 'clip', name: 'walk.exe', bytes: new Uint8Array([1]) } };
+    expect(() => decodeShare(encodeShare(exe), false)).toThrow(/name: a file name ending in \.npz, \.json, \.bvh, \.txt expected, got 'walk\.exe'/);
   });
 
   it('a new link writes every setting that has a default, so it means the same whatever the defaults become', () => {

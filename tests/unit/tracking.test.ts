@@ -289,11 +289,11 @@ describe('mocon track (CLI)', () => {
     await expect(run('node', [cli, 'track', join(dir, 'missing.bvh'), '--out', join(dir, 'x.npz')])).rejects.toMatchObject({ stderr: expect.stringMatching(/cannot read .*missing\.bvh/) });
   });
 
-  it('--mode robust, the default: 400 saved states unless --saved is given, only falls fail a frame, Table 1 gains × 2 and weights B', () => {
+  it('--mode robust, the default: 400 saved states unless --saved is given, only falls fail a frame, Table 1 gains and force limits × 2 and weights B', () => {
     const robust = trackSettings({ samples: '1000', seed: '1', mode: 'robust' }, 1);
     expect(robust.mode).toBe('robust');
     expect(robust.settings).toMatchObject({ samples: 1000, saved: 400, costBound: Infinity });
-    expect(robust.control).toEqual({ options: { gainScale: 2, dampingInMass: true, solverIterations: 5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE } });
+    expect(robust.control).toEqual({ options: { gainScale: 2, forceScale: 2, dampingInMass: true, solverIterations: 5 }, weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE } });
     expect(trackSettings({ samples: '1000', seed: '1', saved: '50', mode: 'robust' }, 1).settings.saved).toBe(50);
     expect(trackSettings({ samples: '1000', seed: '1' }, 1).mode).toBe('robust');
     const paper = trackSettings({ samples: '1000', seed: '1', mode: 'paper' }, 1);
@@ -314,8 +314,8 @@ describe('mocon track (CLI)', () => {
     const hash = (stderr: string): string => /result hash ([0-9a-f]{64})/.exec(stderr)![1];
     const paper = (await run('node', args('paper'))).stderr;
     const robust = (await run('node', args('robust'))).stderr;
-    expect(paper).toMatch(/^mode: paper \(Table 1 gains × 1, 2 MuJoCo steps per control step, Kd as joint damping, PGS 10 iterations, 4 saved states, cost weights pose 2 root 30 effector 20 balance 50 CoM 20, a frame fails at a fall or above cost 25\)$/m);
-    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, 1 MuJoCo step per control step, Kd in the joints' mass, PGS 5 iterations, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200 stance 20000, only a fall fails a frame\)$/m);
+    expect(paper).toMatch(/^mode: paper \(Table 1 gains × 1, force limits × 1, 2 MuJoCo steps per control step, Kd as joint damping, PGS 10 iterations, 4 saved states, cost weights pose 2 root 30 effector 20 balance 50 CoM 20, a frame fails at a fall or above cost 25\)$/m);
+    expect(robust).toMatch(/^mode: robust \(Table 1 gains × 2, force limits × 2, 1 MuJoCo step per control step, Kd in the joints' mass, PGS 5 iterations, 4 saved states, cost weights pose 2 root 5 effector 20 balance 5000 CoM 200 stance 20000, only a fall fails a frame\)$/m);
     expect(hash(robust)).not.toBe(hash(paper));
   });
 

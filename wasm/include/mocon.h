@@ -117,6 +117,7 @@ enum {
   MC_OPT_SOLVER_ITERATIONS,  // PGS iterations per MuJoCo step, 1..1000, default 10 (Table 2)
   MC_OPT_SELF_CONTACTS,      // 1: the body's links collide with each other too (default), 0: only with the world's geoms
   MC_OPT_DAMPING_IN_MASS,    // with implicit damping, 1: h*Kd is joint armature (the solve sees it, one factorisation a step), 0: MuJoCo joint damping (default)
+  MC_OPT_FORCE_SCALE,        // multiplies every force limit of Table 1, default 1 (see docs/character.md)
   MC_OPT_COUNT
 };
 void mc_character_default_options(double* out);

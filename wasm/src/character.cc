@@ -387,9 +387,9 @@ std::unique_ptr<Character> build_character(const Skeleton& skeleton, const Chara
   }
   if (!(options.total_mass > 0) || !(options.friction >= 0) || !(options.rolling_friction >= 0) ||
       options.substeps < 1 || options.substeps > 16 || !(options.gain_scale > 0 && options.gain_scale <= 10) ||
-      options.solver_iterations < 1 || options.solver_iterations > 1000 || !(options.solver_tolerance >= 0)) {
+      !(options.force_scale > 0 && options.force_scale <= 10) || options.solver_iterations < 1 || options.solver_iterations > 1000 || !(options.solver_tolerance >= 0)) {
     *error = "character options: total_mass > 0, friction >= 0, rolling_friction >= 0, substeps 1..16, "
-             "gain_scale in (0, 10], solver_iterations 1..1000, solver_tolerance >= 0 expected";
+             "gain_scale in (0, 10], force_scale in (0, 10], solver_iterations 1..1000, solver_tolerance >= 0 expected";
     return nullptr;
   }
   auto ch = std::make_unique<Character>();
@@ -433,7 +433,7 @@ std::unique_ptr<Character> build_character(const Skeleton& skeleton, const Chara
     const int jnt = mj_name2id(ch->model, mjOBJ_JOINT, kSmplNames[l->smpl]);
     PdJoint& p = ch->pd[i];
     const double g = options.gain_scale;
-    p = PdJoint{l->smpl, ch->model->jnt_qposadr[jnt], ch->model->jnt_dofadr[jnt], l->kp * g, l->kd * g, l->limit, {}, {}};
+    p = PdJoint{l->smpl, ch->model->jnt_qposadr[jnt], ch->model->jnt_dofadr[jnt], l->kp * g, l->kd * g, l->limit * options.force_scale, {}, {}};
     for (int k = 0; k < 3; k++) {
       p.lower[k] = l->bounds[2 * k];
       p.upper[k] = l->bounds[2 * k + 1];

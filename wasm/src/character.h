@@ -34,6 +34,7 @@ struct CharacterOptions {
   double solver_tolerance = 1e-8; // PGS stops early below this improvement (MuJoCo's default)
   bool self_contacts = true;      // false: the body's geoms touch only the world's (floor, scene)
   bool damping_in_mass = false;   // implicit Kd as armature h*Kd instead of MuJoCo's joint damping (docs/character.md)
+  double force_scale = 1.0;       // multiplies Table 1's force limits (the PD torque's clamp)
   std::shared_ptr<const Scene> scene;  // world geoms; none: the flat ground plane at z = 0
 };
 

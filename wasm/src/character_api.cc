@@ -24,6 +24,7 @@ mocon::CharacterOptions options_from(const double* o) {
   opt.solver_iterations = std::isfinite(o[MC_OPT_SOLVER_ITERATIONS]) ? (int)o[MC_OPT_SOLVER_ITERATIONS] : 0;
   opt.self_contacts = o[MC_OPT_SELF_CONTACTS] != 0;
   opt.damping_in_mass = o[MC_OPT_DAMPING_IN_MASS] != 0;
+  opt.force_scale = o[MC_OPT_FORCE_SCALE];
   return opt;
 }
 
@@ -43,6 +44,7 @@ void mc_character_default_options(double* out) {
   out[MC_OPT_SOLVER_ITERATIONS] = d.solver_iterations;
   out[MC_OPT_SELF_CONTACTS] = d.self_contacts ? 1 : 0;
   out[MC_OPT_DAMPING_IN_MASS] = d.damping_in_mass ? 1 : 0;
+  out[MC_OPT_FORCE_SCALE] = d.force_scale;
 }
 
 }  // extern "C"

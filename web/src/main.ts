@@ -151,7 +151,7 @@ function onDemoMessage(ev: MessageEvent<DemoMessage>): void {
       $('engine-model').textContent = msg.model;
       const caption = $('demo-caption');
       caption.textContent =
-        `PD gains ×${msg.gainScale} for this idle demo; tracking uses the paper's Table 1 gains (mode "paper") or ×2 (mode "robust"). ` +
+        `PD gains ×${msg.gainScale} for this idle demo; tracking uses the paper's Table 1 gains (mode "paper") or ×2, with force limits ×2 (mode "robust"). ` +
         `Restarts every ${msg.resetPeriod} s of simulated time.`;
       caption.hidden = false;
       pelvis = Math.max(0, msg.description.bodies.findIndex((b) => b.parent === 0));

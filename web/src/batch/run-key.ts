@@ -2,7 +2,7 @@
 // cost weights, sampling distribution, scene, refinement and engine), so a
 // result is reused only by a run that would make the same bits. The batch's
 // sidecars and the evaluation's run cache both key on it (job-key.ts hashes it).
-import type { Core, CostWeights } from '../engine/core';
+import type { CharacterOptions, Core, CostWeights } from '../engine/core';
 import { TABLE4_STAGES } from '../refine/index';
 import type { SceneInput } from '../scene/index';
 import { DEFAULT_SETTINGS, DEFAULT_STD, DEFAULT_WEIGHTS, type TrackSettings } from '../tracking/tracker';
@@ -12,6 +12,7 @@ import { wasmSha256 } from './job-key';
 
 export async function runKey(
   core: Core, settings: Partial<TrackSettings>, mjcf: string, scene: SceneInput | null = null, refine = false, weights: CostWeights = DEFAULT_WEIGHTS,
+  options: CharacterOptions = {},
 ): Promise<RunKey> {
   const s = { ...DEFAULT_SETTINGS, ...settings };
   return {
@@ -22,6 +23,8 @@ export async function runKey(
       stopAtFall: s.stopAtFall || undefined,
       // offsets drawn afresh (lineage 0): no key (earlier sidecars stay complete)
       lineage: s.lineage || undefined,
+      // one frame per sampling window, the rule before windows: no key (earlier sidecars stay complete)
+      window: s.window === 1 ? undefined : s.window,
       // the floor at the lowest point, the rule before 'contact': no key (earlier sidecars stay complete)
       floor: s.floor === 'lowest' ? undefined : s.floor,
       weights, distribution: { kind: 'gaussian-around-reference', std: DEFAULT_STD },
@@ -29,6 +32,9 @@ export async function runKey(
       scene: scene ? { name: scene.name, sha256: sha256Hex(new Uint8Array(scene.description.buffer, scene.description.byteOffset, scene.description.byteLength)) } : undefined,
       // refined first: the Table 4 stages; not refined: no key (earlier sidecars stay complete)
       refine: refine ? { stages: TABLE4_STAGES } : undefined,
+      // the character's options are in its MJCF (characterSha256) but for the force limits, which only the PD clamp
+      // reads: their scale; Table 1's: no key (earlier sidecars stay complete)
+      forceScale: (options.forceScale ?? 1) === 1 ? undefined : options.forceScale,
     },
     engine: {
       version: core.version(),

@@ -80,7 +80,7 @@ export async function runBatch(manifestArg: string, o: BatchOptions, log: (s: st
   // the mode's gains are in the character's MJCF, so its sha256 in the key covers them
   const character = core.buildCharacter(undefined, control.options);
   const sim = character.simulate();
-  const key = await runKey(core, settings, character.mjcf, scene, o.refine === true, control.weights);
+  const key = await runKey(core, settings, character.mjcf, scene, o.refine === true, control.weights, control.options);
   // how the inputs are read (the BVH rules changed: up axis from the motion, T-pose frames trimmed)
   key.settings.read = readKey(o);
   const summary: BatchSummary = { shard, items: mine.length, tracked: 0, skipped: 0, failed: 0, stopped: null };

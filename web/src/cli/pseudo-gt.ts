@@ -21,6 +21,7 @@ import {
 import { SamplerPool } from '../tracking/pool';
 import { spawnNodeWorker } from '../tracking/pool-node';
 import { DEFAULT_WEIGHTS } from '../tracking/tracker';
+import { READ_EXTENSIONS } from '../motion/types';
 import { parseFrames } from './track';
 import { intIn, numberIn } from '../fields';
 
@@ -49,7 +50,7 @@ export function pseudoGtSettings(o: PseudoGtOptions): { settings: PseudoGtSettin
   };
 }
 
-const MOTION_EXTENSIONS = ['.npz', '.json', '.bvh'];
+const MOTION_EXTENSIONS: readonly string[] = READ_EXTENSIONS.map((e) => `.${e}`);
 
 /**
  * The clips of the arguments: motion files (named relative to the current

@@ -60,4 +60,4 @@ export interface CoreExports {
 }
 
 /** FNV-1a of mc_contract()'s text for these constants: what mc_contract_hash() of a core built from the same header returns. */
-export const CONTRACT_HASH = 0x666e5358;
+export const CONTRACT_HASH = 0x0e5cc4e1;

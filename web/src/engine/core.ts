@@ -69,6 +69,8 @@ export interface CharacterOptions {
   selfContacts?: boolean;
   /** with implicit damping, h·Kd as joint armature (inside the contact solve, one factorisation a step) instead of MuJoCo's joint damping (default false) */
   dampingInMass?: boolean;
+  /** multiplies Table 1's force limits (the PD torque's clamp), default 1 */
+  forceScale?: number;
 }
 const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
   totalMass: MC.OPT_TOTAL_MASS,
@@ -81,6 +83,7 @@ const OPTION_INDEX: Record<keyof CharacterOptions, number> = {
   solverIterations: MC.OPT_SOLVER_ITERATIONS,
   selfContacts: MC.OPT_SELF_CONTACTS,
   dampingInMass: MC.OPT_DAMPING_IN_MASS,
+  forceScale: MC.OPT_FORCE_SCALE,
 };
 
 /**

@@ -222,5 +222,6 @@ export function isDeepMimicJson(doc: unknown): boolean {
 /** Reads DeepMimic motion text (.txt) into a ReferenceMotion retargeted to SMPL-24. */
 export function readDeepMimic(text: string, file: string, options: BvhReadOptions = {}): ReferenceMotion {
   if (text.length > DEEPMIMIC_LIMITS.maxChars) throw new MotionFormatError(file, '(file size)', `a DeepMimic text of at most ${DEEPMIMIC_LIMITS.maxChars} characters`, `got ${text.length}`);
-  return deepMimicFromJson(parseJsonDocument(text, file), file, options);
+  // a .txt that is not JSON says what a .txt is read as
+  return deepMimicFromJson(parseJsonDocument(text, file, 'a DeepMimic motion: valid JSON {"Loop": …, "Frames": […]}'), file, options);
 }

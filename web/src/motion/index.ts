@@ -7,7 +7,7 @@ import { deepMimicFromJson, isDeepMimicJson, readDeepMimic } from './deepmimic';
 import { MotionFormatError } from './errors';
 import { motionFromJson, parseJsonDocument, writeMotionJson } from './json';
 import { readNpz, writeNpz, type NpzWriteOptions } from './npz';
-import type { MotionFormat, ReferenceMotion } from './types';
+import { READ_EXTENSIONS, type MotionFormat, type ReferenceMotion } from './types';
 
 export * from './types';
 export { MotionFormatError } from './errors';
@@ -24,8 +24,6 @@ export function formatOf(file: string): MotionFormat {
   throw new MotionFormatError(file, '(file name)', 'an extension .npz, .json or .bvh', ext ? `got .${ext}` : 'no extension');
 }
 
-/** Extensions readMotion reads: the written formats and DeepMimic's .txt. */
-export const READ_EXTENSIONS = ['npz', 'json', 'bvh', 'txt'] as const;
 
 function readFormatOf(file: string): (typeof READ_EXTENSIONS)[number] {
   const ext = extensionOf(file);

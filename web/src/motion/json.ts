@@ -56,8 +56,8 @@ function rows(file: string, field: string, value: unknown, frames: number, width
  * read as the strings "NaN" / "Infinity", so that the reader's check of each
  * value names the field that holds one instead of failing on the whole text.
  */
-export function parseJsonDocument(text: string, file: string): unknown {
-  if (text.trim() === '') throw new MotionFormatError(file, 'json', 'valid JSON', 'the file is empty');
+export function parseJsonDocument(text: string, file: string, expected = 'valid JSON'): unknown {
+  if (text.trim() === '') throw new MotionFormatError(file, 'json', expected, 'the file is empty');
   try {
     return JSON.parse(text);
   } catch (e) {
@@ -65,7 +65,7 @@ export function parseJsonDocument(text: string, file: string): unknown {
     if (tolerant !== text) {
       try { return JSON.parse(tolerant); } catch { /* the original error says more */ }
     }
-    throw new MotionFormatError(file, 'json', 'valid JSON', (e as Error).message);
+    throw new MotionFormatError(file, 'json', expected, (e as Error).message);
   }
 }
 

@@ -86,3 +86,6 @@ export const UNIT_METRES: Record<LengthUnit, number> = {
  * (tracking/reference.ts centreOfMassOf) for motions that must balance that body.
  */
 export type CentreOfMass = (pose: Float64Array, trans: readonly [number, number, number]) => [number, number, number];
+
+/** Extensions readMotion reads: the formats we write and DeepMimic's .txt (here, not in index.ts, so the page's file picker takes them without the parsers). */
+export const READ_EXTENSIONS = ['npz', 'json', 'bvh', 'txt'] as const;

@@ -15,7 +15,8 @@
 // docs/experiments/2026-12-20-cheaper-steps.md), Kd in the joints' mass
 // and PGS 5 iterations (one factorisation a step instead of two, the feet
 // no deeper than 2.4 mm instead of 14.6, the same successes measured,
-// docs/experiments/2026-12-25-kd-in-the-mass.md). It departs from Table 1, Table 2 and the paper's 20 saved
+// docs/experiments/2026-12-25-kd-in-the-mass.md), and Table 1's force limits × 2 (the
+// jumps' take-offs, docs/experiments/2026-12-25-windows-and-force-limits.md). It departs from Table 1, Table 2 and the paper's 20 saved
 // states, which the paper allows for (Sec. 2: more samples and saved samples
 // improve the success rate); every run says which mode made it.
 import type { CharacterOptions, CostWeights } from '../engine/core';
@@ -28,6 +29,8 @@ export const DEFAULT_MODE: ModeName = 'robust';
 export interface ControlMode {
   /** saved states K when the run does not set its own */
   saved: number;
+  /** frames per sampling window when the run does not set its own (TrackSettings.window) */
+  window: number;
   /** a frame fails above this cost (Infinity: only a fall fails a frame) */
   costBound: number;
   /** the tracking character's options (docs/character.md) */
@@ -40,13 +43,16 @@ export const ROBUST_STANCE = 20_000;
 
 export const MODES: Readonly<Record<ModeName, ControlMode>> = {
   // Table 2's two MuJoCo steps of 1/480 s per control step (the engine's default is one of 1/240 s)
-  paper: { saved: DEFAULT_SETTINGS.saved, costBound: DEFAULT_SETTINGS.costBound, options: { substeps: 2 }, weights: DEFAULT_WEIGHTS },
+  paper: { saved: DEFAULT_SETTINGS.saved, window: DEFAULT_SETTINGS.window, costBound: DEFAULT_SETTINGS.costBound, options: { substeps: 2 }, weights: DEFAULT_WEIGHTS },
   robust: {
     saved: 400,
+    window: 1,
     // the weights put costs on a larger scale (the CoM term alone is 25 at 0.35 m), so the bound of 25 would fail
     // frames that stand; off, as measured
     costBound: Infinity,
-    options: { gainScale: 2, dampingInMass: true, solverIterations: 5 },
+    // force limits × 2: with Table 1's, the ankles (100 N m) sat at their limit through the take-offs of
+    // CMU 01_01's jumps and the jumps fell short (docs/experiments/2026-12-25-windows-and-force-limits.md)
+    options: { gainScale: 2, forceScale: 2, dampingInMass: true, solverIterations: 5 },
     // weights B, and the stance-foot term: on the suite's training windows it took foot sliding on the
     // tracked windows from 0.18 to 0.10 without a lost run (docs/experiments/2026-12-20-stance-term.md)
     weights: { ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000, stance: ROBUST_STANCE },
@@ -76,7 +82,7 @@ export function underMode(
   mode: ModeName, settings: Partial<TrackSettings>,
 ): { settings: Partial<TrackSettings> } & ModeControl {
   const m = MODES[mode];
-  return { settings: { costBound: m.costBound, ...settings, saved: settings.saved ?? m.saved }, options: m.options, weights: m.weights };
+  return { settings: { costBound: m.costBound, ...settings, saved: settings.saved ?? m.saved, window: settings.window ?? m.window }, options: m.options, weights: m.weights };
 }
 
 /** How a character with options `o` steps, in words (the engine's defaults where `o` is silent). */
@@ -91,12 +97,12 @@ export function modeSummary(mode: ModeName, saved: number): string {
   const m = MODES[mode];
   const w = m.weights;
   const fails = Number.isFinite(m.costBound) ? `a frame fails at a fall or above cost ${m.costBound}` : 'only a fall fails a frame';
-  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, ${steppingSummary(m.options)}, ${saved} saved states, ` +
+  return `${mode} (Table 1 gains × ${m.options.gainScale ?? 1}, force limits × ${m.options.forceScale ?? 1}, ${steppingSummary(m.options)}, ${saved} saved states, ` +
     `cost weights pose ${w.pose} root ${w.root} effector ${w.effector} balance ${w.balance} CoM ${w.com}${w.stance ? ` stance ${w.stance}` : ''}, ${fails})`;
 }
 
 /** What a run that fell in `mode` could try next (the CLI's and the app's summary); empty when there is nothing to suggest. */
 export function fallHint(mode: ModeName, fellAt: number | null): string {
   if (fellAt === null || mode === 'robust') return '';
-  return 'the robust mode (400 saved states, gains × 2, a balance-weighted cost) tracked the demo\'s first 10 s without a fall in 10 of 10 seeds';
+  return 'the robust mode (400 saved states, gains and force limits × 2, a balance-weighted cost) tracked the demo\'s first 10 s without a fall in 10 of 10 seeds';
 }

@@ -58,8 +58,10 @@ export async function trackMotion(
     if (s.first >= reference.frames - 1) {
       throw new Error(`frames: the motion has ${reference.frames} frames at 30 Hz, cannot start at ${s.first}`);
     }
+    // inside a sampling window every sample of the frame (doubled per retry) goes on: all are start states
+    const starts = s.window > 1 ? s.samples * 2 ** s.retries : s.saved;
     const pool = await SamplerPool.create(workers, spawn, {
-      type: 'init', joints, options: hooks.options ?? {}, maxStarts: s.saved, maxKeep: s.saved, weights: hooks.weights ?? DEFAULT_WEIGHTS,
+      type: 'init', joints, options: hooks.options ?? {}, maxStarts: starts, maxKeep: starts, weights: hooks.weights ?? DEFAULT_WEIGHTS,
       scene: hooks.scene ? Array.from(hooks.scene.description) : null,
     });
     try {

@@ -59,13 +59,22 @@ export interface TrackSettings {
    * follow their lineage").
    */
   lineage: number;
+  /**
+   * frames per sampling window (SAMCON's 0.1 s windows are 3 at 30 Hz).
+   * Offsets are drawn at a window's first frame and held over it; the K
+   * best are chosen only at its end, by the end state's cost, so a
+   * take-off or a push-off is judged by where it leads, not by its first
+   * 33 ms. Inside a window every sample goes on from its own end state.
+   * 1: choose every frame (the paper's rule). Gaussian sampling only.
+   */
+  window: number;
   /** where the reference stands (reference.ts, FloorRule): where its feet rest, or its lowest point */
   floor: FloorRule;
 }
 
 export const DEFAULT_SETTINGS: TrackSettings = {
   samples: 1000, saved: 20, seed: 1, first: 0, last: Infinity,
-  costBound: 25, fallDrop: FALL_DROP, rollback: 5, retries: 2, stopAtFall: false, lineage: 0, floor: DEFAULT_FLOOR,
+  costBound: 25, fallDrop: FALL_DROP, rollback: 5, retries: 2, stopAtFall: false, lineage: 0, window: 1, floor: DEFAULT_FLOOR,
 };
 
 /**
@@ -82,6 +91,9 @@ export const DEFAULT_LINEAGE = 0.9;
  * (K × 51; zeros for the state taken from the reference).
  */
 export type Distribution = (ref: TrackingReference, frame: number, states: Float64Array, k: number, lineage: Float64Array) => Promise<{ mean: Float64Array; std: Float64Array }> | { mean: Float64Array; std: Float64Array };
+
+/** The longest sampling window the tracker takes, frames (0.33 s at 30 Hz). */
+export const MAX_WINDOW = 10;
 
 /** The largest lineage ρ the tracker takes: at 1 the offsets would never change. */
 export const MAX_LINEAGE = 0.99;
@@ -271,6 +283,8 @@ interface Run {
   stepQuats: Float64Array<ArrayBuffer>;
   /** the reference's contact labels (contacts.ts): the feet the stance term holds still */
   contacts: ContactLabels;
+  /** first frame of the sampling windows (settings.window): the run's first, or where the last rollback went */
+  windowStart: number;
 }
 
 function checkedSettings(ref: TrackingReference, settingsIn: Partial<TrackSettings>, hooks: TrackHooks): TrackSettings {
@@ -284,6 +298,12 @@ function checkedSettings(ref: TrackingReference, settingsIn: Partial<TrackSettin
   if (settings.lineage !== 0 && (hooks.sampler || hooks.distribution)) {
     throw new Error(`lineage ${settings.lineage}: applies to the tracker's own Gaussian sampling, not to a prior or another method (docs/tracking.md)`);
   }
+  if (!(Number.isInteger(settings.window) && settings.window >= 1 && settings.window <= MAX_WINDOW)) {
+    throw new Error(`window: a whole number of frames from 1 to ${MAX_WINDOW} expected, got ${settings.window}`);
+  }
+  if (settings.window > 1 && (hooks.sampler || hooks.distribution)) {
+    throw new Error(`window ${settings.window}: applies to the tracker's own Gaussian sampling, not to a prior or another method (docs/tracking.md)`);
+  }
   return settings;
 }
 
@@ -295,6 +315,7 @@ function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSett
   const refJoints = qposJoints(ref.qpos, ref.description);
   return {
     ref, pool, settings, first, last, qposadr, refJoints,
+    windowStart: first,
     history: [[{ state: initialState(ref, first, pool.stateSize), cost: 0, parent: null, record: null, frame: first }]],
     failed: new Set(),
     retry: { total: 0, attempt: 0, failureFrame: -1, windowRetries: 0, quietUntil: -1 },
@@ -305,13 +326,23 @@ function startRun(ref: TrackingReference, pool: SamplerPool, settings: TrackSett
   };
 }
 
-/** Phase 1, sample: N rollouts from the saved states of frame t towards t + 1. */
+/**
+ * Inside a sampling window (not its first frame) every start state goes on
+ * once with the offset that made it: the offsets are held over the window.
+ */
+const heldSampler = distributionSampler((_ref, _frame, _states, k, lineage) => ({ mean: lineage.slice(0, k * TARGET_DOF), std: new Float64Array(k * TARGET_DOF) }));
+
+/** Is frame t inside a sampling window, past its first frame? A rollback starts a new window where it lands. */
+const insideWindow = (run: Run, t: number): boolean => (t - run.windowStart) % run.settings.window !== 0;
+
+/** Phase 1, sample: N rollouts from the saved states of frame t towards t + 1 (inside a window: one per start state). */
 async function sampleFrame(run: Run, t: number, frameSampler: FrameSampler): Promise<{ elites: Elite[]; rollouts: FrameRollouts }> {
   const { ref, settings, retry } = run;
   const elites = run.history[t - run.first];
   const k = elites.length;
   const S = run.pool.stateSize;
-  const samples = settings.samples * 2 ** (retry.failureFrame >= 0 ? retry.windowRetries : 0);
+  const inside = insideWindow(run, t);
+  const samples = inside ? k : settings.samples * 2 ** (retry.failureFrame >= 0 ? retry.windowRetries : 0);
   const states = new Float64Array(k * S);
   elites.forEach((e, i) => states.set(e.state, i * S));
   controlStepTargets(ref, t, run.stepQuats);
@@ -320,13 +351,13 @@ async function sampleFrame(run: Run, t: number, frameSampler: FrameSampler): Pro
     qposPrev: ref.qpos.subarray(t * ref.nq, (t + 1) * ref.nq).slice(),
     qpos: ref.qpos.subarray((t + 1) * ref.nq, (t + 2) * ref.nq).slice(),
     qvel: ref.qvel.subarray((t + 1) * ref.nv, (t + 2) * ref.nv).slice(),
-    stepQuats: run.stepQuats, planted: [run.contacts.left[t + 1], run.contacts.right[t + 1]] as const, starts: k, states, keep: settings.saved,
+    stepQuats: run.stepQuats, planted: [run.contacts.left[t + 1], run.contacts.right[t + 1]] as const, starts: k, states, keep: inside ? k : settings.saved,
   };
   const lineage = new Float64Array(k * TARGET_DOF);
   elites.forEach((e, i) => {
     if (e.record) lineage.set(e.record.subarray(RECORD.offset, RECORD.offset + TARGET_DOF), i * TARGET_DOF);
   });
-  const rollouts = await frameSampler({ ref, pool: run.pool, base, samples, lineage });
+  const rollouts = await (inside ? heldSampler : frameSampler)({ ref, pool: run.pool, base, samples, lineage });
   run.evaluated += rollouts.evaluated;
   return { elites, rollouts };
 }
@@ -338,7 +369,9 @@ async function sampleFrame(run: Run, t: number, frameSampler: FrameSampler): Pro
 function selectElites(run: Run, t: number, elites: Elite[], pooled: Float64Array[]): Elite[] {
   const S = run.pool.stateSize;
   pooled.sort((a, b) => a[RECORD.cost] - b[RECORD.cost] || a[RECORD.sample] - b[RECORD.sample]);
-  return pooled.slice(0, run.settings.saved).map((r) => {
+  // inside a window all go on; the K best are chosen at its end
+  const keep = insideWindow(run, t + 1) ? pooled.length : run.settings.saved;
+  return pooled.slice(0, keep).map((r) => {
     const record = r.slice();
     return { state: record.subarray(RECORD.state, RECORD.state + S), cost: r[RECORD.cost], parent: elites[r[RECORD.start]], record, frame: t + 1 };
   });
@@ -393,6 +426,8 @@ function rollBack(run: Run, t: number): number | null {
   const back = Math.max(run.first, t + 1 - settings.rollback);
   if (run.history[back - run.first].length === 0) throw new Error(`tracker: rollback to frame ${back}, whose saved states were already freed`);
   run.history.length = back - run.first + 1;
+  // fresh offsets from there: a window held from before would replay the failure
+  run.windowStart = back;
   return back;
 }
 

@@ -2,7 +2,7 @@
 // Only hands the bytes on; parsing happens in the tracker worker, and the
 // caller replaces the current motion only once that succeeded.
 import type { ReadOptions } from '../motion/index';
-import type { Axis, LengthUnit } from '../motion/types';
+import { READ_EXTENSIONS, type Axis, type LengthUnit } from '../motion/types';
 import { $, input, select } from './dom';
 import type { ShareRead } from './share-link';
 
@@ -11,7 +11,7 @@ export interface DroppedFile {
   bytes: Uint8Array;
 }
 
-export const MOTION_EXTENSIONS = ['.npz', '.json', '.bvh'];
+export const MOTION_EXTENSIONS = READ_EXTENSIONS.map((e) => `.${e}`);
 
 /** target null: the picker only (drops are handled by another call). */
 export function installMotionInput(

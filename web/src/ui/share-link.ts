@@ -23,6 +23,7 @@ import { deflateSync, inflateSync } from 'fflate';
 
 import { isPresetName, PRESET_NAMES, type PresetName } from '../scene/presets';
 import { AXIS_NAMES } from '../motion/bvh-axes';
+import { READ_EXTENSIONS } from '../motion/types';
 import { PERTURB_LEVELS, type PerturbLevel } from '../motion/perturb';
 import { UNIT_METRES, type Axis, type LengthUnit } from '../motion/types';
 import { CURRENT_ABSENT, legacyAbsent, validateSettings, type Settings } from './settings';
@@ -139,7 +140,8 @@ export function decodeShare(fragment: string, priorAvailable: boolean): ShareSta
   if (src === 'demo') source = { kind: 'demo' };
   else if (src === 'clip') {
     const name = need('name');
-    if (!/^[^/\\]{1,200}\.(npz|json|bvh)$/i.test(name)) throw new ShareLinkError('name', `a file name ending in .npz, .json or .bvh expected, got '${name}'`);
+    const ext = /^[^/\\]{1,200}\.([a-z0-9]+)$/i.exec(name)?.[1].toLowerCase();
+    if (!READ_EXTENSIONS.some((e) => e === ext)) throw new ShareLinkError('name', `a file name ending in ${READ_EXTENSIONS.map((e) => `.${e}`).join(', ')} expected, got '${name}'`);
     const clip = need('clip');
     if (clip.length > MAX_CLIP_CHARS * 2) throw new ShareLinkError('clip', `longer than ${MAX_CLIP_CHARS * 2} characters`);
     let bytes: Uint8Array;
