@@ -53,6 +53,8 @@ export interface RunCacheKey {
   reference: string;
   /** sha256 of the prior's .onnx and .json (prior method only) */
   prior: string | null;
+  /** the prior's defensive share (methods.ts); absent at 0 (earlier runs stay in the cache) */
+  defensive?: number;
   /** sha256 of web/src's TypeScript but the front end's (sourcesSha256) */
   sources: string;
 }

@@ -136,6 +136,8 @@ interface Options {
   lineage: number;
   /** frames per sampling window (Gaussian sampling only; 1: the K best chosen every frame) */
   window: number;
+  /** the prior's defensive share: drawn from the Gaussian around the reference (methods.ts; 0: none) */
+  defensive: number;
   /** where the reference stands (web/src/tracking/reference.ts) */
   floor: FloorRule;
   /** whether each clip is cleaned before it is tracked (web/src/motion/smooth.ts; mocon track --smooth) */
@@ -199,7 +201,7 @@ function weightsArg(v: string | undefined, base: CostWeights): CostWeights {
 interface EvalArgs {
   quick?: boolean; liftLeg?: boolean; seeds?: string; samples?: string; methods?: string; clips?: string; frames?: string; workers?: string;
   prior?: string; out?: string; gainScale?: string; forceScale?: string; targetVelocity: boolean; weights?: string; costBound?: string; saved?: string; rollback?: string; retries?: string;
-  lineage?: string; window?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; dampingInMass?: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
+  lineage?: string; window?: string; defensive?: string; floor?: string; substeps?: string; solverIterations?: string; selfContacts: boolean; dampingInMass?: boolean; mode?: string; runs?: string; shard?: string; cached?: boolean;
   suite?: boolean; noise?: string; smooth?: string;
 }
 
@@ -226,6 +228,7 @@ const evalCommand = () => scriptCommand('npm run eval --', 'tracking quality per
   .option('--rollback <frames>', `frames a failed frame goes back (default ${DEFAULT_SETTINGS.rollback})`)
   .option('--retries <n>', `retries per failure, each with twice the samples (default ${DEFAULT_SETTINGS.retries})`)
   .option('--lineage <rho>', 'offsets that follow their lineage (gaussian only)')
+  .option('--defensive <share>', 'prior method: this share of every frame\'s samples drawn from the Gaussian around the reference (0 to 0.9; default 0)')
   .option('--window <frames>', `frames per sampling window: offsets held over it, the saved states chosen at its end (gaussian only; default the mode's)`)
   .option('--floor <rule>', 'where the floor is')
   .option('--substeps <n>', 'MuJoCo steps per control step')
@@ -272,6 +275,8 @@ export function parseOptions(argv: string[]): Options {
   if (lineage > 0 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--lineage: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
   const window = a.window === undefined ? m.window : intIn('--window', a.window, 1, MAX_WINDOW);
   if (window > 1 && methods.some((x) => x.name !== 'gaussian')) throw new Error(`--window: applies to the gaussian method only, got --methods ${methods.map((x) => x.name).join(',')}`);
+  const defensive = a.defensive === undefined ? 0 : numberIn('--defensive', a.defensive, 0, 0.9);
+  if (defensive > 0 && !methods.some((x) => x.name === 'prior')) throw new Error(`--defensive: applies to the prior method, got --methods ${methods.map((x) => x.name).join(',')}`);
   const weights = weightsArg(a.weights, m.weights);
   const costBound = costBoundArg(a.costBound, m.costBound);
   const rollback = a.rollback === undefined ? DEFAULT_SETTINGS.rollback : intIn('--rollback', a.rollback, 1, 30);
@@ -290,7 +295,7 @@ export function parseOptions(argv: string[]): Options {
   const cachedOnly = a.cached ?? false;
   if (cachedOnly && runsDir === null) throw new Error('--cached: needs --runs DIR (the run cache it reports from)');
   if (cachedOnly && shard !== null) throw new Error('--cached: reports, and a --shard process tracks without reporting; give one of them');
-  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, rollback, retries, lineage, window, floor, smooth, runsDir, shard, cachedOnly, command };
+  return { quick, liftLeg, suite: suiteList, seeds, methods, clips, frames, workers, outBase, prior, mode, character, weights, costBound, saved, rollback, retries, lineage, window, defensive, floor, smooth, runsDir, shard, cachedOnly, command };
 }
 
 const plausibility = (p: ReturnType<typeof evaluateTracking>['output']): Plausibility => ({
@@ -430,6 +435,7 @@ async function runAll(core: Core, o: Options, loaded: LoadedMethod[]): Promise<{
             const key: RunCacheKey = {
               format: RUN_FORMAT, clip: clip.name, method: spec.name, run: await engineKey(),
               character: o.character, reference, prior: spec.name === 'prior' ? base.prior : null, sources: base.sources,
+              ...(spec.name === 'prior' && o.defensive ? { defensive: o.defensive } : {}),
             };
             sameEngine(key.run);
             const hit = o.runsDir === null ? null : cachedRun(o.runsDir, key);
@@ -526,7 +532,7 @@ function header(o: Options, seconds: number, cacheNote: string): string[] {
 async function main(): Promise<void> {
   const o = parseOptions(process.argv.slice(2));
   const core = await loadCoreNode();
-  const loaded = await Promise.all(o.methods.map((m) => loadMethodNode(m.name, o.prior)));
+  const loaded = await Promise.all(o.methods.map((m) => loadMethodNode(m.name, o.prior, m.name === 'prior' ? o.defensive : 0)));
   const unavailable: Unavailable[] = loaded.flatMap((m) => (m.available ? [] : [{ method: m.name, reason: m.reason }]));
   for (const u of unavailable) process.stderr.write(`eval: ${u.method} not run: ${u.reason}\n`);
   const t0 = performance.now();

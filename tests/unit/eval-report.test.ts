@@ -216,6 +216,12 @@ describe('eval options', () => {
     expect(o.weights).toEqual({ ...DEFAULT_WEIGHTS, root: 5, com: 200, balance: 5000 });
     expect(o.command).toBe('npm run eval -- --lift-leg --mode paper --gain-scale 2 --weights root=5, com=200,balance=5000');
     expect(parseOptions(['--mode', 'paper', '--force-scale', '1.5']).character).toEqual({ substeps: 2, forceScale: 1.5 });
+    expect(parseOptions(['--methods', 'prior=1000', '--defensive', '0.25']).defensive).toBe(0.25);
+    expect(parseOptions([]).defensive).toBe(0);
+    expect(() => parseOptions(['--suite', '--defensive', '0.25'])).toThrow(/--defensive: applies to the prior method, got --methods gaussian/);
+    expect(() => parseOptions(['--methods', 'prior', '--defensive', '1'])).toThrow(/--defensive/);
+    expect(parseOptions(['--suite', '--window', '3']).window).toBe(3);
+    expect(() => parseOptions(['--suite', '--window', '11'])).toThrow(/--window/);
     expect(() => parseOptions(['--force-scale', '0'])).toThrow(/--force-scale/);
     expect(parseOptions(['--no-target-velocity', '--gain-scale', '2']).character).toEqual({ targetVelocity: false, gainScale: 2, forceScale: 2, dampingInMass: true, solverIterations: 5 });
     expect(() => parseOptions(['--no-target-velocity=1'])).toThrow(/unknown option '--no-target-velocity=1'/);

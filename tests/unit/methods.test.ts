@@ -1,12 +1,13 @@
 // The evaluation's tracking methods (web/src/tracking/methods.ts): how CMA-ES
 // spends a frame's budget, the --methods syntax, online CMA-ES in the
-// tracker (deterministic over worker counts, rollouts counted exactly), and
-// the prior reported as unavailable when its model is missing.
+// tracker (deterministic over worker counts, rollouts counted exactly), the
+// prior's defensive mixture (its share of the sample ids from the Gaussian),
+// and the prior reported as unavailable when its model is missing.
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 
-import { RECORD, type Character } from '../../web/src/engine/core';
+import { RECORD, TARGET_DOF, type Character } from '../../web/src/engine/core';
 import { loadCoreNode, repoRoot } from '../../web/src/engine/load-node';
 import { demoMotion } from '../../web/src/motion/demo';
 import { CMAES, cmaesPlan, cmaesRunSeed, cmaesSampler, methodHooks, parseMethods } from '../../web/src/tracking/methods';
@@ -14,7 +15,7 @@ import { loadMethodNode } from '../../web/src/tracking/methods-node';
 import { SamplerPool } from '../../web/src/tracking/pool';
 import { spawnNodeWorker } from '../../web/src/tracking/pool-node';
 import { controlStepTargets, initialState, makeReference, type TrackingReference } from '../../web/src/tracking/reference';
-import { DEFAULT_WEIGHTS, resultHash, track, type TrackProgress } from '../../web/src/tracking/tracker';
+import { DEFAULT_WEIGHTS, partCuts, resultHash, track, type Distribution, type TrackProgress } from '../../web/src/tracking/tracker';
 
 describe('cmaesPlan', () => {
   it('maps the documented budgets onto runs and generations', () => {
@@ -83,7 +84,7 @@ describe('methods in Node', () => {
   });
 });
 
-describe('online CMA-ES in the tracker', () => {
+describe('online CMA-ES and the prior\'s defensive mixture in the tracker', () => {
   const init = { type: 'init', joints: null, options: {}, maxStarts: 4, maxKeep: 4, weights: DEFAULT_WEIGHTS } as const;
   // N = 40, K = 4: 3 runs of 2 generations (13 rollouts each) per frame
   const tiny = { samples: 40, saved: 4, seed: 5, first: 0, last: 4, retries: 0 };
@@ -149,5 +150,51 @@ describe('online CMA-ES in the tracker', () => {
     } finally {
       pool.close();
     }
+  });
+
+  it('the prior\'s defensive mixture draws its share of the sample ids from the Gaussian, the rest from the prior, the same on 1 and 2 workers', async () => {
+    // a stand-in prior that asks for +0.05 rad on every axis with no spread: its samples are recognisable
+    const prior: Distribution = (_r, _f, _s, k) => ({ mean: new Float64Array(k * TARGET_DOF).fill(0.05), std: new Float64Array(k * TARGET_DOF) });
+    const states = new Float64Array(2 * S);
+    states.set(initialState(ref, 0, S), 0);
+    states.set(initialState(ref, 1, S), S);
+    const base = {
+      seed: 3, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
+      qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), planted: [0, 0] as const, starts: 2, states, keep: 40,
+    };
+    const sample = async (workers: number) => {
+      const pool = await SamplerPool.create(workers, spawnNodeWorker, { ...init, maxStarts: 2, maxKeep: 40 });
+      try {
+        return await methodHooks('prior', prior, 0.25).sampler!({ ref, pool, base, samples: 40, lineage: new Float64Array(2 * TARGET_DOF) });
+      } finally {
+        pool.close();
+      }
+    };
+    const one = await sample(1);
+    expect(one.evaluated).toBe(40);
+    expect(one.records.length).toBe(40);
+    // sample ids 0..29 are the prior's (every offset 0.05 or clamped to its bound), 30..39 the Gaussian's
+    for (const r of one.records) {
+      const offsets = Array.from(r.subarray(RECORD.offset, RECORD.offset + TARGET_DOF));
+      const fromPrior = offsets.filter((x) => x === 0.05).length > TARGET_DOF / 2;
+      expect(fromPrior).toBe(r[RECORD.sample] < 30);
+    }
+    const two = await sample(2);
+    const bySample = (o: typeof one) => [...o.records].sort((a, b) => a[RECORD.sample] - b[RECORD.sample]).map((r) => Array.from(r));
+    expect(bySample(two)).toEqual(bySample(one));
+    expect(Array.from(two.costs)).toEqual(Array.from(one.costs));
+  });
+
+  it('refuses a defensive share outside [0, 1) or beside another method, and splits the ids by partCuts', () => {
+    const prior: Distribution = (_r, _f, _s, k) => ({ mean: new Float64Array(k * TARGET_DOF), std: new Float64Array(k * TARGET_DOF) });
+    expect(() => methodHooks('prior', prior, 1)).toThrow(/defensive share: a number in \[0, 1\) expected, got 1/);
+    expect(() => methodHooks('prior', prior, -0.1)).toThrow(/defensive share/);
+    expect(() => methodHooks('gaussian', undefined, 0.25)).toThrow(/applies to the prior only/);
+    expect(methodHooks('prior', prior, 0)).toEqual({ distribution: prior });
+    expect(partCuts([0.75, 0.25], 40)).toEqual([0, 30, 40]);
+    expect(partCuts([0.75, 0.25], 7)).toEqual([0, 5, 7]);
+    expect(partCuts([1], 9)).toEqual([0, 9]);
+    expect(() => partCuts([0.5, 0.4], 10)).toThrow(/sum to 1/);
+    expect(() => partCuts([], 10)).toThrow(/sum to 1/);
   });
 });

@@ -14,12 +14,13 @@ export type LoadedMethod =
   | { name: MethodName; label: string; available: true; hooks: MethodHooks; release: () => Promise<void> }
   | { name: MethodName; label: string; available: false; reason: string };
 
-export async function loadMethodNode(name: MethodName, priorPath: string = DEFAULT_PRIOR): Promise<LoadedMethod> {
-  const label = METHOD_LABELS[name];
-  if (name !== 'prior') return { name, label, available: true, hooks: methodHooks(name), release: async () => {} };
+/** `defensive`: the prior's defensive share (methodHooks). */
+export async function loadMethodNode(name: MethodName, priorPath: string = DEFAULT_PRIOR, defensive = 0): Promise<LoadedMethod> {
+  const label = METHOD_LABELS[name] + (defensive ? `, ${Math.round(100 * defensive)} % of the samples from the Gaussian around the reference` : '');
+  if (name !== 'prior') return { name, label, available: true, hooks: methodHooks(name, undefined, defensive), release: async () => {} };
   if (!existsSync(priorPath)) {
     return { name, label, available: false, reason: `${relative(repoRoot, priorPath) || priorPath} not found (npm run train makes it)` };
   }
   const { model } = await loadPriorNode(priorPath);
-  return { name, label, available: true, hooks: methodHooks(name, priorDistribution((x) => model.run(x))), release: () => model.release() };
+  return { name, label, available: true, hooks: methodHooks(name, priorDistribution((x) => model.run(x)), defensive), release: () => model.release() };
 }

@@ -8,7 +8,7 @@
 //   prior     the learned prior (Neural MoCon): N samples from μ, σ of the network
 // Host-neutral; methods-node.ts loads the prior in Node.
 import { RECORD } from '../engine/core';
-import { gaussianAroundReference, type FrameSampler, type TrackHooks } from './tracker';
+import { gaussianAroundReference, mixtureSampler, type FrameSampler, type TrackHooks } from './tracker';
 
 export const METHOD_NAMES = ['gaussian', 'cmaes', 'prior'] as const;
 export type MethodName = (typeof METHOD_NAMES)[number];
@@ -99,12 +99,21 @@ export function cmaesSampler(options: Partial<typeof CMAES> = {}): FrameSampler 
   };
 }
 
-/** The tracker hooks of a method; `prior` needs the prior's Distribution (web/src/prior/distribution.ts). */
-export function methodHooks(name: MethodName, prior?: TrackHooks['distribution']): MethodHooks {
+/**
+ * The tracker hooks of a method; `prior` needs the prior's Distribution
+ * (web/src/prior/distribution.ts). `defensive` (prior only, 0 ≤ share < 1):
+ * that share of every frame's samples is drawn from the reference-centred
+ * Gaussian instead (a defensive mixture), so a wrong prior costs at most
+ * the rest of the budget.
+ */
+export function methodHooks(name: MethodName, prior?: TrackHooks['distribution'], defensive = 0): MethodHooks {
+  if (defensive !== 0 && name !== 'prior') throw new Error(`method ${name}: a defensive share applies to the prior only`);
+  if (!(defensive >= 0 && defensive < 1)) throw new Error(`defensive share: a number in [0, 1) expected, got ${defensive}`);
   if (name === 'gaussian') return { distribution: gaussianAroundReference() };
   if (name === 'cmaes') return { sampler: cmaesSampler() };
   if (!prior) throw new Error('method prior: no prior model was loaded');
-  return { distribution: prior };
+  if (defensive === 0) return { distribution: prior };
+  return { sampler: mixtureSampler([{ distribution: prior, share: 1 - defensive }, { distribution: gaussianAroundReference(), share: defensive }]) };
 }
 
 export interface MethodSpec {

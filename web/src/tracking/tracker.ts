@@ -211,28 +211,72 @@ export interface TrackHooks {
   weights?: CostWeights;
 }
 
-/** N samples split over the K start states, drawn from `distribution`, in batches over the pool. */
-export function distributionSampler(distribution: Distribution): FrameSampler {
+/** One part of a frame's samples: `share` of the N drawn from `distribution`. */
+export interface SamplingPart {
+  distribution: Distribution;
+  share: number;
+}
+
+/**
+ * Where each part's sample ids start, and N at the end: part p draws samples
+ * [cuts[p], cuts[p + 1]), its share of N rounded down, the last part the
+ * rest. Every sample id is drawn by exactly one part, so a mixture is as
+ * deterministic by seed as one distribution.
+ */
+export function partCuts(shares: readonly number[], samples: number): number[] {
+  const total = shares.reduce((a, b) => a + b, 0);
+  if (!(shares.length > 0 && shares.every((x) => x >= 0 && Number.isFinite(x)) && Math.abs(total - 1) < 1e-9)) {
+    throw new Error(`sampling parts: shares >= 0 that sum to 1 expected, got ${shares.join(', ')}`);
+  }
+  const cuts = [0];
+  let acc = 0;
+  for (let p = 0; p < shares.length - 1; p++) {
+    acc += shares[p];
+    cuts.push(Math.min(samples, Math.floor(acc * samples + 1e-9)));
+  }
+  cuts.push(samples);
+  return cuts;
+}
+
+/**
+ * N samples split over the K start states, each part's share drawn from its
+ * distribution (partCuts), in batches over the pool. One part of share 1 is
+ * distributionSampler.
+ */
+export function mixtureSampler(parts: readonly SamplingPart[]): FrameSampler {
   return async ({ ref, pool, base, samples, lineage }) => {
-    const { mean, std } = await distribution(ref, base.frame - 1, base.states, base.starts, lineage);
+    const cuts = partCuts(parts.map((p) => p.share), samples);
     // several batches per worker so uneven rollouts (contacts cost more) even
-    // out; the start states go to each worker once (runFrame)
+    // out; the start states go to each worker once per part (runFrame)
     const chunks = Math.min(samples, pool.size * 8);
-    const ranges = Array.from({ length: chunks }, (_, c) => {
-      const a = Math.floor((c * samples) / chunks);
-      return [a, Math.floor(((c + 1) * samples) / chunks) - a] as const;
+    const jobs = parts.map(async (part, p) => {
+      const [from, to] = [cuts[p], cuts[p + 1]];
+      if (to <= from) return [];
+      const { mean, std } = await part.distribution(ref, base.frame - 1, base.states, base.starts, lineage);
+      const n = to - from;
+      const mine = Math.max(1, Math.round((chunks * n) / samples));
+      const ranges = Array.from({ length: mine }, (_, c) => {
+        const a = from + Math.floor((c * n) / mine);
+        return [a, from + Math.floor(((c + 1) * n) / mine) - a] as const;
+      });
+      const results = await pool.runFrame({ ...base, mean, std }, ranges);
+      return results.map((r, c) => ({ first: ranges[c][0], r }));
     });
-    const results = await pool.runFrame({ ...base, mean, std }, ranges);
     const rs = pool.recordSize;
     const costs = new Float64Array(samples);
     const records: Float64Array[] = [];
-    results.forEach((r, c) => {
-      costs.set(r.costs, ranges[c][0]);
-      for (let i = 0; i < r.records.length / rs; i++) records.push(r.records.subarray(i * rs, (i + 1) * rs));
-    });
+    for (const batches of await Promise.all(jobs)) {
+      for (const { first, r } of batches) {
+        costs.set(r.costs, first);
+        for (let i = 0; i < r.records.length / rs; i++) records.push(r.records.subarray(i * rs, (i + 1) * rs));
+      }
+    }
     return { records, costs, evaluated: samples };
   };
 }
+
+/** N samples split over the K start states, drawn from `distribution`, in batches over the pool. */
+export const distributionSampler = (distribution: Distribution): FrameSampler => mixtureSampler([{ distribution, share: 1 }]);
 
 /**
  * How a failed frame is retried: `rollback` frames back with twice the
