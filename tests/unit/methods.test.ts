@@ -129,16 +129,21 @@ describe('online CMA-ES and the prior\'s defensive mixture in the tracker', () =
     expect(one.cost.slice(1).every((c) => Number.isFinite(c) && c > 0)).toBe(true);
   });
 
+  /** Frame 0 → 1 of the demo from two start states (the reference's frames 0 and 1), keeping `keep` records. */
+  function frameFromTwoStates(keep: number) {
+    const states = new Float64Array(2 * S);
+    states.set(initialState(ref, 0, S), 0);
+    states.set(initialState(ref, 1, S), S);
+    return {
+      seed: 3, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
+      qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), planted: [0, 0] as const, starts: 2, states, keep,
+    };
+  }
+
   it('records each run as its own candidate whose parent is its start state', async () => {
     const pool = await SamplerPool.create(1, spawnNodeWorker, init);
     try {
-      const states = new Float64Array(2 * S);
-      states.set(initialState(ref, 0, S), 0);
-      states.set(initialState(ref, 1, S), S);
-      const base = {
-        seed: 3, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
-        qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), planted: [0, 0] as const, starts: 2, states, keep: 4,
-      };
+      const base = frameFromTwoStates(4);
       // N = 60, K = 4: 4 runs of 2 generations, alternating over the 2 start states
       const out = await cmaesSampler()({ ref, pool, base, samples: 60, lineage: new Float64Array(2 * 51) });
       expect(out.records.map((r) => r[RECORD.sample])).toEqual([0, 1, 2, 3]);
@@ -155,13 +160,7 @@ describe('online CMA-ES and the prior\'s defensive mixture in the tracker', () =
   it('the prior\'s defensive mixture draws its share of the sample ids from the Gaussian, the rest from the prior, the same on 1 and 2 workers', async () => {
     // a stand-in prior that asks for +0.05 rad on every axis with no spread: its samples are recognisable
     const prior: Distribution = (_r, _f, _s, k) => ({ mean: new Float64Array(k * TARGET_DOF).fill(0.05), std: new Float64Array(k * TARGET_DOF) });
-    const states = new Float64Array(2 * S);
-    states.set(initialState(ref, 0, S), 0);
-    states.set(initialState(ref, 1, S), S);
-    const base = {
-      seed: 3, frame: 1, qposPrev: ref.qpos.slice(0, ref.nq), qpos: ref.qpos.slice(ref.nq, 2 * ref.nq),
-      qvel: ref.qvel.slice(ref.nv, 2 * ref.nv), stepQuats: controlStepTargets(ref, 0), planted: [0, 0] as const, starts: 2, states, keep: 40,
-    };
+    const base = frameFromTwoStates(40);
     const sample = async (workers: number) => {
       const pool = await SamplerPool.create(workers, spawnNodeWorker, { ...init, maxStarts: 2, maxKeep: 40 });
       try {
