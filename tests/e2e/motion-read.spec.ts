@@ -73,7 +73,8 @@ test('a motion far from the origin is framed', async ({ page }, testInfo) => {
   await expect(page.locator('#motion-name')).toHaveText('far.json', { timeout: 20_000 });
   // the camera moved to look at it (its target in simulation coordinates)
   await expect.poll(async () => {
-    const t = (await page.locator('#view').getAttribute('data-camera-target'))!.split(',').map(Number);
+    // not set until the view has framed something: NaN, polled again
+    const t = ((await page.locator('#view').getAttribute('data-camera-target')) ?? '').split(',').map(Number);
     return Math.hypot(t[0] - far[0], t[1] - far[1]);
   }, { timeout: 20_000 }).toBeLessThan(1.5);
   // and it is on screen: the ghost's pixels differ from the empty background (the
@@ -82,8 +83,12 @@ test('a motion far from the origin is framed', async ({ page }, testInfo) => {
   await page.locator('#panel').evaluate((el: HTMLElement) => (el.style.visibility = 'hidden'));
   const drawn = Number(await page.locator('#view').getAttribute('data-frames'));
   await expect.poll(async () => Number(await page.locator('#view').getAttribute('data-frames'))).toBeGreaterThan(drawn);
-  const shot = await page.locator('#view canvas').screenshot({ path: testInfo.outputPath('far.png') });
-  const stats = await pngStats(page, shot);
-  console.log(`far motion framed: RGB variance ${stats.variance.toFixed(1)}`);
-  expect(stats.variance).toBeGreaterThan(100);
+  // polled: on a loaded machine the camera may still be gliding to the clip when the first frame is shot
+  let variance = 0;
+  await expect.poll(async () => {
+    const shot = await page.locator('#view canvas').screenshot({ path: testInfo.outputPath('far.png') });
+    variance = (await pngStats(page, shot)).variance;
+    return variance;
+  }, { timeout: 20_000 }).toBeGreaterThan(100);
+  console.log(`far motion framed: RGB variance ${variance.toFixed(1)}`);
 });
